@@ -1,0 +1,15 @@
+# core: pure computation. No I/O, no threads, no clocks, no driver or system headers.
+add_library(mwd_core STATIC
+  calibration.cpp
+  survey.cpp
+  trig_polynomial.cpp
+  sweep_collector.cpp
+  reference_azimuth.cpp
+  compensator.cpp
+  sweep_fit.cpp
+  frame_processor.cpp
+  sensor_model.cpp
+)
+add_library(mwd::core ALIAS mwd_core)
+target_include_directories(mwd_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mwd_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,110 @@
+#include "core/compensator.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace mwd {
+
+void StationTolerance::validate() const {
+  if (!(inclination_deg > 0.0 && inclination_deg <= 90.0))
+    throw std::invalid_argument("station.inclination_tolerance_deg must be in (0, 90]");
+  if (!(azimuth_deg > 0.0 && azimuth_deg <= 180.0))
+    throw std::invalid_argument("station.azimuth_tolerance_deg must be in (0, 180]");
+  if (!(hysteresis > 0.0 && hysteresis < 1.0))
+    throw std::invalid_argument("station.hysteresis must be in (0, 1)");
+  if (window_frames < 1 || window_frames > 100000)
+    throw std::invalid_argument("station.window_frames must be in [1, 100000]");
+}
+
+const char* to_string(InstallResult r) noexcept {
+  return r == InstallResult::installed
+             ? "installed"
+             : "refused: a sweep-mean fit may not replace a fit made with a given reference at "
+               "the same station";
+}
+
+Compensator::Compensator(const StationTolerance& tolerance) : tol_(tolerance) {
+  tol_.validate();
+  window_.resize(tol_.window_frames);
+}
+
+void Compensator::clear() noexcept {
+  has_fit_ = false;
+  stale_ = false;
+  fit_ = {};
+  head_ = filled_ = 0;
+  inc_sum_ = 0.0;
+  az_.clear();
+}
+
+InstallResult Compensator::install(const ActiveFit& fit) noexcept {
+  if (has_fit_ && !stale_ && fit_.reference_given && !fit.reference_given)
+    return InstallResult::refused_would_replace_given_reference;
+  fit_ = fit;
+  has_fit_ = true;
+  stale_ = false;
+  head_ = filled_ = 0;
+  inc_sum_ = 0.0;
+  az_.clear();
+  return InstallResult::installed;
+}
+
+double Compensator::window_inclination_deg() const noexcept {
+  return filled_ == 0 ? 0.0 : inc_sum_ / static_cast<double>(filled_);
+}
+
+void Compensator::push(const Survey& s, double azimuth_deg) noexcept {
+  if (filled_ == window_.size()) {  // drop the oldest
+    const Sample& old = window_[head_];
+    inc_sum_ -= old.inclination;
+    if (old.has_azimuth) az_.remove_unit(old.az_cos, old.az_sin);
+    --filled_;
+  }
+  Sample& n = window_[head_];
+  n.inclination = s.inclination_deg;
+  n.has_azimuth = s.azimuth_defined;
+  if (n.has_azimuth) {
+    const double r = deg_to_rad(azimuth_deg);
+    n.az_cos = std::cos(r);
+    n.az_sin = std::sin(r);
+    az_.add_unit(n.az_cos, n.az_sin);
+  }
+  inc_sum_ += n.inclination;
+  head_ = (head_ + 1) % window_.size();
+  ++filled_;
+}
+
+void Compensator::update_stale() noexcept {
+  const double d_inc = std::abs(window_inclination_deg() - fit_.station_inclination_deg);
+  // Near vertical there is no azimuth to compare; inclination alone decides.
+  const double d_az =
+      az_.count() > 0 ? std::abs(angle_diff(az_.mean_deg(), fit_.station_azimuth_deg)) : 0.0;
+  if (!stale_) {
+    if (d_inc > tol_.inclination_deg || d_az > tol_.azimuth_deg) {
+      stale_ = true;
+      ++stale_transitions_;
+    }
+  } else if (d_inc < tol_.inclination_deg * tol_.hysteresis &&
+             d_az < tol_.azimuth_deg * tol_.hysteresis) {
+    stale_ = false;
+  }
+}
+
+Correction Compensator::correct(const Survey& s) noexcept {
+  Correction c;
+  c.azimuth_deg = s.azimuth_deg;
+  if (!has_fit_ || !s.ok()) {
+    c.has_fit = has_fit_;
+    c.stale = stale_;
+    return c;
+  }
+  c.has_fit = true;
+  c.delta_deg = fit_.polynomial.evaluate_deg(s.toolface_deg);
+  c.azimuth_deg = wrap_360(s.azimuth_deg + c.delta_deg);
+  push(s, c.azimuth_deg);
+  update_stale();
+  c.stale = stale_;
+  return c;
+}
+
+}  // namespace mwd

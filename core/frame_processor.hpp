@@ -1,0 +1,101 @@
+// The per-frame computation of mwdd, free of I/O and clocks: survey, live
+// compensation, sweep collection and the refit when a sweep completes.
+// The daemon's processing thread owns one FrameProcessor and calls process()
+// for every frame; tests and benchmarks drive it the same way.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "core/compensator.hpp"
+#include "core/frame.hpp"
+#include "core/reference_azimuth.hpp"
+#include "core/survey.hpp"
+#include "core/sweep_collector.hpp"
+#include "core/sweep_fit.hpp"
+#include "core/trig_polynomial.hpp"
+
+namespace mwd {
+
+// Declination and grid convergence, from configuration (degrees, east positive).
+struct NorthReference {
+  double declination_deg = 0.0;       // true = magnetic + declination
+  double grid_convergence_deg = 0.0;  // grid = true - convergence
+  double to_true(double magnetic_deg) const noexcept;
+  double to_grid(double magnetic_deg) const noexcept;
+};
+
+struct ProcessorConfig {
+  SurveyLimits survey;
+  SweepConfig sweep;                 // sweep.order is the fit order
+  TrigFitLimits fit_limits;
+  double max_fit_residual_rms_deg = 1.0;  // a refit leaving more than this is refused
+  StationTolerance station;
+  ReferenceMode reference_mode = ReferenceMode::fixed;
+  std::optional<double> reference_azimuth_deg;  // known azimuth for the first station
+  NorthReference north;
+
+  void validate() const;  // throws std::invalid_argument naming the setting
+};
+
+enum class FitEvent : std::uint8_t {
+  none,
+  installed,            // a new fit is active
+  refused_fit,          // rank, condition or too few angles: see last_sweep_fit()
+  refused_residual,     // residual rms above the configured bound
+  refused_given_reference,  // sweep-mean fit would replace a given-reference fit
+};
+const char* to_string(FitEvent e) noexcept;
+
+struct ProcessedFrame {
+  Frame frame;
+  Survey survey;
+  Correction correction;
+  double azimuth_raw_true_deg = 0.0;
+  double azimuth_raw_grid_deg = 0.0;
+  double azimuth_true_deg = 0.0;  // compensated
+  double azimuth_grid_deg = 0.0;  // compensated
+  SweepEvent sweep_event = SweepEvent::added;
+  int sectors_filled = 0;
+  int sectors = 0;
+  FitEvent fit_event = FitEvent::none;
+};
+
+class FrameProcessor {
+ public:
+  explicit FrameProcessor(const ProcessorConfig& config);  // validates; throws
+
+  // No allocation, no exceptions.
+  ProcessedFrame process(const Frame& frame) noexcept;
+
+  // A known azimuth for the next sweep at the current station (calibrate command).
+  void give_reference(double azimuth_deg) noexcept;
+  // Restores a fit saved before a restart; it is treated as any installed fit.
+  InstallResult restore(const ActiveFit& fit) noexcept;
+
+  const ProcessorConfig& config() const noexcept { return config_; }
+  const Compensator& compensator() const noexcept { return compensator_; }
+  const SweepCollector& collector() const noexcept { return collector_; }
+  const ReferenceAzimuth& reference() const noexcept { return reference_; }
+  // The sweep and fit of the last completed sweep, accepted or not.
+  const Sweep& last_sweep() const noexcept { return collector_.sweep(); }
+  const SweepFit& last_sweep_fit() const noexcept { return last_fit_; }
+  std::uint64_t fits_installed() const noexcept { return fits_installed_; }
+  std::uint64_t fits_refused() const noexcept { return fits_refused_; }
+
+ private:
+  FitEvent refit(const Frame& frame) noexcept;
+
+  ProcessorConfig config_;
+  Compensator compensator_;
+  SweepCollector collector_;
+  ReferenceAzimuth reference_;
+  SweepFit last_fit_{};
+  double last_inclination_deg_;
+  bool was_stale_ = false;
+  std::uint64_t fits_installed_ = 0;
+  std::uint64_t fits_refused_ = 0;
+  std::uint64_t next_fit_id_ = 1;
+};
+
+}  // namespace mwd

@@ -1,0 +1,23 @@
+// mwdctl: the MWD engineer's command-line tool for mwdd.
+#include <cstring>
+#include <iostream>
+
+#include "tools/mwdctl/fit_command.hpp"
+
+namespace {
+constexpr const char* kUsage =
+    "usage: mwdctl COMMAND [ARGS]\n"
+    "commands:\n"
+    "  fit FILE.csv   fit the error polynomial to a rotation sweep (mwdctl fit --help)\n";
+}
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
+    (argc < 2 ? std::cerr : std::cout) << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string_view command = argv[1];
+  if (command == "fit") return mwd::tools::fit_main(argc - 2, argv + 2, std::cout, std::cerr);
+  std::cerr << "mwdctl: unknown command '" << command << "'\n" << kUsage;
+  return 2;
+}
