@@ -26,6 +26,6 @@ add_subdirectory(tools/mwdctl)
 
 enable_testing()
 add_subdirectory(tests)
-if(MWD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(MWD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <type_traits>
 
 #include "core/angles.hpp"
 
@@ -63,6 +62,23 @@ int count_distinct_angles(std::span<const double> angles, int enough, double tol
   return n;
 }
 
+// Singular values, largest first. The eigenvalues of R^T R give them cheaply
+// and accurately while the design is well conditioned (relative error about
+// eps * cond^2); past that, a Jacobi SVD of R itself gives the exact rank and
+// condition that a refusal reports.
+template <typename Small, typename SmallVec>
+SmallVec singular_values(const Small& r) {
+  const Eigen::SelfAdjointEigenSolver<Small> es(Small(r.transpose() * r), Eigen::EigenvaluesOnly);
+  const auto& ev = es.eigenvalues();  // ascending
+  const Eigen::Index n = ev.size();
+  if (ev(0) > ev(n - 1) * 1e-12) {
+    SmallVec sv(n);
+    for (Eigen::Index i = 0; i < n; ++i) sv(i) = std::sqrt(ev(n - 1 - i));
+    return sv;
+  }
+  return Eigen::JacobiSVD<Small>(r).singularValues();
+}
+
 // Fit on a design held in MatrixT (fixed maximum size or fully dynamic).
 template <typename MatrixT>
 void solve(std::span<const double> angles, std::span<const double> deltas, int order,
@@ -77,19 +93,16 @@ void solve(std::span<const double> angles, std::span<const double> deltas, int o
     for (int j = 0; j < n; ++j) design(i, j) = row[j];
     design(i, n) = deltas[static_cast<std::size_t>(i)];
   }
-  // The dynamic design is factored in place; the fixed-size one lives on the stack anyway.
-  using Factored = std::conditional_t<MatrixT::MaxRowsAtCompileTime == Eigen::Dynamic,
-                                      Eigen::Ref<MatrixT>, MatrixT>;
-  Eigen::HouseholderQR<Factored> qr(design);
+  // The design is kept for the residuals; QR works on a copy.
+  Eigen::HouseholderQR<MatrixT> qr(design);
 
   using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTrigCoefficients,
                               kMaxTrigCoefficients>;
   using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTrigCoefficients, 1>;
   const Small r = qr.matrixQR().topLeftCorner(n, n).template triangularView<Eigen::Upper>();
-  const SmallVec qtb = qr.matrixQR().col(n).head(n);
 
-  Eigen::JacobiSVD<Small> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& sv = svd.singularValues();
+  // Singular values of R are those of the design: rank and condition.
+  const SmallVec sv = singular_values<Small, SmallVec>(r);
   const double smax = sv(0);
   const double tol = limits.rank_tolerance > 0.0
                          ? limits.rank_tolerance
@@ -107,18 +120,20 @@ void solve(std::span<const double> angles, std::span<const double> deltas, int o
     fit.status = TrigFitStatus::ill_conditioned;
     return;
   }
-  const SmallVec x = svd.solve(qtb);
+  // Full rank and well conditioned: back substitution R x = Q^T delta is exact enough.
+  SmallVec x = qr.matrixQR().col(n).head(n);
+  r.template triangularView<Eigen::Upper>().solveInPlace(x);
   fit.polynomial.order = order;
   for (int j = 0; j < n; ++j) fit.polynomial.coefficients[j] = x(j);
 
   double max_abs = 0.0, sum_sq = 0.0;
-  for (std::size_t i = 0; i < angles.size(); ++i) {
-    const double res = deltas[i] - fit.polynomial.evaluate_deg(angles[i]);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double res = design(i, n) - design.row(i).head(n).dot(x.transpose());
     max_abs = std::max(max_abs, std::abs(res));
     sum_sq += res * res;
   }
   fit.residual_max_abs = max_abs;
-  fit.residual_rms = std::sqrt(sum_sq / static_cast<double>(angles.size()));
+  fit.residual_rms = std::sqrt(sum_sq / static_cast<double>(m));
   fit.status = TrigFitStatus::ok;
 }
 

@@ -1,5 +1,6 @@
 #include "tools/mwdctl/fit_command.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -127,7 +128,11 @@ std::vector<FitGroup> run_fit(const CsvTable& table, const FitOptions& opt) {
       angles.push_back(row.angle_deg);
       deltas.push_back(row.delta_deg);
     }
-    g.reference_azimuth_deg = ref.mean_deg();
+    // One reference for the whole group is the usual case: report it as given.
+    const bool uniform = std::all_of(g.rows.begin(), g.rows.end(), [&](const FitRow& r) {
+      return r.reference_deg == g.rows.front().reference_deg;
+    });
+    g.reference_azimuth_deg = uniform ? g.rows.front().reference_deg : ref.mean_deg();
     g.fit = fit_trig_polynomial(angles, deltas, opt.order, opt.limits);
     if (!g.fit.ok()) throw FitError(group_label(g) + ": " + describe_refusal(g, opt.order));
     for (FitRow& row : g.rows) {
