@@ -20,9 +20,14 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(libmodbus REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
+include(cmake/Fuzzing.cmake)
 
 add_subdirectory(core)
+add_subdirectory(drivers)
 add_subdirectory(tools/mwdctl)
+add_subdirectory(tools/mwd-sim)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(core_bench core_bench.cpp)
 target_link_libraries(core_bench PRIVATE mwd::core mwd_test_support benchmark::benchmark)
+add_subdirectory(can)
+add_subdirectory(modbus)

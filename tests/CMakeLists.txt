@@ -34,3 +34,8 @@ add_test(NAME cli.mwdctl_fit
          COMMAND ${CMAKE_COMMAND} -E env MWDCTL=$<TARGET_FILE:mwdctl> DATA=${MWD_DATA_DIR}
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mwdctl_fit_test.sh)
 set_tests_properties(cli.mwdctl_fit PROPERTIES LABELS unit)
+
+# Tool links: unit tests of the wire codecs, and end-to-end tests against
+# mwd-sim on real vcan (natively or in User-Mode Linux) and real ptys.
+add_subdirectory(drivers/can)
+add_subdirectory(drivers/modbus)
