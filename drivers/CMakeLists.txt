@@ -5,3 +5,4 @@ target_include_directories(mwd_tool_link PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(can)
 add_subdirectory(modbus)
+add_subdirectory(sim)

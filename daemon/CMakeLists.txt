@@ -1,0 +1,26 @@
+# daemon: mwdd itself. main.cpp stays thin; the rest is a library the tests link.
+pkg_check_modules(libsystemd REQUIRED IMPORTED_TARGET libsystemd)
+find_package(tomlplusplus REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(mwdd_lib STATIC
+  json_writer.cpp
+  display_protocol.cpp
+  display_command.cpp
+  fit_state.cpp
+  state_store.cpp
+  log.cpp
+  pipeline.cpp
+  event_loop.cpp
+  display_server.cpp
+  config_reader.cpp
+  daemon_config.cpp
+  daemon.cpp
+)
+target_include_directories(mwdd_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mwdd_lib PUBLIC mwd::core mwd_tool_link mwd_sim_link mwd_can_link mwd_rtu_link
+                      nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::libsystemd Threads::Threads)
+
+add_executable(mwdd main.cpp)
+target_link_libraries(mwdd PRIVATE mwdd_lib)
+install(TARGETS mwdd RUNTIME DESTINATION ${CMAKE_SBINDIR})

@@ -1,0 +1,258 @@
+#include "daemon/daemon.hpp"
+
+#include <signal.h>
+#include <sys/epoll.h>
+#include <sys/signalfd.h>
+#include <sys/stat.h>
+#include <systemd/sd-daemon.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "daemon/config_reader.hpp"
+#include "daemon/event_loop.hpp"
+#include "daemon/json_writer.hpp"
+#include "daemon/log.hpp"
+#include "drivers/can/can_link.hpp"
+#include "drivers/modbus/rtu_link.hpp"
+
+namespace mwd::daemon {
+
+namespace {
+
+std::int64_t clock_ns(clockid_t c) noexcept {
+  timespec ts{};
+  clock_gettime(c, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void make_directories(const std::string& path) {
+  std::string partial;
+  for (std::size_t i = 0; i <= path.size(); ++i) {
+    if (i == path.size() || (path[i] == '/' && i > 0)) {
+      partial = path.substr(0, i);
+      if (::mkdir(partial.c_str(), 0750) != 0 && errno != EEXIST)
+        throw std::runtime_error("cannot create state directory " + partial + ": " + std::strerror(errno));
+    }
+  }
+}
+
+std::string reply_line(const char* cls, const char* key, double value, const char* note) {
+  char buf[256];
+  JsonWriter w(buf, sizeof buf);
+  w.begin().field("class", cls).field(key, value, 3);
+  if (note) w.field("note", note);
+  w.end();
+  const std::size_t n = w.finish_line();
+  return std::string(buf, n);
+}
+
+class Daemon {
+ public:
+  Daemon(std::string config_path, DaemonConfig config)
+      : config_path_(std::move(config_path)),
+        config_(std::move(config)),
+        store_(config_.state_directory, config_.state),
+        pipeline_(config_.pipeline, make_link(config_)),
+        display_(loop_, config_.display, [this](const DisplayCommand& c) { return on_command(c); },
+                 [this] { return greeting(); }) {}
+
+  int run() {
+    log::set_min_level(config_.log_level);
+    start_ns_ = clock_ns(CLOCK_MONOTONIC);
+    make_directories(config_.state_directory);
+    const StateStore::Loaded loaded = store_.load(clock_ns(CLOCK_REALTIME));
+    if (!loaded.warning.empty()) log::warning(loaded.warning);
+    if (loaded.state) {
+      if (pipeline_.restore(*loaded.state) == InstallResult::installed)
+        log::notice("restored fit " + std::to_string(loaded.state->fit.id) + " from " + store_.fit_path());
+    }
+
+    // Signals are handled by the loop, so every thread must have them blocked.
+    sigset_t mask;
+    sigemptyset(&mask);
+    sigaddset(&mask, SIGTERM);
+    sigaddset(&mask, SIGINT);
+    sigaddset(&mask, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &mask, nullptr);
+    ::signal(SIGPIPE, SIG_IGN);
+    sigfd_ = ::signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
+    if (sigfd_ < 0) throw std::runtime_error(std::string("signalfd: ") + std::strerror(errno));
+    loop_.add(sigfd_, EPOLLIN, [this](std::uint32_t) { on_signal(); });
+
+    display_.open();
+    loop_.add(pipeline_.output_eventfd(), EPOLLIN, [this](std::uint32_t) { drain_output(); });
+    loop_.add_timer(config_.status_interval_s, [this] { publish_status(); });
+    loop_.add_timer(1.0, [this] { persist_if_due(); });
+    std::uint64_t watchdog_us = 0;
+    if (sd_watchdog_enabled(0, &watchdog_us) > 0 && watchdog_us > 0)
+      loop_.add_timer(static_cast<double>(watchdog_us) / 2e6, [this] { watchdog(); });
+
+    pipeline_.start();
+    log::notice(std::string("mwdd ") + kRelease + " started: " + config_.source + ", display " +
+                config_.display.path + ", state " + config_.state_directory);
+    sd_notify(0, "READY=1\nSTATUS=running");
+    loop_.run();
+
+    sd_notify(0, "STOPPING=1");
+    pipeline_.stop();
+    drain_output();
+    std::string error;
+    if (auto fit = pipeline_.take_new_fit()) store_.offer(*fit, clock_ns(CLOCK_MONOTONIC), error);
+    if (!store_.flush(clock_ns(CLOCK_MONOTONIC), error)) log::error("could not save the fit: " + error);
+    display_.close();
+    ::close(sigfd_);
+    log::notice("mwdd stopped");
+    return 0;
+  }
+
+ private:
+  std::string greeting() {
+    char buf[OutputLine::kCapacity];
+    std::string out(buf, format_version(buf, sizeof buf, kRelease));
+    StatusReport s = status();
+    out.append(buf, format_status(s, buf, sizeof buf));
+    return out;
+  }
+
+  StatusReport status() {
+    StatusReport s;
+    pipeline_.fill_status(s);
+    s.utc_ns = clock_ns(CLOCK_REALTIME);
+    s.uptime_s = static_cast<double>(clock_ns(CLOCK_MONOTONIC) - start_ns_) * 1e-9;
+    s.clients = display_.clients();
+    s.clients_dropped = display_.clients_dropped();
+    s.bad_commands = display_.bad_commands();
+    return s;
+  }
+
+  std::string on_command(const DisplayCommand& c) {
+    switch (c.kind) {
+      case DisplayCommand::Kind::status: {
+        char buf[OutputLine::kCapacity];
+        const StatusReport s = status();
+        return std::string(buf, format_status(s, buf, sizeof buf));
+      }
+      case DisplayCommand::Kind::watch:
+        return reply_line("WATCH", "rate_hz", c.rate_hz, c.rate_hz > 0 ? nullptr : "every frame");
+      case DisplayCommand::Kind::calibrate:
+        pipeline_.calibrate(c.reference_azimuth_deg);
+        log::notice("reference azimuth " + std::to_string(c.reference_azimuth_deg) +
+                    " deg given by a display client for the next sweep");
+        return reply_line("CALIBRATE", "reference_azimuth_deg", c.reference_azimuth_deg,
+                          "applies to the next complete sweep at this station");
+    }
+    return {};
+  }
+
+  void drain_output() {
+    std::uint64_t v;
+    ssize_t unused = ::read(pipeline_.output_eventfd(), &v, sizeof v);
+    (void)unused;
+    bool fit_seen = false;
+    std::size_t n = 0;
+    while (const OutputLine* line = pipeline_.output().begin_read()) {
+      display_.broadcast(*line);
+      fit_seen = fit_seen || line->cls == LineClass::fit;
+      pipeline_.output().commit_read();
+      if (++n % 256 == 0) display_.flush();  // keep client buffers short on a burst
+    }
+    display_.flush();
+    if (fit_seen) {
+      if (auto fit = pipeline_.take_new_fit()) {
+        std::string error;
+        if (!store_.offer(*fit, clock_ns(CLOCK_MONOTONIC), error))
+          log::limited(log::Level::error, "state-write", "could not save the fit: " + error);
+      }
+    }
+  }
+
+  void publish_status() {
+    char buf[OutputLine::kCapacity];
+    const StatusReport s = status();
+    const std::size_t n = format_status(s, buf, sizeof buf);
+    display_.broadcast(std::string_view(buf, n));
+    display_.flush();
+    char st[160];
+    std::snprintf(st, sizeof st, "STATUS=link %s, %llu frames, fit %s", drivers::to_string(s.link_state),
+                  static_cast<unsigned long long>(s.frames_processed),
+                  !s.has_fit ? "none" : (s.fit_stale ? "stale" : "active"));
+    sd_notify(0, st);
+  }
+
+  void persist_if_due() {
+    const std::int64_t now = clock_ns(CLOCK_MONOTONIC);
+    if (!store_.due(now)) return;
+    std::string error;
+    if (!store_.flush(now, error)) log::limited(log::Level::error, "state-write", "could not save the fit: " + error);
+  }
+
+  // Vouches for the daemon's own loops only: a tool link that is down is
+  // reported in STATUS, never a reason to have the service killed.
+  void watchdog() {
+    const std::uint64_t a = pipeline_.acquisition_heartbeat(), p = pipeline_.processing_heartbeat();
+    if (a != last_acq_beat_ && p != last_proc_beat_) sd_notify(0, "WATCHDOG=1");
+    else log::limited(log::Level::error, "watchdog", "a pipeline thread has stopped making progress");
+    last_acq_beat_ = a;
+    last_proc_beat_ = p;
+  }
+
+  void on_signal() {
+    signalfd_siginfo si;
+    while (::read(sigfd_, &si, sizeof si) == sizeof si) {
+      if (si.ssi_signo == SIGHUP) reload();
+      else {
+        log::notice(std::string("received ") + strsignal(static_cast<int>(si.ssi_signo)) + ", stopping");
+        loop_.stop();
+      }
+    }
+  }
+
+  // SIGHUP: what can change without restarting the pipeline (log level and
+  // the state-write policy). Everything else needs a restart; a bad file
+  // changes nothing.
+  void reload() {
+    sd_notify(0, "RELOADING=1");
+    try {
+      const DaemonConfig next = load_config_file(config_path_);
+      log::set_min_level(next.log_level);
+      config_.log_level = next.log_level;
+      log::notice("reloaded " + config_path_ +
+                  ": log level applied; link, processing, display and state settings take effect at restart");
+    } catch (const std::exception& e) {
+      log::error(std::string("reload refused, keeping the running configuration: ") + e.what());
+    }
+    sd_notify(0, "READY=1");
+  }
+
+  std::string config_path_;
+  DaemonConfig config_;
+  EventLoop loop_;
+  StateStore store_;
+  Pipeline pipeline_;
+  DisplayServer display_;
+  int sigfd_ = -1;
+  std::int64_t start_ns_ = 0;
+  std::uint64_t last_acq_beat_ = 0, last_proc_beat_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<drivers::ToolLink> make_link(const DaemonConfig& c) {
+  switch (c.link) {
+    case LinkKind::can: return drivers::can::make_can_link(c.can);
+    case LinkKind::rtu: return drivers::rtu::make_rtu_link(c.rtu);
+    case LinkKind::sim: return std::make_unique<drivers::SimulatedLink>(c.sim);
+  }
+  throw std::logic_error("unknown link kind");
+}
+
+int run_daemon(const std::string& config_path, const DaemonConfig& config) {
+  Daemon d(config_path, config);
+  return d.run();
+}
+
+}  // namespace mwd::daemon

@@ -1,0 +1,222 @@
+#include "daemon/daemon_config.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/angles.hpp"
+#include "daemon/config_reader.hpp"
+
+namespace mwd::daemon {
+
+namespace {
+
+// Runs a library validate() and turns its std::invalid_argument into a
+// ConfigError that names the file (the message already names the key).
+template <typename F>
+void validated(const ConfigReader& r, std::string_view table, F&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(r.name() + ": [" + std::string(table) + "]: " + e.what());
+  }
+}
+
+std::uint32_t can_id(ConfigReader& r, std::string_view key, std::uint32_t fallback) {
+  return static_cast<std::uint32_t>(r.integer("can", key, fallback, 0, 0x7FF));
+}
+
+void read_can(ConfigReader& r, drivers::can::CanLinkConfig& c) {
+  c.interface = r.string("can", "interface", c.interface);
+  c.node_id = static_cast<int>(r.integer("can", "node_id", c.node_id, 1, 127));
+  c.sync_id = can_id(r, "sync_id", c.sync_id);
+  c.nmt_id = can_id(r, "nmt_id", c.nmt_id);
+  for (auto [key, field] : {std::pair{"tpdo1_id", &c.tpdo1_id}, std::pair{"tpdo2_id", &c.tpdo2_id},
+                            std::pair{"heartbeat_id", &c.heartbeat_id}, std::pair{"emcy_id", &c.emcy_id}}) {
+    double v = 0;
+    if (r.optional_number("can", key, 0, 0x7FF, v)) {
+      if (v != std::floor(v)) r.fail("can", key, "must be a whole number");
+      *field = static_cast<std::uint32_t>(v);
+    }
+  }
+  c.poll_rate_hz = r.number("can", "poll_rate_hz", c.poll_rate_hz, 0.1, 10000.0);
+  c.pair_timeout_ms = static_cast<int>(r.integer("can", "pair_timeout_ms", c.pair_timeout_ms, 1, 10000));
+  c.heartbeat_timeout_ms =
+      static_cast<int>(r.integer("can", "heartbeat_timeout_ms", c.heartbeat_timeout_ms, 10, 600000));
+  c.send_nmt_start = r.boolean("can", "send_nmt_start", c.send_nmt_start);
+  c.fd = r.boolean("can", "fd", c.fd);
+  c.bus_error_frames = r.boolean("can", "bus_error_frames", c.bus_error_frames);
+  validated(r, "can", [&] { c.validate(); });
+}
+
+void read_rtu(ConfigReader& r, drivers::rtu::RtuLinkConfig& c) {
+  c.device = r.string("rtu", "device", c.device);
+  c.serial.baud = static_cast<int>(r.integer("rtu", "baud", c.serial.baud, 300, 4000000));
+  const std::string parity = r.string("rtu", "parity", std::string(1, c.serial.parity));
+  if (parity != "N" && parity != "E" && parity != "O") r.fail("rtu", "parity", "must be \"N\", \"E\" or \"O\"");
+  c.serial.parity = parity[0];
+  c.serial.data_bits = static_cast<int>(r.integer("rtu", "data_bits", c.serial.data_bits, 7, 8));
+  c.serial.stop_bits = static_cast<int>(r.integer("rtu", "stop_bits", c.serial.stop_bits, 1, 2));
+  c.slave_id = static_cast<int>(r.integer("rtu", "slave_id", c.slave_id, 1, 247));
+  const auto fc = r.integer("rtu", "function", static_cast<int>(c.function), 3, 4);
+  c.function = fc == 3 ? drivers::rtu::ReadFunction::holding_registers : drivers::rtu::ReadFunction::input_registers;
+  c.register_address = static_cast<int>(r.integer("rtu", "register_address", c.register_address, 0, 65535));
+  c.register_count = static_cast<int>(r.integer("rtu", "register_count", c.register_count, 6, 8));
+  c.poll_rate_hz = r.number("rtu", "poll_rate_hz", c.poll_rate_hz, 0.0, 10000.0);
+  c.response_timeout_ms = static_cast<int>(r.integer("rtu", "response_timeout_ms", c.response_timeout_ms, 1, 10000));
+  c.byte_timeout_ms = static_cast<int>(r.integer("rtu", "byte_timeout_ms", c.byte_timeout_ms, 1, 10000));
+  c.rs485 = r.boolean("rtu", "rs485", c.rs485);
+  c.offline_after_timeouts =
+      static_cast<int>(r.integer("rtu", "offline_after_timeouts", c.offline_after_timeouts, 1, 1000));
+  c.reconnect_min_ms = static_cast<int>(r.integer("rtu", "reconnect_min_ms", c.reconnect_min_ms, 10, 60000));
+  c.reconnect_max_ms = static_cast<int>(r.integer("rtu", "reconnect_max_ms", c.reconnect_max_ms, 10, 600000));
+  validated(r, "rtu", [&] { c.validate(); });
+}
+
+void read_sim(ConfigReader& r, drivers::SimulatedLinkConfig& c) {
+  const std::string scenario = r.string("sim", "scenario", "demo");
+  try {
+    c.model = sim::scenario(scenario);
+  } catch (const std::invalid_argument& e) {
+    r.fail("sim", "scenario", e.what());
+  }
+  c.rate_hz = r.number("sim", "rate_hz", c.rate_hz, 0.1, 1e7);
+  c.model.rpm = r.number("sim", "rpm", c.model.rpm, 0.0, 600.0);
+  c.model.seed = static_cast<std::uint32_t>(r.integer("sim", "seed", c.model.seed, 0, 2147483647));
+  validated(r, "sim", [&] { c.validate(); });
+}
+
+AxisCalibration read_axis(ConfigReader& r, const char* prefix) {
+  AxisCalibration a;
+  const auto off = r.vector3("calibration", std::string(prefix) + "_offset", {0, 0, 0});
+  const auto sc = r.vector3("calibration", std::string(prefix) + "_scale", {1, 1, 1});
+  for (int i = 0; i < 3; ++i) {
+    if (sc[static_cast<std::size_t>(i)] == 0.0)
+      r.fail("calibration", std::string(prefix) + "_scale", "scale factors must not be zero");
+    a.offset[i] = off[static_cast<std::size_t>(i)];
+    a.scale[i] = sc[static_cast<std::size_t>(i)];
+  }
+  return a;
+}
+
+DaemonConfig read(ConfigReader& r) {
+  DaemonConfig c;
+  c.source = r.name();
+
+  const std::string kind = r.string("link", "kind", "sim");
+  if (kind == "can") c.link = LinkKind::can;
+  else if (kind == "rtu") c.link = LinkKind::rtu;
+  else if (kind == "sim") c.link = LinkKind::sim;
+  else r.fail("link", "kind", "must be \"can\", \"rtu\" or \"sim\", got \"" + kind + "\"");
+  // Every link table present is validated, so a typo in an unused one is still caught.
+  if (c.link == LinkKind::can || r.has_table("can")) read_can(r, c.can);
+  if (c.link == LinkKind::rtu || r.has_table("rtu")) read_rtu(r, c.rtu);
+  if (c.link == LinkKind::sim || r.has_table("sim")) read_sim(r, c.sim);
+
+  SensorCalibration& cal = c.pipeline.calibration;
+  cal.accelerometer = read_axis(r, "accelerometer");
+  cal.magnetometer = read_axis(r, "magnetometer");
+  const auto axes = r.strings3("calibration", "axes", {"+x", "+y", "+z"});
+  try {
+    cal.axes = AxisMap::parse({axes[0], axes[1], axes[2]});
+  } catch (const std::invalid_argument& e) {
+    r.fail("calibration", "axes", e.what());
+  }
+
+  ProcessorConfig& p = c.pipeline.processor;
+  p.survey.azimuth_min_inclination_deg =
+      r.number("survey", "azimuth_min_inclination_deg", p.survey.azimuth_min_inclination_deg, 0.0, 45.0);
+  p.survey.gravity_toolface_min_inclination_deg = r.number(
+      "survey", "gravity_toolface_min_inclination_deg", p.survey.gravity_toolface_min_inclination_deg, 0.0, 45.0);
+
+  p.sweep.sectors = static_cast<int>(r.integer("sweep", "sectors", p.sweep.sectors, 3, kMaxSectors));
+  p.sweep.min_samples_per_sector =
+      static_cast<std::uint32_t>(r.integer("sweep", "min_samples_per_sector", p.sweep.min_samples_per_sector, 1, 100000));
+  p.sweep.inclination_tolerance_deg =
+      r.number("sweep", "inclination_tolerance_deg", p.sweep.inclination_tolerance_deg, 0.01, 30.0);
+  p.sweep.gravity_tolerance = r.number("sweep", "gravity_tolerance", p.sweep.gravity_tolerance, 0.0001, 0.5);
+  p.sweep.max_duration_s = r.number("sweep", "max_duration_s", p.sweep.max_duration_s, 0.1, 86400.0);
+
+  p.sweep.order = static_cast<int>(r.integer("fit", "order", p.sweep.order, kMinTrigOrder, kMaxTrigOrder));
+  if (trig_coefficient_count(p.sweep.order) > p.sweep.sectors)
+    r.fail("fit", "order",
+           "order " + std::to_string(p.sweep.order) + " needs at least " +
+               std::to_string(trig_coefficient_count(p.sweep.order)) + " sectors (2N+1), but sweep.sectors is " +
+               std::to_string(p.sweep.sectors));
+  p.fit_limits.max_condition = r.number("fit", "max_condition", p.fit_limits.max_condition, 1.0, 1e12);
+  p.max_fit_residual_rms_deg = r.number("fit", "max_residual_rms_deg", p.max_fit_residual_rms_deg, 0.001, 90.0);
+
+  const std::string mode = r.string("reference", "mode", "fixed");
+  const auto m = parse_reference_mode(mode);
+  if (!m) r.fail("reference", "mode", "must be \"fixed\" or \"sweep-mean\", got \"" + mode + "\"");
+  p.reference_mode = *m;
+  double az = 0;
+  if (r.optional_number("reference", "azimuth_deg", -360.0, 720.0, az)) p.reference_azimuth_deg = wrap_360(az);
+
+  p.station.inclination_deg = r.number("station", "inclination_tolerance_deg", p.station.inclination_deg, 0.01, 90.0);
+  p.station.azimuth_deg = r.number("station", "azimuth_tolerance_deg", p.station.azimuth_deg, 0.01, 180.0);
+  p.station.hysteresis = r.number("station", "hysteresis", p.station.hysteresis, 0.01, 0.99);
+  p.station.window_frames =
+      static_cast<std::uint32_t>(r.integer("station", "window_frames", p.station.window_frames, 1, 100000));
+
+  p.north.declination_deg = r.number("north", "declination_deg", 0.0, -180.0, 180.0);
+  p.north.grid_convergence_deg = r.number("north", "grid_convergence_deg", 0.0, -10.0, 10.0);
+
+  c.display.path = r.string("display", "socket", c.display.path);
+  if (c.display.path.empty() || c.display.path.front() != '/')
+    r.fail("display", "socket", "must be an absolute path");
+  const std::string mode_text = r.string("display", "mode", "0660");
+  try {
+    std::size_t used = 0;
+    const unsigned long v = std::stoul(mode_text, &used, 8);
+    if (used != mode_text.size() || v > 0777) throw std::invalid_argument("");
+    c.display.mode = static_cast<mode_t>(v);
+  } catch (...) {
+    r.fail("display", "mode", "must be an octal permission string such as \"0660\"");
+  }
+  c.display.group = r.string("display", "group", c.display.group);
+  c.display.client_buffer_bytes = static_cast<std::size_t>(
+      r.integer("display", "client_buffer_bytes", static_cast<std::int64_t>(c.display.client_buffer_bytes), 4096,
+                1 << 30));
+  c.display.max_clients =
+      static_cast<std::size_t>(r.integer("display", "max_clients", static_cast<std::int64_t>(c.display.max_clients), 1, 4096));
+  c.status_interval_s = r.number("display", "status_interval_s", c.status_interval_s, 0.1, 60.0);
+
+  c.state_directory = r.string("state", "directory", c.state_directory);
+  if (c.state_directory.empty()) r.fail("state", "directory", "must not be empty");
+  c.state.min_interval_s = r.number("state", "min_interval_s", c.state.min_interval_s, 0.0, 86400.0);
+  c.state.max_interval_s = r.number("state", "max_interval_s", c.state.max_interval_s, 0.0, 86400.0 * 7);
+  if (c.state.max_interval_s < c.state.min_interval_s)
+    r.fail("state", "max_interval_s", "must not be shorter than state.min_interval_s");
+  c.state.material_change_deg = r.number("state", "material_change_deg", c.state.material_change_deg, 0.0, 90.0);
+
+  c.pipeline.ring_frames =
+      static_cast<std::size_t>(r.integer("pipeline", "ring_frames", static_cast<std::int64_t>(c.pipeline.ring_frames), 16, 1 << 24));
+  c.pipeline.output_lines =
+      static_cast<std::size_t>(r.integer("pipeline", "output_lines", static_cast<std::int64_t>(c.pipeline.output_lines), 16, 1 << 22));
+
+  const std::string level = r.string("log", "level", "info");
+  if (level == "error") c.log_level = log::Level::error;
+  else if (level == "warning") c.log_level = log::Level::warning;
+  else if (level == "notice") c.log_level = log::Level::notice;
+  else if (level == "info") c.log_level = log::Level::info;
+  else if (level == "debug") c.log_level = log::Level::debug;
+  else r.fail("log", "level", "must be error, warning, notice, info or debug");
+
+  r.finish();
+  validated(r, "processing", [&] { p.validate(); });
+  return c;
+}
+
+}  // namespace
+
+DaemonConfig load_config_file(const std::string& path) {
+  ConfigReader r = ConfigReader::from_file(path);
+  return read(r);
+}
+
+DaemonConfig load_config_string(std::string_view text, const std::string& name) {
+  ConfigReader r = ConfigReader::from_string(text, name);
+  return read(r);
+}
+
+}  // namespace mwd::daemon

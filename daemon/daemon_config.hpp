@@ -1,0 +1,38 @@
+// mwdd's configuration (TOML, /etc/mwdd/mwdd.toml): every key validated,
+// unknown keys refused, errors naming file, line, key and reason.
+// config/mwdd.toml is the commented reference.
+#pragma once
+
+#include <string>
+
+#include "daemon/display_server.hpp"
+#include "daemon/log.hpp"
+#include "daemon/pipeline.hpp"
+#include "daemon/state_store.hpp"
+#include "drivers/can/can_config.hpp"
+#include "drivers/modbus/rtu_link_config.hpp"
+#include "drivers/sim/simulated_link.hpp"
+
+namespace mwd::daemon {
+
+enum class LinkKind { can, rtu, sim };
+
+struct DaemonConfig {
+  std::string source;  // file name, for messages
+  LinkKind link = LinkKind::sim;
+  drivers::can::CanLinkConfig can;
+  drivers::rtu::RtuLinkConfig rtu;
+  drivers::SimulatedLinkConfig sim;
+  PipelineConfig pipeline;
+  DisplayConfig display;
+  std::string state_directory = "/var/lib/mwdd";
+  StatePolicy state;
+  log::Level log_level = log::Level::info;
+  double status_interval_s = 1.0;
+};
+
+// Throws ConfigError (from daemon/config_reader.hpp).
+DaemonConfig load_config_file(const std::string& path);
+DaemonConfig load_config_string(std::string_view text, const std::string& name);
+
+}  // namespace mwd::daemon

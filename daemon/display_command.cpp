@@ -1,0 +1,55 @@
+#include "daemon/display_command.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace mwd::daemon {
+
+namespace {
+ParsedCommand refuse(std::string why) {
+  ParsedCommand p;
+  p.error = std::move(why);
+  return p;
+}
+}  // namespace
+
+ParsedCommand parse_display_command(std::string_view line) noexcept {
+  try {
+    const auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded()) return refuse("not valid JSON");
+    if (!j.is_object()) return refuse("a command must be a JSON object");
+    const auto cmd = j.find("cmd");
+    if (cmd == j.end() || !cmd->is_string()) return refuse("missing \"cmd\" string");
+    const auto& name = cmd->get_ref<const std::string&>();
+    ParsedCommand p;
+    p.ok = true;
+    if (name == "status") {
+      p.command.kind = DisplayCommand::Kind::status;
+    } else if (name == "watch") {
+      p.command.kind = DisplayCommand::Kind::watch;
+      const auto r = j.find("rate_hz");
+      if (r != j.end()) {
+        if (!r->is_number()) return refuse("watch: \"rate_hz\" must be a number");
+        const double v = r->get<double>();
+        if (!std::isfinite(v) || v < 0.0 || v > 1e6) return refuse("watch: \"rate_hz\" must be between 0 and 1e6");
+        p.command.rate_hz = v;
+      }
+    } else if (name == "calibrate") {
+      p.command.kind = DisplayCommand::Kind::calibrate;
+      const auto r = j.find("reference_azimuth_deg");
+      if (r == j.end() || !r->is_number())
+        return refuse("calibrate: \"reference_azimuth_deg\" (a number) is required");
+      const double v = r->get<double>();
+      if (!std::isfinite(v) || v < -360.0 || v > 720.0)
+        return refuse("calibrate: \"reference_azimuth_deg\" must be an azimuth in degrees");
+      p.command.reference_azimuth_deg = v;
+    } else {
+      return refuse("unknown command \"" + name.substr(0, 64) + "\"");
+    }
+    return p;
+  } catch (const std::exception& e) {
+    return refuse(std::string("command rejected: ") + e.what());
+  }
+}
+
+}  // namespace mwd::daemon

@@ -1,0 +1,150 @@
+#include "daemon/display_protocol.hpp"
+
+#include <ctime>
+
+#include "daemon/json_writer.hpp"
+
+namespace mwd::daemon {
+
+std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept {
+  // gmtime_r is the slow part; the date and time of day change once a second.
+  thread_local std::int64_t cached_s = -1;
+  thread_local char cached[20];
+  std::int64_t s = utc_ns / 1'000'000'000;
+  std::int64_t ms = (utc_ns % 1'000'000'000) / 1'000'000;
+  if (ms < 0) {
+    ms += 1000;
+    --s;
+  }
+  if (s != cached_s) {
+    const std::time_t t = static_cast<std::time_t>(s);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    std::strftime(cached, sizeof cached, "%Y-%m-%dT%H:%M:%S", &tm);
+    cached_s = s;
+  }
+  std::memcpy(buf, cached, 19);
+  buf[19] = '.';
+  buf[20] = static_cast<char>('0' + ms / 100);
+  buf[21] = static_cast<char>('0' + ms / 10 % 10);
+  buf[22] = static_cast<char>('0' + ms % 10);
+  buf[23] = 'Z';
+  buf[24] = '\0';
+  return 24;
+}
+
+std::size_t format_version(char* buf, std::size_t cap, std::string_view release) {
+  JsonWriter w(buf, cap);
+  w.begin().field("class", "VERSION").field("release", release).field("proto_major", kProtoMajor)
+      .field("proto_minor", kProtoMinor).end();
+  return w.finish_line();
+}
+
+std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* buf, std::size_t cap) noexcept {
+  char time[25];
+  format_utc(p.frame.utc_ns, time);
+  JsonWriter w(buf, cap);
+  w.begin().field("class", "SURVEY").field("time", std::string_view(time, 24)).field("seq", p.frame.seq);
+  const Survey& s = p.survey;
+  w.field("valid", s.ok());
+  if (!s.ok()) {
+    w.field("reason", to_string(s.status));
+  } else {
+    w.field("inc", s.inclination_deg, 4);
+    w.object("azi_raw").field("mag", s.azimuth_deg, 4).field("true", p.azimuth_raw_true_deg, 4)
+        .field("grid", p.azimuth_raw_grid_deg, 4).end();
+    w.object("azi").field("mag", p.correction.azimuth_deg, 4).field("true", p.azimuth_true_deg, 4)
+        .field("grid", p.azimuth_grid_deg, 4).end();
+    w.field("delta", p.correction.delta_deg, 4);
+    w.field("toolface", s.toolface_deg, 3).field("toolface_kind", to_string(s.toolface_kind));
+    w.field("gtf", s.gravity_toolface_deg, 3).field("mtf", s.magnetic_toolface_deg, 3);
+    w.field("g", s.total_gravity, 5).field("b", s.total_field, 2).field("dip", s.dip_deg, 4);
+  }
+  if (p.correction.has_fit) w.field("fit_id", fit_id);
+  else w.null_field("fit_id");
+  w.object("flags")
+      .field("azimuth_undefined", s.ok() && !s.azimuth_defined)
+      .field("fit_stale", p.correction.has_fit && p.correction.stale)
+      .field("no_fit", !p.correction.has_fit)
+      .end();
+  w.end();
+  return w.finish_line();
+}
+
+std::size_t format_fit(const FrameProcessor& proc, FitEvent event, std::int64_t utc_ns, char* buf,
+                       std::size_t cap) noexcept {
+  static constexpr const char* kNames[] = {"a0", "a1", "b1", "a2", "b2", "a3", "b3",
+                                           "a4", "b4", "a5", "b5", "a6", "b6"};
+  const SweepFit& sf = proc.last_sweep_fit();
+  const Sweep& sweep = proc.last_sweep();
+  char time[25];
+  format_utc(utc_ns, time);
+  JsonWriter w(buf, cap);
+  w.begin().field("class", "FIT").field("time", std::string_view(time, 24));
+  w.field("accepted", event == FitEvent::installed);
+  if (event != FitEvent::installed) {
+    w.field("reason", event == FitEvent::refused_fit ? to_string(sf.fit.status) : to_string(event));
+  } else {
+    w.field("fit_id", proc.compensator().fit().id);
+  }
+  const int order = proc.config().sweep.order;
+  w.field("order", order);
+  if (sf.fit.ok()) {
+    w.object("coefficients");
+    for (int i = 0; i < trig_coefficient_count(order); ++i)
+      w.field(kNames[i], sf.fit.polynomial.coefficients[static_cast<std::size_t>(i)], 9);
+    w.end();
+  } else {
+    w.null_field("coefficients");
+  }
+  w.field("rank", sf.fit.rank).field("condition", sf.fit.condition, 4);
+  w.object("reference").field("mode", to_string(sf.reference.mode)).field("azimuth", sf.reference.azimuth_deg, 4)
+      .field("given", sf.reference.given);
+  if (sf.reference.fallback_reason) w.field("note", sf.reference.fallback_reason);
+  w.end();
+  w.object("station").field("inc", sf.station_inclination_deg, 4).field("azi", sf.station_azimuth_deg, 4).end();
+  w.object("residual_before").field("max", sf.before_max_abs_deg, 4).field("rms", sf.before_rms_deg, 4).end();
+  w.object("residual_after").field("max", sf.fit.residual_max_abs, 4).field("rms", sf.fit.residual_rms, 4).end();
+  w.field("samples", sweep.samples).field("sectors", sweep.sectors);
+  w.end();
+  return w.finish_line();
+}
+
+std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std::uint64_t samples, char* buf,
+                         std::size_t cap) noexcept {
+  JsonWriter w(buf, cap);
+  w.begin().field("class", "SWEEP").field("filled", p.sectors_filled).field("sectors", p.sectors)
+      .field("mask", filled_mask).field("samples", samples).field("event", to_string(p.sweep_event)).end();
+  return w.finish_line();
+}
+
+std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noexcept {
+  char time[25];
+  format_utc(s.utc_ns, time);
+  JsonWriter w(buf, cap);
+  w.begin().field("class", "STATUS").field("time", std::string_view(time, 24)).field("uptime_s", s.uptime_s, 1);
+  w.object("link").field("state", to_string(s.link_state)).field("device", s.link_description)
+      .field("error", s.link_error).field("frames", s.link.frames).field("polls", s.link.polls)
+      .field("timeouts", s.link.timeouts).field("crc_errors", s.link.crc_errors)
+      .field("exceptions", s.link.exceptions).field("bus_errors", s.link.bus_errors)
+      .field("kernel_drops", s.link.kernel_drops).field("unpaired_dropped", s.link.unpaired_dropped)
+      .field("bad_frames", s.link.bad_frames).field("reconnects", s.link.reconnects).end();
+  w.field("frames", s.frames_processed).field("bad_surveys", s.bad_frames).field("ring_drops", s.ring_drops)
+      .field("output_drops", s.output_drops).field("fits", s.fits_installed).field("fits_refused", s.fits_refused)
+      .field("has_fit", s.has_fit).field("fit_stale", s.fit_stale)
+      .field("sectors_filled", s.sectors_filled).field("sectors", s.sectors)
+      .field("clients", s.clients).field("clients_dropped", s.clients_dropped)
+      .field("bad_commands", s.bad_commands);
+  w.end();
+  return w.finish_line();
+}
+
+std::size_t format_error(std::string_view message, std::string_view detail, char* buf, std::size_t cap) noexcept {
+  JsonWriter w(buf, cap);
+  w.begin().field("class", "ERROR").field("message", message);
+  if (!detail.empty()) w.field("detail", detail);
+  w.end();
+  return w.finish_line();
+}
+
+}  // namespace mwd::daemon

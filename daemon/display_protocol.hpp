@@ -1,0 +1,71 @@
+// The display socket's protocol: newline-delimited JSON, one object per
+// line with a "class" (VERSION, SURVEY, FIT, SWEEP, STATUS, ERROR), after
+// gpsd's model. docs/display-protocol.md is the reference.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "core/frame_processor.hpp"
+#include "drivers/tool_link.hpp"
+
+namespace mwd::daemon {
+
+inline constexpr int kProtoMajor = 1;
+inline constexpr int kProtoMinor = 0;
+
+enum class LineClass : std::uint8_t { version, survey, fit, sweep, status, error };
+
+// One formatted line as it travels from the processing thread to the I/O loop.
+struct OutputLine {
+  static constexpr std::size_t kCapacity = 1520;
+  LineClass cls = LineClass::survey;
+  std::int64_t mono_ns = 0;  // frame receive time (for latency and throttling)
+  std::uint16_t len = 0;
+  char text[kCapacity];
+};
+
+// Everything a STATUS line reports.
+struct StatusReport {
+  std::int64_t utc_ns = 0;
+  double uptime_s = 0.0;
+  std::string link_description;
+  drivers::LinkState link_state = drivers::LinkState::closed;
+  std::string link_error;
+  drivers::LinkCounters link;
+  std::uint64_t frames_processed = 0;
+  std::uint64_t bad_frames = 0;      // surveys rejected (NaN, zero vectors)
+  std::uint64_t ring_drops = 0;      // acquisition ring full
+  std::uint64_t output_drops = 0;    // output queue full (lines not sent)
+  std::uint64_t fits_installed = 0;
+  std::uint64_t fits_refused = 0;
+  std::uint64_t clients = 0;
+  std::uint64_t clients_dropped = 0;  // outbound buffer full
+  std::uint64_t bad_commands = 0;
+  bool has_fit = false;
+  bool fit_stale = false;
+  int sectors_filled = 0;
+  int sectors = 0;
+};
+
+// Extra survey flags decided outside the core.
+struct SurveyContext {
+  bool data_stale = false;
+};
+
+// Each returns the line length (ending in '\n'), or 0 if it did not fit.
+std::size_t format_version(char* buf, std::size_t cap, std::string_view release);
+std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* buf, std::size_t cap) noexcept;
+std::size_t format_fit(const FrameProcessor& processor, FitEvent event, std::int64_t utc_ns, char* buf,
+                       std::size_t cap) noexcept;
+std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std::uint64_t samples, char* buf,
+                         std::size_t cap) noexcept;
+std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noexcept;
+std::size_t format_error(std::string_view message, std::string_view detail, char* buf, std::size_t cap) noexcept;
+
+// "2026-12-14T04:05:06.789Z"; buf needs 25 bytes.
+std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept;
+
+}  // namespace mwd::daemon

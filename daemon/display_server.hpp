@@ -1,0 +1,83 @@
+// The display socket: a Unix stream socket serving newline-delimited JSON
+// to any number of rig-floor displays. Each client has a bounded outbound
+// buffer; a client that cannot keep up is dropped and counted, so a slow or
+// stuck display never delays processing or the other clients.
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "daemon/display_command.hpp"
+#include "daemon/display_protocol.hpp"
+#include "daemon/event_loop.hpp"
+
+namespace mwd::daemon {
+
+struct DisplayConfig {
+  std::string path = "/run/mwdd/display.sock";
+  mode_t mode = 0660;
+  std::string group;                         // "" = leave as created
+  std::size_t client_buffer_bytes = 1 << 20;  // per client
+  std::size_t max_clients = 64;
+  std::size_t max_command_bytes = 4096;
+};
+
+class DisplayServer {
+ public:
+  // A command from a client; returns the reply line (with '\n') or "".
+  using CommandHandler = std::function<std::string(const DisplayCommand&)>;
+  using GreetingProvider = std::function<std::string()>;  // VERSION + STATUS on connect
+
+  DisplayServer(EventLoop& loop, DisplayConfig config, CommandHandler on_command, GreetingProvider greeting);
+  ~DisplayServer();
+
+  // Start-up: creates the socket (removing a stale one) or throws std::runtime_error.
+  void open();
+  void close() noexcept;  // closes clients and removes the socket file
+
+  // Queue a line to every client (SURVEY lines honour each client's watch rate).
+  void broadcast(const OutputLine& line) noexcept;
+  void broadcast(std::string_view text) noexcept;
+  // Write what is queued; called once per loop iteration after broadcasting.
+  void flush() noexcept;
+
+  std::uint64_t clients() const noexcept { return clients_.size(); }
+  std::uint64_t clients_dropped() const noexcept { return dropped_; }
+  std::uint64_t bad_commands() const noexcept { return bad_commands_; }
+  std::uint64_t clients_accepted() const noexcept { return accepted_; }
+
+ private:
+  struct Client {
+    int fd = -1;
+    std::string out;          // queued bytes
+    std::size_t out_off = 0;  // already written
+    std::string in;           // partial command line
+    bool discarding = false;  // inside an over-long line
+    bool want_write = false;
+    bool read_closed = false;  // the client shut down its sending side
+    double rate_hz = 0.0;
+    std::int64_t last_survey_ns = 0;
+  };
+  void accept_clients() noexcept;
+  void on_client(int fd, std::uint32_t events) noexcept;
+  bool queue(Client& c, std::string_view bytes) noexcept;  // false: dropped
+  bool write_some(Client& c) noexcept;                     // false: dropped
+  void handle_line(Client& c, std::string_view line) noexcept;
+  void drop(int fd, bool overflow) noexcept;
+
+  EventLoop& loop_;
+  DisplayConfig config_;
+  CommandHandler on_command_;
+  GreetingProvider greeting_;
+  int listen_fd_ = -1;
+  std::map<int, std::unique_ptr<Client>> clients_;
+  std::uint64_t dropped_ = 0, bad_commands_ = 0, accepted_ = 0;
+};
+
+}  // namespace mwd::daemon

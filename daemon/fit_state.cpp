@@ -1,0 +1,177 @@
+#include "daemon/fit_state.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/reference_azimuth.hpp"
+
+namespace mwd::daemon {
+
+std::uint32_t crc32(std::string_view bytes) noexcept {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (const char ch : bytes) c = table[(c ^ static_cast<unsigned char>(ch)) & 0xFF] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+namespace {
+constexpr std::string_view kCrcPrefix = "#crc32=";
+}
+
+std::string serialize_fit_state(const FitState& s) {
+  using nlohmann::ordered_json;
+  const ActiveFit& f = s.fit;
+  ordered_json j;
+  j["format"] = "mwdd-fit";
+  j["version"] = kFitStateVersion;
+  ordered_json fit;
+  fit["id"] = f.id;
+  fit["order"] = f.polynomial.order;
+  ordered_json c = ordered_json::array();
+  for (int i = 0; i < trig_coefficient_count(f.polynomial.order); ++i)
+    c.push_back(f.polynomial.coefficients[static_cast<std::size_t>(i)]);
+  fit["coefficients"] = c;
+  fit["station"] = {{"inclination_deg", f.station_inclination_deg}, {"azimuth_deg", f.station_azimuth_deg}};
+  fit["reference"] = {{"mode", to_string(f.reference_mode)},
+                      {"azimuth_deg", f.reference_azimuth_deg},
+                      {"given", f.reference_given}};
+  fit["utc_ns"] = f.utc_ns;
+  fit["residual_before"] = {{"max_deg", f.residual_before_max_deg}, {"rms_deg", f.residual_before_rms_deg}};
+  fit["residual_after"] = {{"max_deg", f.residual_after_max_deg}, {"rms_deg", f.residual_after_rms_deg}};
+  fit["samples"] = f.samples;
+  j["fit"] = fit;
+  ordered_json sec = ordered_json::array();
+  for (const SectorMean& m : s.sectors)
+    sec.push_back({{"toolface_deg", m.toolface_deg},
+                   {"azimuth_raw_deg", m.azimuth_raw_deg},
+                   {"inclination_deg", m.inclination_deg},
+                   {"count", m.count}});
+  j["sectors"] = sec;
+  std::string body = j.dump(1) + "\n";
+  char line[32];
+  std::snprintf(line, sizeof line, "%.*s%08x\n", static_cast<int>(kCrcPrefix.size()), kCrcPrefix.data(),
+                crc32(body));
+  return body + line;
+}
+
+namespace {
+
+double finite(const nlohmann::json& j, const char* key) {
+  const auto& v = j.at(key);
+  if (!v.is_number()) throw std::runtime_error(std::string("\"") + key + "\" is not a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) throw std::runtime_error(std::string("\"") + key + "\" is not finite");
+  return d;
+}
+
+}  // namespace
+
+FitStateLoad parse_fit_state(std::string_view bytes) noexcept {
+  FitStateLoad out;
+  try {
+    // The last line is the checksum of everything before it.
+    if (bytes.empty() || bytes.back() != '\n') {
+      out.error = "file is truncated (no final checksum line)";
+      return out;
+    }
+    const std::size_t last = bytes.rfind('\n', bytes.size() - 2);
+    const std::size_t crc_at = last == std::string_view::npos ? 0 : last + 1;
+    const std::string_view crc_line = bytes.substr(crc_at, bytes.size() - crc_at - 1);
+    if (crc_line.substr(0, kCrcPrefix.size()) != kCrcPrefix || crc_line.size() != kCrcPrefix.size() + 8) {
+      out.error = "file is truncated or damaged (no checksum line)";
+      return out;
+    }
+    std::uint32_t want = 0;
+    const std::string_view hex = crc_line.substr(kCrcPrefix.size());
+    const auto r = std::from_chars(hex.data(), hex.data() + hex.size(), want, 16);
+    const std::string_view body = bytes.substr(0, crc_at);
+    if (r.ec != std::errc{} || r.ptr != hex.data() + hex.size() || crc32(body) != want) {
+      out.error = "checksum mismatch: the file is damaged";
+      return out;
+    }
+    const auto j = nlohmann::json::parse(body, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      out.error = "not a JSON document";
+      return out;
+    }
+    if (j.value("format", std::string()) != "mwdd-fit") {
+      out.error = "not an mwdd fit state file";
+      return out;
+    }
+    if (!j.at("version").is_number_integer() || j.at("version").get<int>() != kFitStateVersion) {
+      out.error = "unsupported format version (this mwdd reads version " + std::to_string(kFitStateVersion) + ")";
+      return out;
+    }
+    FitState s;
+    const auto& f = j.at("fit");
+    ActiveFit& a = s.fit;
+    a.id = f.at("id").get<std::uint64_t>();
+    const int order = f.at("order").get<int>();
+    if (order < kMinTrigOrder || order > kMaxTrigOrder) throw std::runtime_error("order out of range");
+    a.polynomial.order = order;
+    const auto& c = f.at("coefficients");
+    if (!c.is_array() || c.size() != static_cast<std::size_t>(trig_coefficient_count(order)))
+      throw std::runtime_error("wrong number of coefficients");
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (!c[i].is_number() || !std::isfinite(c[i].get<double>())) throw std::runtime_error("bad coefficient");
+      a.polynomial.coefficients[i] = c[i].get<double>();
+    }
+    a.station_inclination_deg = finite(f.at("station"), "inclination_deg");
+    a.station_azimuth_deg = finite(f.at("station"), "azimuth_deg");
+    const auto& ref = f.at("reference");
+    const auto mode = parse_reference_mode(ref.at("mode").get<std::string>());
+    if (!mode) throw std::runtime_error("unknown reference mode");
+    a.reference_mode = *mode;
+    a.reference_azimuth_deg = finite(ref, "azimuth_deg");
+    a.reference_given = ref.at("given").get<bool>();
+    a.utc_ns = f.at("utc_ns").get<std::int64_t>();
+    a.residual_before_max_deg = finite(f.at("residual_before"), "max_deg");
+    a.residual_before_rms_deg = finite(f.at("residual_before"), "rms_deg");
+    a.residual_after_max_deg = finite(f.at("residual_after"), "max_deg");
+    a.residual_after_rms_deg = finite(f.at("residual_after"), "rms_deg");
+    a.samples = f.at("samples").get<std::uint64_t>();
+    const auto& sec = j.at("sectors");
+    if (!sec.is_array() || sec.size() > static_cast<std::size_t>(kMaxSectors))
+      throw std::runtime_error("bad sector list");
+    for (const auto& m : sec) {
+      SectorMean sm;
+      sm.toolface_deg = finite(m, "toolface_deg");
+      sm.azimuth_raw_deg = finite(m, "azimuth_raw_deg");
+      sm.inclination_deg = finite(m, "inclination_deg");
+      sm.count = m.at("count").get<std::uint32_t>();
+      s.sectors.push_back(sm);
+    }
+    out.state = std::move(s);
+  } catch (const std::exception& e) {
+    out.state.reset();
+    out.error = std::string("invalid content: ") + e.what();
+  }
+  return out;
+}
+
+std::string sectors_csv(const FitState& s) {
+  std::string out =
+      "# mwdd sector means of the sweep behind fit " + std::to_string(s.fit.id) +
+      "; refit with: mwdctl fit FILE --angle limb --azimuth column\n"
+      "limb_deg,alpha_raw_deg,alpha_deg,inclination_deg,count\n";
+  char line[160];
+  for (const SectorMean& m : s.sectors) {
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%u\n", m.toolface_deg, m.azimuth_raw_deg,
+                  s.fit.reference_azimuth_deg, m.inclination_deg, m.count);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace mwd::daemon

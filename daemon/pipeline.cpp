@@ -1,0 +1,263 @@
+#include "daemon/pipeline.hpp"
+
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "daemon/log.hpp"
+
+namespace mwd::daemon {
+
+namespace {
+
+void signal_eventfd(int fd) noexcept {
+  const std::uint64_t one = 1;
+  ssize_t unused = ::write(fd, &one, sizeof one);  // EAGAIN means it is already signalled
+  (void)unused;
+}
+
+void drain_eventfd(int fd) noexcept {
+  std::uint64_t v;
+  ssize_t unused = ::read(fd, &v, sizeof v);
+  (void)unused;
+}
+
+int make_eventfd() {
+  const int fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(std::string("eventfd: ") + std::strerror(errno));
+  return fd;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const PipelineConfig& config, std::unique_ptr<drivers::ToolLink> link)
+    : config_(config),
+      link_(std::move(link)),
+      processor_(config_.processor),
+      frames_(config_.ring_frames),
+      output_(config_.output_lines),
+      calibrations_(16),
+      frames_efd_(make_eventfd()),
+      output_efd_(make_eventfd()) {
+  if (!link_) throw std::invalid_argument("pipeline needs a tool link");
+  link_description_ = link_->describe();
+}
+
+Pipeline::~Pipeline() {
+  stop();
+  ::close(frames_efd_);
+  ::close(output_efd_);
+}
+
+InstallResult Pipeline::restore(const FitState& state) {
+  const InstallResult r = processor_.restore(state.fit);
+  has_fit_ = processor_.compensator().has_fit();
+  return r;
+}
+
+void Pipeline::start() {
+  if (started_) return;
+  std::string error;
+  if (!link_->open(error)) log::warning("tool link " + link_description_ + ": " + error + "; retrying");
+  started_ = true;
+  proc_thread_ = std::thread([this] { processing_loop(); });
+  acq_thread_ = std::thread([this] { acquisition_loop(); });
+}
+
+void Pipeline::stop() noexcept {
+  if (!started_) return;
+  stop_ = true;
+  signal_eventfd(frames_efd_);
+  if (acq_thread_.joinable()) acq_thread_.join();
+  if (proc_thread_.joinable()) proc_thread_.join();
+  link_->close();
+  started_ = false;
+}
+
+void Pipeline::calibrate(double reference_azimuth_deg) noexcept {
+  calibrations_.push(reference_azimuth_deg);
+  signal_eventfd(frames_efd_);
+}
+
+std::optional<FitState> Pipeline::take_new_fit() {
+  std::lock_guard lock(fit_mutex_);
+  std::optional<FitState> out;
+  out.swap(new_fit_);
+  return out;
+}
+
+void Pipeline::fill_status(StatusReport& r) const {
+  {
+    std::lock_guard lock(link_mutex_);
+    r.link = link_counters_;
+    r.link_state = link_state_;
+    r.link_error = link_error_;
+    r.link_description = link_description_;
+  }
+  r.frames_processed = processed_.load();
+  r.bad_frames = bad_surveys_.load();
+  r.ring_drops = ring_drops_.load();
+  r.output_drops = output_drops_.load();
+  r.fits_installed = fits_installed_.load();
+  r.fits_refused = fits_refused_.load();
+  r.has_fit = has_fit_.load();
+  r.fit_stale = fit_stale_.load();
+  r.sectors_filled = sectors_filled_.load();
+  r.sectors = config_.processor.sweep.sectors;
+}
+
+void Pipeline::acquisition_loop() noexcept {
+  std::array<drivers::RawFrame, 256> batch;
+  std::uint64_t polls = 0;
+  while (!stop_.load(std::memory_order_relaxed)) {
+    acq_beat_.fetch_add(1, std::memory_order_relaxed);
+    const std::size_t n = link_->poll(batch, config_.link_max_wait_ms);
+    std::size_t pushed = 0;
+    for (std::size_t i = 0; i < n; ++i) pushed += frames_.push(batch[i]);
+    if (pushed < n) ring_drops_.fetch_add(n - pushed, std::memory_order_relaxed);
+    if (pushed) signal_eventfd(frames_efd_);
+    // Link state for STATUS: copied a few times a second, not per frame.
+    if ((++polls & 15) == 0 || n == 0) {
+      const drivers::LinkCounters c = link_->counters();
+      const drivers::LinkState s = link_->state();
+      std::string e = link_->last_error();
+      std::lock_guard lock(link_mutex_);
+      link_counters_ = c;
+      if (s != link_state_) {
+        log::limited(s == drivers::LinkState::up ? log::Level::notice : log::Level::warning, "link-state",
+                     std::string("tool link ") + link_description_ + ": " + drivers::to_string(s) +
+                         (e.empty() ? "" : " (" + e + ")"));
+      }
+      link_state_ = s;
+      link_error_ = std::move(e);
+    }
+  }
+}
+
+namespace {
+struct SurveyCtx {
+  const ProcessedFrame* p;
+  std::uint64_t fit_id;
+};
+struct FitCtx {
+  const FrameProcessor* proc;
+  FitEvent event;
+  std::int64_t utc_ns;
+};
+struct SweepCtx {
+  const ProcessedFrame* p;
+  std::uint64_t mask, samples;
+};
+}  // namespace
+
+void Pipeline::emit(LineClass cls, std::int64_t mono_ns, std::size_t (*format)(void*, char*, std::size_t),
+                    void* ctx) noexcept {
+  OutputLine* line = output_.begin_write();
+  if (!line) {
+    output_drops_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const std::size_t len = format(ctx, line->text, OutputLine::kCapacity);
+  if (len == 0) {
+    log::limited(log::Level::error, "format", "an output line did not fit its buffer; not sent");
+    return;
+  }
+  line->cls = cls;
+  line->mono_ns = mono_ns;
+  line->len = static_cast<std::uint16_t>(len);
+  output_.commit_write();
+}
+
+void Pipeline::process(const drivers::RawFrame& raw) noexcept {
+  Frame f;
+  f.mono_ns = raw.mono_ns;
+  f.utc_ns = raw.utc_ns;
+  f.seq = raw.seq;
+  f.g = config_.calibration.gravity(Eigen::Vector3d(raw.g[0], raw.g[1], raw.g[2]));
+  f.h = config_.calibration.field(Eigen::Vector3d(raw.h[0], raw.h[1], raw.h[2]));
+  const ProcessedFrame p = processor_.process(f);
+  processed_.fetch_add(1, std::memory_order_relaxed);
+  if (!p.survey.ok()) {
+    bad_surveys_.fetch_add(1, std::memory_order_relaxed);
+    log::limited(log::Level::warning, "bad-frame",
+                 std::string("frame ") + std::to_string(raw.seq) + " rejected: " + to_string(p.survey.status));
+  }
+
+  SurveyCtx sc{&p, processor_.compensator().fit().id};
+  emit(LineClass::survey, f.mono_ns,
+       [](void* c, char* b, std::size_t n) {
+         auto* s = static_cast<SurveyCtx*>(c);
+         return format_survey(*s->p, s->fit_id, b, n);
+       },
+       &sc);
+  if (p.sectors_filled != last_filled_ || is_restart(p.sweep_event) || p.sweep_event == SweepEvent::complete) {
+    last_filled_ = p.sectors_filled;
+    SweepCtx w{&p, processor_.collector().filled_mask(), processor_.collector().samples()};
+    emit(LineClass::sweep, f.mono_ns,
+         [](void* c, char* b, std::size_t n) {
+           auto* s = static_cast<SweepCtx*>(c);
+           return format_sweep(*s->p, s->mask, s->samples, b, n);
+         },
+         &w);
+  }
+  if (p.fit_event != FitEvent::none) {
+    FitCtx fc{&processor_, p.fit_event, f.utc_ns};
+    emit(LineClass::fit, f.mono_ns,
+         [](void* c, char* b, std::size_t n) {
+           auto* s = static_cast<FitCtx*>(c);
+           return format_fit(*s->proc, s->event, s->utc_ns, b, n);
+         },
+         &fc);
+    if (p.fit_event == FitEvent::installed) {
+      fits_installed_.fetch_add(1, std::memory_order_relaxed);
+      // Rare (once a sweep): the allocation here is off the per-frame path.
+      try {
+        FitState st;
+        st.fit = processor_.compensator().fit();
+        const auto sectors = processor_.last_sweep().sectors_view();
+        st.sectors.assign(sectors.begin(), sectors.end());
+        std::lock_guard lock(fit_mutex_);
+        new_fit_ = std::move(st);
+      } catch (...) {
+        log::limited(log::Level::error, "fit-handoff", "could not hand the new fit to the state store");
+      }
+    } else {
+      fits_refused_.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  has_fit_.store(p.correction.has_fit, std::memory_order_relaxed);
+  fit_stale_.store(p.correction.stale, std::memory_order_relaxed);
+  sectors_filled_.store(p.sectors_filled, std::memory_order_relaxed);
+}
+
+void Pipeline::processing_loop() noexcept {
+  while (true) {
+    proc_beat_.fetch_add(1, std::memory_order_relaxed);
+    drain_eventfd(frames_efd_);
+    while (const double* az = calibrations_.begin_read()) {
+      processor_.give_reference(*az);
+      calibrations_.commit_read();
+    }
+    std::size_t n = 0;
+    while (const drivers::RawFrame* f = frames_.begin_read()) {
+      process(*f);
+      frames_.commit_read();
+      if (++n == 512) {  // let the I/O loop start on a long burst
+        signal_eventfd(output_efd_);
+        n = 0;
+      }
+    }
+    if (n) signal_eventfd(output_efd_);
+    if (stop_.load(std::memory_order_relaxed) && frames_.size() == 0) break;
+    pollfd pfd{frames_efd_, POLLIN, 0};
+    ::poll(&pfd, 1, 100);
+  }
+  signal_eventfd(output_efd_);
+}
+
+}  // namespace mwd::daemon

@@ -1,0 +1,94 @@
+// The two real-time threads of mwdd.
+//   acquisition: runs the tool link and pushes every complete frame into a
+//                bounded lock-free SPSC ring; it never blocks on the ring
+//                (a full ring is a counted drop).
+//   processing:  pops frames, runs core::FrameProcessor (survey, correction,
+//                sweep, refit), and formats the output lines (SURVEY, SWEEP,
+//                FIT) into a second SPSC ring read by the I/O loop.
+// The I/O loop talks to the processing thread only through rings, an
+// eventfd and a mutex-guarded slot for a new fit (rare).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "core/calibration.hpp"
+#include "core/frame_processor.hpp"
+#include "daemon/display_protocol.hpp"
+#include "daemon/fit_state.hpp"
+#include "daemon/spsc_ring.hpp"
+#include "drivers/tool_link.hpp"
+
+namespace mwd::daemon {
+
+struct PipelineConfig {
+  std::size_t ring_frames = 4096;    // acquisition -> processing
+  std::size_t output_lines = 8192;   // processing -> I/O loop
+  int link_max_wait_ms = 50;         // bound on one link poll (keeps stop and watchdog prompt)
+  SensorCalibration calibration;
+  ProcessorConfig processor;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const PipelineConfig& config, std::unique_ptr<drivers::ToolLink> link);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  // Before start(): a fit loaded from the state directory.
+  InstallResult restore(const FitState& state);
+  // Opens the link (a failure is reported but not fatal: the link retries) and starts both threads.
+  void start();
+  void stop() noexcept;  // joins; idempotent
+
+  // The I/O loop's side.
+  SpscRing<OutputLine>& output() noexcept { return output_; }
+  int output_eventfd() const noexcept { return output_efd_; }
+  void calibrate(double reference_azimuth_deg) noexcept;  // known azimuth for the next sweep
+  std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
+  void fill_status(StatusReport& report) const;
+  // Incremented by each thread's loop; the watchdog checks they move.
+  std::uint64_t acquisition_heartbeat() const noexcept { return acq_beat_.load(std::memory_order_relaxed); }
+  std::uint64_t processing_heartbeat() const noexcept { return proc_beat_.load(std::memory_order_relaxed); }
+
+ private:
+  void acquisition_loop() noexcept;
+  void processing_loop() noexcept;
+  void process(const drivers::RawFrame& raw) noexcept;
+  void emit(LineClass cls, std::int64_t mono_ns, std::size_t (*format)(void*, char*, std::size_t), void* ctx) noexcept;
+
+  PipelineConfig config_;
+  std::unique_ptr<drivers::ToolLink> link_;
+  FrameProcessor processor_;
+  SpscRing<drivers::RawFrame> frames_;
+  SpscRing<OutputLine> output_;
+  SpscRing<double> calibrations_;
+  int frames_efd_ = -1;
+  int output_efd_ = -1;
+  std::atomic<bool> stop_{false};
+  std::thread acq_thread_, proc_thread_;
+  bool started_ = false;
+
+  // Counters (written by one thread each, read by the I/O loop).
+  std::atomic<std::uint64_t> acq_beat_{0}, proc_beat_{0};
+  std::atomic<std::uint64_t> ring_drops_{0}, output_drops_{0}, processed_{0}, bad_surveys_{0};
+  std::atomic<std::uint64_t> fits_installed_{0}, fits_refused_{0};
+  std::atomic<bool> has_fit_{false}, fit_stale_{false};
+  std::atomic<int> sectors_filled_{0};
+  mutable std::mutex link_mutex_;  // guards the copies of link state below
+  drivers::LinkCounters link_counters_{};
+  drivers::LinkState link_state_ = drivers::LinkState::closed;
+  std::string link_error_;
+  std::string link_description_;
+
+  std::mutex fit_mutex_;
+  std::optional<FitState> new_fit_;
+  int last_filled_ = -1;
+};
+
+}  // namespace mwd::daemon

@@ -1,0 +1,145 @@
+#include "daemon/state_store.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace mwd::daemon {
+
+namespace {
+std::string errno_text(const std::string& what, const std::string& path) {
+  return what + " " + path + ": " + std::strerror(errno);
+}
+}  // namespace
+
+bool write_file_atomically(const std::string& path, const std::string& content, std::string& error) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
+  if (fd < 0) {
+    error = errno_text("cannot create", tmp);
+    return false;
+  }
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = errno_text("cannot write", tmp);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    error = errno_text("cannot fsync", tmp);
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return false;
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    error = errno_text("cannot rename to", path);
+    ::unlink(tmp.c_str());
+    return false;
+  }
+  // The rename itself must reach the disk too.
+  const std::size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+  return true;
+}
+
+StateStore::StateStore(std::string directory, StatePolicy policy)
+    : dir_(std::move(directory)),
+      fit_path_(dir_ + "/fit.json"),
+      sectors_path_(dir_ + "/fit-sectors.csv"),
+      policy_(policy) {}
+
+StateStore::Loaded StateStore::load(std::int64_t utc_ns) {
+  Loaded out;
+  std::ifstream in(fit_path_, std::ios::binary);
+  if (!in) return out;  // no saved fit: a normal first start
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  FitStateLoad parsed = parse_fit_state(ss.str());
+  if (parsed.state) {
+    out.state = std::move(parsed.state);
+    saved_ = out.state;
+    written_once_ = true;
+    return out;
+  }
+  const std::string aside = fit_path_ + ".corrupt-" + std::to_string(utc_ns / 1'000'000'000);
+  if (::rename(fit_path_.c_str(), aside.c_str()) == 0)
+    out.warning = fit_path_ + ": " + parsed.error + "; moved aside to " + aside + ", starting without a fit";
+  else
+    out.warning = fit_path_ + ": " + parsed.error + "; could not move it aside (" + std::strerror(errno) +
+                  "), starting without a fit";
+  return out;
+}
+
+bool StateStore::material(const FitState& s) const noexcept {
+  if (!saved_) return true;
+  const ActiveFit& a = saved_->fit;
+  const ActiveFit& b = s.fit;
+  if (a.reference_given != b.reference_given || a.reference_mode != b.reference_mode) return true;
+  if (std::abs(a.station_inclination_deg - b.station_inclination_deg) > 0.5) return true;
+  if (std::abs(std::remainder(a.station_azimuth_deg - b.station_azimuth_deg, 360.0)) > 0.5) return true;
+  for (int i = 0; i < 36; ++i) {
+    const double phi = 10.0 * i;
+    if (std::abs(a.polynomial.evaluate_deg(phi) - b.polynomial.evaluate_deg(phi)) > policy_.material_change_deg)
+      return true;
+  }
+  return false;
+}
+
+bool StateStore::due(std::int64_t mono_ns) const noexcept {
+  if (!pending_) return false;
+  const double since_s = static_cast<double>(mono_ns - last_write_ns_) * 1e-9;
+  return !written_once_ || since_s >= policy_.max_interval_s ||
+         (pending_material_ && since_s >= policy_.min_interval_s);
+}
+
+bool StateStore::write(const FitState& s, std::int64_t mono_ns, std::string& error) {
+  if (!write_file_atomically(fit_path_, serialize_fit_state(s), error) ||
+      !write_file_atomically(sectors_path_, sectors_csv(s), error)) {
+    ++write_errors_;
+    pending_ = s;  // try again later; the old good file is untouched
+    return false;
+  }
+  ++writes_;
+  saved_ = s;
+  pending_.reset();
+  pending_material_ = false;
+  last_write_ns_ = mono_ns;
+  written_once_ = true;
+  return true;
+}
+
+bool StateStore::offer(const FitState& s, std::int64_t mono_ns, std::string& error) {
+  const double since_s = static_cast<double>(mono_ns - last_write_ns_) * 1e-9;
+  if (!written_once_ || (material(s) && since_s >= policy_.min_interval_s) || since_s >= policy_.max_interval_s)
+    return write(s, mono_ns, error);
+  pending_material_ = pending_material_ || material(s);
+  pending_ = s;
+  ++deferred_;
+  return true;
+}
+
+bool StateStore::flush(std::int64_t mono_ns, std::string& error) {
+  if (!pending_) return true;
+  const FitState s = *pending_;
+  return write(s, mono_ns, error);
+}
+
+}  // namespace mwd::daemon

@@ -1,0 +1,2 @@
+add_library(mwd_sim_link STATIC simulated_link.cpp)
+target_link_libraries(mwd_sim_link PUBLIC mwd_tool_link mwd_sim_model)
