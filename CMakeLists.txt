@@ -28,9 +28,11 @@ add_subdirectory(core)
 add_subdirectory(drivers)
 add_subdirectory(tools/mwdctl)
 add_subdirectory(tools/mwd-sim)
+add_subdirectory(daemon)
 
 enable_testing()
 add_subdirectory(tests)
 if(MWD_BENCH)
   add_subdirectory(bench)
 endif()
+

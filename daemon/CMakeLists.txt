@@ -23,4 +23,4 @@ target_link_libraries(mwdd_lib PUBLIC mwd::core mwd_tool_link mwd_sim_link mwd_c
 
 add_executable(mwdd main.cpp)
 target_link_libraries(mwdd PRIVATE mwdd_lib)
-install(TARGETS mwdd RUNTIME DESTINATION ${CMAKE_SBINDIR})
+install(TARGETS mwdd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

@@ -83,10 +83,13 @@ class Daemon {
     if (sigfd_ < 0) throw std::runtime_error(std::string("signalfd: ") + std::strerror(errno));
     loop_.add(sigfd_, EPOLLIN, [this](std::uint32_t) { on_signal(); });
 
+    display_.on_client_count([this](std::size_t n) { pipeline_.set_output_wakeups(n > 0); });
+    pipeline_.set_output_wakeups(false);
     display_.open();
     loop_.add(pipeline_.output_eventfd(), EPOLLIN, [this](std::uint32_t) { drain_output(); });
     loop_.add_timer(config_.status_interval_s, [this] { publish_status(); });
     loop_.add_timer(1.0, [this] { persist_if_due(); });
+    loop_.add_timer(0.25, [this] { drain_output(); });  // output not signalled per frame
     std::uint64_t watchdog_us = 0;
     if (sd_watchdog_enabled(0, &watchdog_us) > 0 && watchdog_us > 0)
       loop_.add_timer(static_cast<double>(watchdog_us) / 2e6, [this] { watchdog(); });

@@ -45,6 +45,8 @@ void read_can(ConfigReader& r, drivers::can::CanLinkConfig& c) {
   c.send_nmt_start = r.boolean("can", "send_nmt_start", c.send_nmt_start);
   c.fd = r.boolean("can", "fd", c.fd);
   c.bus_error_frames = r.boolean("can", "bus_error_frames", c.bus_error_frames);
+  c.g_scale = r.number("can", "g_scale", c.g_scale, 1e-6, 1e6);
+  c.h_scale = r.number("can", "h_scale", c.h_scale, 1e-6, 1e6);
   validated(r, "can", [&] { c.validate(); });
 }
 

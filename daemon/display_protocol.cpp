@@ -1,5 +1,6 @@
 #include "daemon/display_protocol.hpp"
 
+#include <cstring>
 #include <ctime>
 
 #include "daemon/json_writer.hpp"
@@ -11,9 +12,9 @@ std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept {
   thread_local std::int64_t cached_s = -1;
   thread_local char cached[20];
   std::int64_t s = utc_ns / 1'000'000'000;
-  std::int64_t ms = (utc_ns % 1'000'000'000) / 1'000'000;
-  if (ms < 0) {
-    ms += 1000;
+  std::int64_t us = (utc_ns % 1'000'000'000) / 1'000;
+  if (us < 0) {
+    us += 1'000'000;
     --s;
   }
   if (s != cached_s) {
@@ -25,12 +26,13 @@ std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept {
   }
   std::memcpy(buf, cached, 19);
   buf[19] = '.';
-  buf[20] = static_cast<char>('0' + ms / 100);
-  buf[21] = static_cast<char>('0' + ms / 10 % 10);
-  buf[22] = static_cast<char>('0' + ms % 10);
-  buf[23] = 'Z';
-  buf[24] = '\0';
-  return 24;
+  for (int i = 25; i >= 20; --i) {
+    buf[i] = static_cast<char>('0' + us % 10);
+    us /= 10;
+  }
+  buf[26] = 'Z';
+  buf[27] = '\0';
+  return kUtcTextLength;
 }
 
 std::size_t format_version(char* buf, std::size_t cap, std::string_view release) {
@@ -41,10 +43,10 @@ std::size_t format_version(char* buf, std::size_t cap, std::string_view release)
 }
 
 std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* buf, std::size_t cap) noexcept {
-  char time[25];
+  char time[kUtcTextLength + 1];
   format_utc(p.frame.utc_ns, time);
   JsonWriter w(buf, cap);
-  w.begin().field("class", "SURVEY").field("time", std::string_view(time, 24)).field("seq", p.frame.seq);
+  w.begin().field("class", "SURVEY").field("time", std::string_view(time, kUtcTextLength)).field("seq", p.frame.seq);
   const Survey& s = p.survey;
   w.field("valid", s.ok());
   if (!s.ok()) {
@@ -77,10 +79,10 @@ std::size_t format_fit(const FrameProcessor& proc, FitEvent event, std::int64_t 
                                            "a4", "b4", "a5", "b5", "a6", "b6"};
   const SweepFit& sf = proc.last_sweep_fit();
   const Sweep& sweep = proc.last_sweep();
-  char time[25];
+  char time[kUtcTextLength + 1];
   format_utc(utc_ns, time);
   JsonWriter w(buf, cap);
-  w.begin().field("class", "FIT").field("time", std::string_view(time, 24));
+  w.begin().field("class", "FIT").field("time", std::string_view(time, kUtcTextLength));
   w.field("accepted", event == FitEvent::installed);
   if (event != FitEvent::installed) {
     w.field("reason", event == FitEvent::refused_fit ? to_string(sf.fit.status) : to_string(event));
@@ -119,10 +121,10 @@ std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std
 }
 
 std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noexcept {
-  char time[25];
+  char time[kUtcTextLength + 1];
   format_utc(s.utc_ns, time);
   JsonWriter w(buf, cap);
-  w.begin().field("class", "STATUS").field("time", std::string_view(time, 24)).field("uptime_s", s.uptime_s, 1);
+  w.begin().field("class", "STATUS").field("time", std::string_view(time, kUtcTextLength)).field("uptime_s", s.uptime_s, 1);
   w.object("link").field("state", to_string(s.link_state)).field("device", s.link_description)
       .field("error", s.link_error).field("frames", s.link.frames).field("polls", s.link.polls)
       .field("timeouts", s.link.timeouts).field("crc_errors", s.link.crc_errors)

@@ -20,7 +20,7 @@ enum class LineClass : std::uint8_t { version, survey, fit, sweep, status, error
 
 // One formatted line as it travels from the processing thread to the I/O loop.
 struct OutputLine {
-  static constexpr std::size_t kCapacity = 1520;
+  static constexpr std::size_t kCapacity = 1024;  // a SURVEY line is about 450 bytes, a FIT line at order 6 under 900
   LineClass cls = LineClass::survey;
   std::int64_t mono_ns = 0;  // frame receive time (for latency and throttling)
   std::uint16_t len = 0;
@@ -65,7 +65,8 @@ std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std
 std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noexcept;
 std::size_t format_error(std::string_view message, std::string_view detail, char* buf, std::size_t cap) noexcept;
 
-// "2026-12-14T04:05:06.789Z"; buf needs 25 bytes.
+// "2026-12-14T04:05:06.789123Z" (UTC, microseconds); buf needs kUtcTextLength + 1 bytes.
+inline constexpr std::size_t kUtcTextLength = 27;
 std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept;
 
 }  // namespace mwd::daemon

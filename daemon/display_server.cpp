@@ -105,6 +105,7 @@ void DisplayServer::accept_clients() noexcept {
       clients_.emplace(fd, std::move(c));
       loop_.add(fd, EPOLLIN | EPOLLRDHUP, [this, fd](std::uint32_t ev) { on_client(fd, ev); });
       ++accepted_;
+      if (count_listener_) count_listener_(clients_.size());
       if (queue(ref, greeting_())) write_some(ref);
     } catch (...) {
       clients_.erase(fd);
@@ -119,6 +120,7 @@ void DisplayServer::drop(int fd, bool overflow) noexcept {
   loop_.remove(fd);
   ::close(fd);
   clients_.erase(it);
+  if (count_listener_) count_listener_(clients_.size());
   if (overflow) {
     ++dropped_;
     log::limited(log::Level::warning, "client-dropped",

@@ -48,6 +48,8 @@ class DisplayServer {
   void flush() noexcept;
 
   std::uint64_t clients() const noexcept { return clients_.size(); }
+  // Called with the new count whenever a client connects or goes.
+  void on_client_count(std::function<void(std::size_t)> listener) { count_listener_ = std::move(listener); }
   std::uint64_t clients_dropped() const noexcept { return dropped_; }
   std::uint64_t bad_commands() const noexcept { return bad_commands_; }
   std::uint64_t clients_accepted() const noexcept { return accepted_; }
@@ -75,6 +77,7 @@ class DisplayServer {
   DisplayConfig config_;
   CommandHandler on_command_;
   GreetingProvider greeting_;
+  std::function<void(std::size_t)> count_listener_;
   int listen_fd_ = -1;
   std::map<int, std::unique_ptr<Client>> clients_;
   std::uint64_t dropped_ = 0, bad_commands_ = 0, accepted_ = 0;

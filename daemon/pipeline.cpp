@@ -213,6 +213,7 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
            return format_fit(*s->proc, s->event, s->utc_ns, b, n);
          },
          &fc);
+    fit_emitted_ = true;
     if (p.fit_event == FitEvent::installed) {
       fits_installed_.fetch_add(1, std::memory_order_relaxed);
       // Rare (once a sweep): the allocation here is off the per-frame path.
@@ -244,15 +245,17 @@ void Pipeline::processing_loop() noexcept {
       calibrations_.commit_read();
     }
     std::size_t n = 0;
+    const bool wake = wake_every_frame_.load(std::memory_order_relaxed);
     while (const drivers::RawFrame* f = frames_.begin_read()) {
       process(*f);
       frames_.commit_read();
-      if (++n == 512) {  // let the I/O loop start on a long burst
+      if (++n == 512 && wake) {  // let the I/O loop start on a long burst
         signal_eventfd(output_efd_);
         n = 0;
       }
     }
-    if (n) signal_eventfd(output_efd_);
+    if ((n && wake) || fit_emitted_ || output_.size() > output_.capacity() / 2) signal_eventfd(output_efd_);
+    fit_emitted_ = false;
     if (stop_.load(std::memory_order_relaxed) && frames_.size() == 0) break;
     pollfd pfd{frames_efd_, POLLIN, 0};
     ::poll(&pfd, 1, 100);

@@ -27,7 +27,7 @@ namespace mwd::daemon {
 
 struct PipelineConfig {
   std::size_t ring_frames = 4096;    // acquisition -> processing
-  std::size_t output_lines = 8192;   // processing -> I/O loop
+  std::size_t output_lines = 2048;   // processing -> I/O loop (2 MiB of 1 KiB lines)
   int link_max_wait_ms = 50;         // bound on one link poll (keeps stop and watchdog prompt)
   SensorCalibration calibration;
   ProcessorConfig processor;
@@ -50,6 +50,9 @@ class Pipeline {
   SpscRing<OutputLine>& output() noexcept { return output_; }
   int output_eventfd() const noexcept { return output_efd_; }
   void calibrate(double reference_azimuth_deg) noexcept;  // known azimuth for the next sweep
+  // With no display client the I/O loop need not wake for every frame: it
+  // drains the output on its timer, and is woken at once only for a FIT.
+  void set_output_wakeups(bool every_frame) noexcept { wake_every_frame_ = every_frame; }
   std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
   void fill_status(StatusReport& report) const;
   // Incremented by each thread's loop; the watchdog checks they move.
@@ -79,6 +82,8 @@ class Pipeline {
   std::atomic<std::uint64_t> ring_drops_{0}, output_drops_{0}, processed_{0}, bad_surveys_{0};
   std::atomic<std::uint64_t> fits_installed_{0}, fits_refused_{0};
   std::atomic<bool> has_fit_{false}, fit_stale_{false};
+  std::atomic<bool> wake_every_frame_{true};
+  bool fit_emitted_ = false;  // processing thread only
   std::atomic<int> sectors_filled_{0};
   mutable std::mutex link_mutex_;  // guards the copies of link state below
   drivers::LinkCounters link_counters_{};

@@ -22,7 +22,7 @@ class SpscRing {
     std::size_t c = 2;
     while (c < capacity) c <<= 1;
     mask_ = c - 1;
-    slots_ = std::make_unique<T[]>(c);
+    slots_ = std::make_unique_for_overwrite<T[]>(c);  // untouched slots cost no RSS
   }
 
   std::size_t capacity() const noexcept { return mask_ + 1; }

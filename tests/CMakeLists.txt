@@ -39,3 +39,5 @@ set_tests_properties(cli.mwdctl_fit PROPERTIES LABELS unit)
 # mwd-sim on real vcan (natively or in User-Mode Linux) and real ptys.
 add_subdirectory(drivers/can)
 add_subdirectory(drivers/modbus)
+add_subdirectory(daemon)
+add_subdirectory(integration)

@@ -33,6 +33,7 @@ constexpr const char* kUsage =
     "  --noise-g S --noise-nt S      per-axis sensor noise (sigma)\n"
     "  --counts-per-g C --counts-per-nt C   integer scale of the counts sent\n"
     "  --seed N               noise seed\n"
+    "  --station-seconds S    time at each station of a multi-station scenario\n"
     "  --duration S           stop after S seconds (default: run until SIGINT/SIGTERM)\n"
     "  --truth-log FILE       write every sample sent, with its truth, as CSV\n";
 
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
       if (std::string_view(argv[i]) == "--scenario") scenario_name = argv[i + 1];
     opt.model = scenario(scenario_name);
     bool single_station = false;
+    double station_seconds = 0.0;
     SimStation station = opt.model.stations.front();
     mwd::tools::ArgCursor a(argc - 2, argv + 2);
     while (!a.done()) {
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
       else if (o == "--counts-per-nt") opt.model.counts_per_nt = a.number(o);
       else if (o == "--seed") opt.model.seed = static_cast<std::uint32_t>(a.integer(o, 0, 2147483647));
       else if (o == "--duration") opt.duration_s = a.number(o);
+      else if (o == "--station-seconds") station_seconds = a.number(o);
       else if (o == "--truth-log") opt.truth_log = a.value(o);
       else link_args.emplace_back(o);  // the link runner parses the rest
     }
@@ -99,6 +102,8 @@ int main(int argc, char** argv) {
       station.duration_s = 0.0;
       opt.model.stations = {station};
     }
+    if (station_seconds > 0.0)
+      for (std::size_t i = 0; i + 1 < opt.model.stations.size(); ++i) opt.model.stations[i].duration_s = station_seconds;
     opt.model.validate();
     if (opt.duration_s < 0.0) throw UsageError("--duration must be >= 0");
   } catch (const std::exception& e) {

@@ -3,12 +3,15 @@
 #include <iostream>
 
 #include "tools/mwdctl/fit_command.hpp"
+#include "tools/mwdctl/watch_command.hpp"
 
 namespace {
 constexpr const char* kUsage =
     "usage: mwdctl COMMAND [ARGS]\n"
     "commands:\n"
-    "  fit FILE.csv   fit the error polynomial to a rotation sweep (mwdctl fit --help)\n";
+    "  fit FILE.csv   fit the error polynomial to a rotation sweep (mwdctl fit --help)\n"
+    "  watch          live view of mwdd: surveys, sweep progress, refits, staleness\n"
+    "  status         one status report from mwdd\n";
 }
 
 int main(int argc, char** argv) {
@@ -18,6 +21,8 @@ int main(int argc, char** argv) {
   }
   const std::string_view command = argv[1];
   if (command == "fit") return mwd::tools::fit_main(argc - 2, argv + 2, std::cout, std::cerr);
+  if (command == "watch") return mwd::tools::watch_main(argc - 2, argv + 2, std::cout, std::cerr);
+  if (command == "status") return mwd::tools::status_main(argc - 2, argv + 2, std::cout, std::cerr);
   std::cerr << "mwdctl: unknown command '" << command << "'\n" << kUsage;
   return 2;
 }

@@ -1,2 +1,9 @@
-add_library(mwd_sim_rtu STATIC rtu_tool.cpp)
-target_link_libraries(mwd_sim_rtu PUBLIC mwd_sim_model)
+# mwd-sim's Modbus-RTU runner: a libmodbus slave on a pty or serial device.
+add_library(mwd_sim_rtu STATIC
+  rtu_tool.cpp
+  rtu_sim_options.cpp
+  rtu_slave.cpp
+  pty_port.cpp
+  truth_log.cpp
+)
+target_link_libraries(mwd_sim_rtu PUBLIC mwd_sim_model PRIVATE mwd_rtu_wire PkgConfig::libmodbus)

@@ -1,0 +1,312 @@
+#include "drivers/modbus/rtu_link.hpp"
+
+#include <modbus/modbus-rtu.h>
+#include <modbus/modbus.h>
+#include <sys/select.h>
+#include <time.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <mutex>
+#include <string>
+
+#include "drivers/modbus/rtu_error_class.hpp"
+#include "drivers/modbus/rtu_register_map.hpp"
+
+namespace mwd::drivers::rtu {
+
+namespace {
+
+constexpr std::int64_t kNsPerMs = 1'000'000;
+
+std::int64_t clock_ns(clockid_t id) noexcept {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+std::int64_t mono_now() noexcept { return clock_ns(CLOCK_MONOTONIC); }
+
+void sleep_until_mono(std::int64_t t_ns) noexcept {
+  timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+void set_timeout(modbus_t* ctx, int (*setter)(modbus_t*, std::uint32_t, std::uint32_t), std::int64_t ns) noexcept {
+  const std::int64_t us = std::max<std::int64_t>(ns / 1000, 1000);
+  setter(ctx, static_cast<std::uint32_t>(us / 1'000'000), static_cast<std::uint32_t>(us % 1'000'000));
+}
+
+class RtuLink final : public ToolLink {
+ public:
+  explicit RtuLink(const RtuLinkConfig& config) : cfg_(config), backoff_ms_(config.reconnect_min_ms) {}
+  ~RtuLink() override { close(); }
+  RtuLink(const RtuLink&) = delete;
+  RtuLink& operator=(const RtuLink&) = delete;
+
+  bool open(std::string& error) override {
+    close();
+    had_link_ = false;
+    backoff_ms_ = cfg_.reconnect_min_ms;
+    consecutive_timeouts_ = 0;
+    if (!connect(error)) {
+      set_error(error);
+      state_ = LinkState::down;
+      schedule_retry(mono_now());  // poll() keeps trying: the adapter may be plugged in later
+      return false;
+    }
+    state_ = LinkState::connecting;
+    next_poll_ns_ = mono_now();
+    return true;
+  }
+
+  std::size_t poll(std::span<RawFrame> out, int max_wait_ms) noexcept override {
+    const LinkState s = state_.load();
+    if (out.empty() || s == LinkState::closed) return 0;
+    const std::int64_t deadline = mono_now() + std::max(max_wait_ms, 0) * kNsPerMs;
+    const std::size_t n = poll_once(out[0], deadline);
+    publish();
+    return n;
+  }
+
+  void close() noexcept override {
+    disconnect();
+    state_ = LinkState::closed;
+    publish();
+  }
+
+  LinkState state() const noexcept override { return state_.load(); }
+  LinkCounters counters() const noexcept override {
+    std::lock_guard lock(mutex_);
+    return published_;
+  }
+  std::string describe() const override { return cfg_.describe(); }
+  std::string last_error() const override {
+    std::lock_guard lock(mutex_);
+    return last_error_;
+  }
+
+ private:
+  // Waits until `due` or the deadline, whichever is first; true if `due` was reached.
+  static bool wait_for(std::int64_t due, std::int64_t deadline) noexcept {
+    if (mono_now() >= due) return true;
+    sleep_until_mono(std::min(due, deadline));
+    return mono_now() >= due;
+  }
+
+  std::size_t poll_once(RawFrame& frame, std::int64_t deadline) noexcept {
+    if (ctx_ == nullptr) {  // down: reopen the device, with backoff
+      if (!wait_for(next_retry_ns_, deadline)) return 0;
+      std::string error;
+      if (!connect(error)) {
+        set_error(error);
+        state_ = LinkState::down;
+        schedule_retry(mono_now());
+        return 0;
+      }
+      state_ = LinkState::connecting;
+      consecutive_timeouts_ = 0;
+      next_poll_ns_ = mono_now();
+    }
+    // Pacing: the configured rate, or the backoff between probes of a silent tool.
+    const std::int64_t due = state_ == LinkState::tool_offline ? next_probe_ns_ : next_poll_ns_;
+    if (!wait_for(due, deadline)) return 0;
+
+    const std::int64_t t0 = mono_now();
+    const std::int64_t byte_ns = cfg_.byte_timeout_ms * kNsPerMs;
+    // The reply must start within the budget left, less one byte gap, so that
+    // poll() returns by its deadline; 1 ms is the floor libmodbus is given.
+    const std::int64_t budget = deadline - t0 - byte_ns;
+    if (budget < kNsPerMs) return 0;
+    set_timeout(ctx_, modbus_set_response_timeout, std::min(budget, cfg_.response_timeout_ms * kNsPerMs));
+    if (cfg_.poll_rate_hz > 0.0) {
+      const auto period = static_cast<std::int64_t>(1e9 / cfg_.poll_rate_hz);
+      next_poll_ns_ += period;
+      if (next_poll_ns_ < t0) next_poll_ns_ = t0 + period;  // late: no burst to catch up
+    }
+
+    ++c_.polls;
+    const int rc = cfg_.function == ReadFunction::input_registers
+                       ? modbus_read_input_registers(ctx_, cfg_.register_address, cfg_.register_count, regs_.data())
+                       : modbus_read_registers(ctx_, cfg_.register_address, cfg_.register_count, regs_.data());
+    const int err = errno;
+    if (rc == cfg_.register_count) {
+      frame.mono_ns = mono_now();
+      frame.utc_ns = clock_ns(CLOCK_REALTIME);
+      if (decode_registers(std::span(regs_.data(), static_cast<std::size_t>(rc)), frame) != DecodeStatus::ok) {
+        ++c_.bad_frames;  // cannot happen with a validated count; counted all the same
+        return 0;
+      }
+      frame.seq = ++seq_;
+      ++c_.frames;
+      consecutive_timeouts_ = 0;
+      if (state_ != LinkState::up) {
+        if (had_link_) ++c_.reconnects;
+        had_link_ = true;
+        state_ = LinkState::up;
+        backoff_ms_ = cfg_.reconnect_min_ms;
+      }
+      return 1;
+    }
+    if (rc >= 0) {  // libmodbus checks the quantity; this is belt and braces
+      ++c_.bad_frames;
+      resync(deadline);
+      return 0;
+    }
+    handle_failure(classify_read_errno(err), err, deadline);
+    return 0;
+  }
+
+  void handle_failure(ReadFailure f, int err, std::int64_t deadline) noexcept {
+    if (f != ReadFailure::timeout) {
+      consecutive_timeouts_ = 0;
+      if (state_ == LinkState::tool_offline) state_ = LinkState::connecting;  // it is talking again
+    }
+    switch (f) {
+      case ReadFailure::timeout:
+        ++c_.timeouts;
+        modbus_flush(ctx_);  // a late reply must not be taken for the next one
+        if (++consecutive_timeouts_ >= cfg_.offline_after_timeouts) {
+          if (state_ != LinkState::tool_offline) set_error_text("no reply from slave ", cfg_.slave_id, "");
+          state_ = LinkState::tool_offline;
+          next_probe_ns_ = mono_now() + backoff_ms_ * kNsPerMs;
+          grow_backoff();
+        }
+        break;
+      case ReadFailure::crc:
+        ++c_.crc_errors;
+        resync(deadline);
+        break;
+      case ReadFailure::exception:
+        ++c_.exceptions;
+        set_error_text("exception reply: ", -1, modbus_strerror(err));
+        break;
+      case ReadFailure::bad_reply:
+        ++c_.bad_frames;
+        resync(deadline);
+        break;
+      case ReadFailure::link_lost:
+        set_error_text("device lost: ", -1, modbus_strerror(err));
+        disconnect();
+        state_ = LinkState::down;
+        schedule_retry(mono_now());
+        break;
+    }
+  }
+
+  // After a garbled reply, let the rest of it arrive (a few character times,
+  // within the deadline), then drop everything received: the next request
+  // starts on a quiet line.
+  void resync(std::int64_t deadline) noexcept {
+    const auto quiet = static_cast<std::int64_t>(std::max(2.0 * frame_silence_s(cfg_.serial), 2e-3) * 1e9);
+    sleep_until_mono(std::min(mono_now() + quiet, deadline));
+    modbus_flush(ctx_);
+  }
+
+  bool connect(std::string& error) noexcept {
+    disconnect();
+    modbus_t* ctx = modbus_new_rtu(cfg_.device.c_str(), cfg_.serial.baud, cfg_.serial.parity, cfg_.serial.data_bits,
+                                   cfg_.serial.stop_bits);
+    if (ctx == nullptr) return fail(error, "rtu.device " + cfg_.device + ": ", errno);
+    modbus_set_slave(ctx, cfg_.slave_id);
+    // No libmodbus recovery: its LINK mode sleeps a whole response timeout on
+    // every timeout and its PROTOCOL mode does so on a bad reply, either of
+    // which would break poll()'s time bound. The link resynchronises itself.
+    modbus_set_error_recovery(ctx, MODBUS_ERROR_RECOVERY_NONE);
+    set_timeout(ctx, modbus_set_response_timeout, cfg_.response_timeout_ms * kNsPerMs);
+    set_timeout(ctx, modbus_set_byte_timeout, cfg_.byte_timeout_ms * kNsPerMs);
+    if (modbus_connect(ctx) == -1) {
+      const int err = errno;
+      modbus_free(ctx);
+      return fail(error, "cannot open " + cfg_.device + ": ", err);
+    }
+    if (modbus_get_socket(ctx) >= FD_SETSIZE) {  // libmodbus waits with select()
+      modbus_close(ctx);
+      modbus_free(ctx);
+      error = "cannot use " + cfg_.device + ": its descriptor is beyond FD_SETSIZE";
+      return false;
+    }
+    // Serial mode only after connect: before it libmodbus has no descriptor.
+    if (cfg_.rs485 && modbus_rtu_set_serial_mode(ctx, MODBUS_RTU_RS485) == -1) {
+      const int err = errno;
+      modbus_close(ctx);
+      modbus_free(ctx);
+      return fail(error, "rtu.rs485: cannot set RS-485 mode on " + cfg_.device + ": ", err);
+    }
+    modbus_flush(ctx);
+    ctx_ = ctx;
+    return true;
+  }
+
+  static bool fail(std::string& error, const std::string& what, int err) noexcept {
+    try {
+      error = what + modbus_strerror(err);
+    } catch (...) {
+    }
+    return false;
+  }
+
+  void disconnect() noexcept {
+    if (ctx_ == nullptr) return;
+    modbus_close(ctx_);
+    modbus_free(ctx_);
+    ctx_ = nullptr;
+  }
+
+  void schedule_retry(std::int64_t now) noexcept {
+    next_retry_ns_ = now + backoff_ms_ * kNsPerMs;
+    grow_backoff();
+  }
+  void grow_backoff() noexcept { backoff_ms_ = std::min(backoff_ms_ * 2, cfg_.reconnect_max_ms); }
+
+  void set_error(const std::string& e) noexcept {
+    std::lock_guard lock(mutex_);
+    try {
+      last_error_ = e;
+    } catch (...) {
+    }
+  }
+  void set_error_text(const char* what, int number, const char* detail) noexcept {
+    try {
+      std::string e = what;
+      if (number >= 0) e += std::to_string(number);
+      e += detail;
+      set_error(e);
+    } catch (...) {
+    }
+  }
+
+  void publish() noexcept {
+    std::lock_guard lock(mutex_);
+    published_ = c_;
+  }
+
+  const RtuLinkConfig cfg_;
+  modbus_t* ctx_ = nullptr;
+  std::atomic<LinkState> state_{LinkState::closed};
+  LinkCounters c_;  // the poll thread's own; published_ is the readers' copy
+  std::array<std::uint16_t, kMapRegisters> regs_{};
+  std::uint64_t seq_ = 0;
+  bool had_link_ = false;  // a frame has arrived since open(): later recoveries count as reconnects
+  int backoff_ms_;
+  int consecutive_timeouts_ = 0;
+  std::int64_t next_poll_ns_ = 0;
+  std::int64_t next_probe_ns_ = 0;
+  std::int64_t next_retry_ns_ = 0;
+
+  mutable std::mutex mutex_;
+  LinkCounters published_;
+  std::string last_error_;
+};
+
+}  // namespace
+
+std::unique_ptr<ToolLink> make_rtu_link(const RtuLinkConfig& config) {
+  config.validate();
+  return std::make_unique<RtuLink>(config);
+}
+
+}  // namespace mwd::drivers::rtu

@@ -1,0 +1,13 @@
+# The daemon's pieces, unit by unit.
+add_executable(daemon_unit_tests
+  display_command_test.cpp
+  display_protocol_test.cpp
+  fit_state_test.cpp
+  spsc_ring_test.cpp
+  daemon_config_test.cpp
+)
+target_link_libraries(daemon_unit_tests PRIVATE mwdd_lib mwdctl_lib mwd_test_support GTest::gtest_main)
+gtest_discover_tests(daemon_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+mwd_add_fuzzer(fuzz_display_command SOURCES fuzz_display_command.cpp LIBS mwdd_lib)
+mwd_add_fuzzer(fuzz_fit_state SOURCES fuzz_fit_state.cpp LIBS mwdd_lib)

@@ -1,0 +1,40 @@
+#include "daemon/display_command.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mwd::daemon {
+namespace {
+
+TEST(DisplayCommand, ParsesTheThreeCommands) {
+  auto s = parse_display_command(R"({"cmd":"status"})");
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(s.command.kind, DisplayCommand::Kind::status);
+  auto w = parse_display_command(R"({"cmd":"watch","rate_hz":5})");
+  ASSERT_TRUE(w.ok);
+  EXPECT_EQ(w.command.kind, DisplayCommand::Kind::watch);
+  EXPECT_DOUBLE_EQ(w.command.rate_hz, 5.0);
+  auto c = parse_display_command(R"({"cmd":"calibrate","reference_azimuth_deg":30.0})");
+  ASSERT_TRUE(c.ok);
+  EXPECT_EQ(c.command.kind, DisplayCommand::Kind::calibrate);
+  EXPECT_DOUBLE_EQ(c.command.reference_azimuth_deg, 30.0);
+}
+
+TEST(DisplayCommand, IgnoresUnknownKeys) {
+  auto w = parse_display_command(R"({"cmd":"watch","rate_hz":2,"future":{"x":1}})");
+  ASSERT_TRUE(w.ok);
+  EXPECT_DOUBLE_EQ(w.command.rate_hz, 2.0);
+}
+
+TEST(DisplayCommand, RefusesMalformedInputWithAReason) {
+  for (const char* bad : {"", "{", "[1,2]", "42", R"({"cmd":7})", R"({"nocmd":1})", R"({"cmd":"reboot"})",
+                          R"({"cmd":"watch","rate_hz":"fast"})", R"({"cmd":"watch","rate_hz":-1})",
+                          R"({"cmd":"calibrate"})", R"({"cmd":"calibrate","reference_azimuth_deg":null})",
+                          R"({"cmd":"calibrate","reference_azimuth_deg":1e300})", "\xff\xfe"}) {
+    const auto p = parse_display_command(bad);
+    EXPECT_FALSE(p.ok) << bad;
+    EXPECT_FALSE(p.error.empty()) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace mwd::daemon

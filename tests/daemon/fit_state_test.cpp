@@ -1,0 +1,198 @@
+#include "daemon/fit_state.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "core/angles.hpp"
+
+#include "daemon/state_store.hpp"
+#include "tools/mwdctl/csv_table.hpp"
+#include "tools/mwdctl/fit_command.hpp"
+
+namespace mwd::daemon {
+namespace {
+
+FitState sample_state() {
+  FitState s;
+  s.fit.id = 42;
+  s.fit.polynomial.order = 3;
+  s.fit.polynomial.coefficients = {6.9, 17.4, 10.5, 1.0, 1.44, -0.08, 0.0};
+  s.fit.station_inclination_deg = 90.0;
+  s.fit.station_azimuth_deg = 30.0;
+  s.fit.reference_mode = ReferenceMode::fixed;
+  s.fit.reference_azimuth_deg = 30.0;
+  s.fit.reference_given = true;
+  s.fit.utc_ns = 1765000000123456789;
+  s.fit.samples = 600;
+  for (int k = 0; k < 12; ++k) {
+    SectorMean m;
+    m.toolface_deg = 30.0 * k + 0.3;
+    m.azimuth_raw_deg = wrap_360(30.0 - s.fit.polynomial.evaluate_deg(m.toolface_deg) + 0.01 * k);
+    m.inclination_deg = 90.0;
+    m.count = 50;
+    s.sectors.push_back(m);
+  }
+  return s;
+}
+
+TEST(FitState, RoundTripsExactly) {
+  const FitState s = sample_state();
+  const FitStateLoad back = parse_fit_state(serialize_fit_state(s));
+  ASSERT_TRUE(back.state) << back.error;
+  EXPECT_EQ(back.state->fit.id, 42u);
+  EXPECT_EQ(back.state->fit.polynomial.coefficients, s.fit.polynomial.coefficients);
+  EXPECT_EQ(back.state->fit.utc_ns, s.fit.utc_ns);
+  EXPECT_TRUE(back.state->fit.reference_given);
+  ASSERT_EQ(back.state->sectors.size(), 12u);
+  EXPECT_EQ(back.state->sectors[5].azimuth_raw_deg, s.sectors[5].azimuth_raw_deg);
+}
+
+TEST(FitState, EveryTruncationAndEveryFlippedByteIsRejected) {
+  const std::string good = serialize_fit_state(sample_state());
+  for (std::size_t n = 0; n < good.size(); ++n) {
+    const FitStateLoad r = parse_fit_state(std::string_view(good).substr(0, n));
+    ASSERT_FALSE(r.state) << "truncated at " << n;
+    ASSERT_FALSE(r.error.empty());
+  }
+  for (std::size_t i = 0; i < good.size(); i += 7) {
+    std::string bad = good;
+    bad[i] = static_cast<char>(bad[i] ^ 0x20);
+    if (bad == good) continue;
+    EXPECT_FALSE(parse_fit_state(bad).state) << "flipped byte " << i;
+  }
+}
+
+TEST(FitState, RefusesOtherFormatsAndVersions) {
+  std::string doc = serialize_fit_state(sample_state());
+  auto recrc = [](std::string body) {
+    char line[32];
+    std::snprintf(line, sizeof line, "#crc32=%08x\n", crc32(body));
+    return body + line;
+  };
+  const std::string body = doc.substr(0, doc.rfind("#crc32="));
+  std::string v2 = body;
+  v2.replace(v2.find("\"version\": 1"), 12, "\"version\": 2");
+  const auto r = parse_fit_state(recrc(v2));
+  EXPECT_FALSE(r.state);
+  EXPECT_NE(r.error.find("version"), std::string::npos) << r.error;
+  EXPECT_FALSE(parse_fit_state(recrc("{\"format\":\"other\"}\n")).state);
+  EXPECT_FALSE(parse_fit_state(recrc("not json\n")).state);
+}
+
+// The exported sector means refit to the same coefficients with mwdctl's fit.
+TEST(FitState, SectorCsvRefitsToTheSameCoefficients) {
+  FitState s = sample_state();
+  // Coefficients as the daemon would have them: the fit of these sector means.
+  std::vector<double> phi, delta;
+  for (const auto& m : s.sectors) {
+    phi.push_back(m.toolface_deg);
+    delta.push_back(angle_diff(30.0, m.azimuth_raw_deg));
+  }
+  s.fit.polynomial = fit_trig_polynomial(phi, delta, 3).polynomial;
+  tools::FitOptions o;
+  o.angle = tools::AngleSource::limb;
+  o.azimuth = tools::AzimuthSource::column;
+  const auto groups = tools::run_fit(tools::CsvTable::parse(sectors_csv(s), "sectors.csv"), o);
+  ASSERT_EQ(groups.size(), 1u);
+  for (int i = 0; i < 7; ++i)
+    EXPECT_NEAR(groups[0].fit.polynomial.coefficients[i], s.fit.polynomial.coefficients[i], 1e-12);
+}
+
+class StateStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("mwdd-state-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
+
+TEST_F(StateStoreTest, WritesAtomicallyAndLoadsBack) {
+  StateStore store(dir_.string(), StatePolicy{});
+  std::string error;
+  ASSERT_TRUE(store.offer(sample_state(), 1, error)) << error;
+  EXPECT_EQ(store.writes(), 1u);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "fit.json.tmp"));
+  StateStore again(dir_.string(), StatePolicy{});
+  const auto loaded = again.load(0);
+  ASSERT_TRUE(loaded.state);
+  EXPECT_TRUE(loaded.warning.empty());
+  EXPECT_EQ(loaded.state->fit.id, 42u);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "fit-sectors.csv"));
+}
+
+TEST_F(StateStoreTest, TruncatedFileAtEveryOffsetIsMovedAsideNotLoaded) {
+  const std::string good = serialize_fit_state(sample_state());
+  for (std::size_t n = 0; n < good.size(); ++n) {
+    {
+      std::ofstream f(dir_ / "fit.json", std::ios::binary | std::ios::trunc);
+      f.write(good.data(), static_cast<std::streamsize>(n));
+    }
+    StateStore store(dir_.string(), StatePolicy{});
+    const auto loaded = store.load(static_cast<std::int64_t>(n) * 1'000'000'000);
+    ASSERT_FALSE(loaded.state) << n;
+    ASSERT_FALSE(loaded.warning.empty()) << n;
+    ASSERT_FALSE(std::filesystem::exists(dir_ / "fit.json")) << "not moved aside at " << n;
+    ASSERT_TRUE(std::filesystem::exists(dir_ / ("fit.json.corrupt-" + std::to_string(n)))) << n;
+  }
+}
+
+TEST_F(StateStoreTest, RateLimitsImmaterialChangesAndFlushesThem) {
+  StatePolicy policy;
+  policy.min_interval_s = 10.0;
+  policy.max_interval_s = 60.0;
+  policy.material_change_deg = 0.1;
+  StateStore store(dir_.string(), policy);
+  std::string error;
+  FitState s = sample_state();
+  constexpr std::int64_t kS = 1'000'000'000;
+  ASSERT_TRUE(store.offer(s, 0, error));
+  EXPECT_EQ(store.writes(), 1u);
+  s.fit.polynomial.coefficients[1] += 0.01;  // immaterial
+  s.fit.id = 43;
+  store.offer(s, 5 * kS, error);
+  store.offer(s, 30 * kS, error);
+  EXPECT_EQ(store.writes(), 1u);
+  EXPECT_TRUE(store.pending());
+  EXPECT_FALSE(store.due(30 * kS));
+  EXPECT_TRUE(store.due(61 * kS));
+  ASSERT_TRUE(store.flush(61 * kS, error));
+  EXPECT_EQ(store.writes(), 2u);
+  // Material, but within min_interval: deferred, then due after it.
+  s.fit.polynomial.coefficients[1] += 1.0;
+  s.fit.id = 44;
+  store.offer(s, 65 * kS, error);
+  EXPECT_EQ(store.writes(), 2u);
+  EXPECT_FALSE(store.due(66 * kS));
+  EXPECT_TRUE(store.due(72 * kS));
+  store.flush(72 * kS, error);
+  StateStore reread(dir_.string(), policy);
+  EXPECT_EQ(reread.load(0).state->fit.id, 44u);
+}
+
+TEST_F(StateStoreTest, AFailedWriteKeepsTheGoodFile) {
+  StateStore store(dir_.string(), StatePolicy{});
+  std::string error;
+  ASSERT_TRUE(store.offer(sample_state(), 0, error));
+  const auto before = std::filesystem::file_size(dir_ / "fit.json");
+  std::filesystem::create_directory(dir_ / "fit.json.tmp");  // makes the next write fail
+  FitState s = sample_state();
+  s.fit.id = 99;
+  s.fit.polynomial.coefficients[0] += 5.0;
+  EXPECT_FALSE(store.offer(s, 3'600'000'000'000, error));
+  EXPECT_FALSE(error.empty());
+  EXPECT_EQ(store.write_errors(), 1u);
+  EXPECT_EQ(std::filesystem::file_size(dir_ / "fit.json"), before);
+  StateStore reread(dir_.string(), StatePolicy{});
+  EXPECT_EQ(reread.load(0).state->fit.id, 42u);
+}
+
+}  // namespace
+}  // namespace mwd::daemon

@@ -1,0 +1,28 @@
+# The daemon as a whole, run as a user (or systemd) would run it.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(t daemon_clients daemon_restart)
+  add_test(NAME integration.${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py --mwdd $<TARGET_FILE:mwdd>)
+  set_tests_properties(integration.${t} PROPERTIES LABELS integration TIMEOUT 180)
+endforeach()
+
+add_test(NAME integration.mwdd_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mwdd_cli_test.sh $<TARGET_FILE:mwdd> ${PROJECT_SOURCE_DIR}/config)
+set_tests_properties(integration.mwdd_cli PROPERTIES LABELS integration TIMEOUT 60)
+
+# End to end against mwd-sim over Modbus-RTU on a pty (the vcan variant runs
+# the same script on vcan, natively or in User-Mode Linux: tests/drivers/can).
+add_test(NAME integration.daemon_e2e_rtu
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_e2e_test.py --link rtu
+                 --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl> --mwd-sim $<TARGET_FILE:mwd-sim>)
+set_tests_properties(integration.daemon_e2e_rtu PROPERTIES LABELS integration TIMEOUT 180)
+
+if(NOT MWD_SANITIZE)  # ASan binaries do not start inside User-Mode Linux
+  set(e2e_env "MWD_E2E=${CMAKE_CURRENT_SOURCE_DIR}/daemon_e2e_test.py MWDD=$<TARGET_FILE:mwdd> MWDCTL=$<TARGET_FILE:mwdctl>")
+  add_test(NAME vcan.daemon_e2e
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/drivers/can/vcan_run.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/daemon_vcan_check.sh 170)
+  set_tests_properties(vcan.daemon_e2e PROPERTIES
+    LABELS "integration;vcan" TIMEOUT 180 RUN_SERIAL TRUE
+    ENVIRONMENT "MWD_SIM=$<TARGET_FILE:mwd-sim>;CAN_PROBE=$<TARGET_FILE:can_link_probe>;MWD_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/vcan_daemon;MWD_GUEST_ENV=${e2e_env};MWDD=$<TARGET_FILE:mwdd>;MWDCTL=$<TARGET_FILE:mwdctl>;MWD_E2E=${CMAKE_CURRENT_SOURCE_DIR}/daemon_e2e_test.py")
+endif()

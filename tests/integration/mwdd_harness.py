@@ -1,0 +1,151 @@
+"""Test harness for mwdd: start the daemon with a config, talk to its display
+socket, start mwd-sim. Used by the integration tests in this folder."""
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+DEFAULT_SCALES = """
+[calibration]
+accelerometer_scale = [6.103515625e-05, 6.103515625e-05, 6.103515625e-05]   # 1/16384 g per count
+magnetometer_scale = [2.5, 2.5, 2.5]                                          # nT per count
+"""
+
+
+class Checks:
+    """Collects named checks; prints 'N passed, M failed' at the end."""
+
+    def __init__(self):
+        self.passed = 0
+        self.failed = 0
+
+    def check(self, name, ok, detail=""):
+        if ok:
+            self.passed += 1
+            print(f"ok   {name}", flush=True)
+        else:
+            self.failed += 1
+            print(f"FAIL {name} {detail}", flush=True)
+        return ok
+
+    def finish(self):
+        print(f"{self.passed} passed, {self.failed} failed", flush=True)
+        sys.exit(1 if self.failed else 0)
+
+
+class Daemon:
+    def __init__(self, mwdd, workdir, config_body, name="mwdd"):
+        self.mwdd = mwdd
+        self.workdir = workdir
+        self.socket = os.path.join(workdir, "display.sock")
+        self.state = os.path.join(workdir, "state")
+        self.config = os.path.join(workdir, f"{name}.toml")
+        self.log = os.path.join(workdir, f"{name}.log")
+        with open(self.config, "w") as f:
+            f.write(config_body.format(socket=self.socket, state=self.state))
+        self.proc = None
+
+    def start(self, wait=10.0):
+        self.logf = open(self.log, "ab")
+        self.proc = subprocess.Popen([self.mwdd, "--config", self.config], stdout=self.logf, stderr=self.logf)
+        deadline = time.time() + wait
+        while time.time() < deadline:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"mwdd exited with {self.proc.returncode}: {self.read_log()}")
+            if os.path.exists(self.socket):
+                try:
+                    s = socket.socket(socket.AF_UNIX)
+                    s.connect(self.socket)
+                    s.close()
+                    return self
+                except OSError:
+                    pass
+            time.sleep(0.05)
+        raise RuntimeError("mwdd did not open its socket: " + self.read_log())
+
+    def stop(self, sig=signal.SIGTERM, timeout=10.0):
+        if self.proc and self.proc.poll() is None:
+            self.proc.send_signal(sig)
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        rc = self.proc.returncode if self.proc else None
+        if hasattr(self, "logf"):
+            self.logf.close()
+        return rc
+
+    def read_log(self):
+        try:
+            return open(self.log, errors="replace").read()
+        except OSError:
+            return ""
+
+    def alive(self):
+        return self.proc is not None and self.proc.poll() is None
+
+
+class Client:
+    def __init__(self, path, timeout=5.0):
+        self.s = socket.socket(socket.AF_UNIX)
+        self.s.settimeout(timeout)
+        self.s.connect(path)
+        self.buf = b""
+
+    def send(self, text):
+        self.s.sendall(text.encode() if isinstance(text, str) else text)
+
+    def lines(self, seconds, until=None):
+        """Yields parsed objects for `seconds` (or until until(obj) is true)."""
+        end = time.time() + seconds
+        while time.time() < end:
+            while b"\n" in self.buf:
+                line, self.buf = self.buf.split(b"\n", 1)
+                obj = json.loads(line)
+                yield obj
+                if until and until(obj):
+                    return
+            self.s.settimeout(max(0.01, end - time.time()))
+            try:
+                chunk = self.s.recv(65536)
+            except socket.timeout:
+                continue
+            if not chunk:
+                raise ConnectionError("mwdd closed the connection")
+            self.buf += chunk
+
+    def first(self, cls, seconds=5.0, pred=None):
+        for o in self.lines(seconds):
+            if o.get("class") == cls and (pred is None or pred(o)):
+                return o
+        return None
+
+    def close(self):
+        self.s.close()
+
+
+def workdir(prefix):
+    return tempfile.mkdtemp(prefix=prefix)
+
+
+def angle_diff(a, b):
+    return (a - b + 180.0) % 360.0 - 180.0
+
+
+def start_rtu_sim(mwd_sim, workdir, *args):
+    link = os.path.join(workdir, "tool.pty")
+    log = open(os.path.join(workdir, "mwd-sim.log"), "ab")
+    proc = subprocess.Popen([mwd_sim, "rtu", "--pty", link, *args], stdout=log, stderr=log)
+    deadline = time.time() + 10
+    while time.time() < deadline:
+        if os.path.exists(link):
+            return proc, link
+        if proc.poll() is not None:
+            break
+        time.sleep(0.05)
+    raise RuntimeError("mwd-sim did not create its pty: " + open(os.path.join(workdir, "mwd-sim.log")).read())
