@@ -16,6 +16,8 @@ add_library(mwdd_lib STATIC
   config_reader.cpp
   daemon_config.cpp
   daemon.cpp
+  wits/wits_record.cpp
+  wits/wits_output.cpp
 )
 target_include_directories(mwdd_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mwdd_lib PUBLIC mwd::core mwd_tool_link mwd_sim_link mwd_can_link mwd_rtu_link

@@ -16,18 +16,13 @@
 #include "daemon/event_loop.hpp"
 #include "daemon/json_writer.hpp"
 #include "daemon/log.hpp"
+#include "drivers/clock.hpp"
 #include "drivers/can/can_link.hpp"
 #include "drivers/modbus/rtu_link.hpp"
 
 namespace mwd::daemon {
 
 namespace {
-
-std::int64_t clock_ns(clockid_t c) noexcept {
-  timespec ts{};
-  clock_gettime(c, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 void make_directories(const std::string& path) {
   std::string partial;
@@ -58,7 +53,8 @@ class Daemon {
         store_(config_.state_directory, config_.state),
         pipeline_(config_.pipeline, make_link(config_)),
         display_(loop_, config_.display, [this](const DisplayCommand& c) { return on_command(c); },
-                 [this] { return greeting(); }) {}
+                 [this] { return greeting(); }),
+        wits_(loop_, config_.wits, [this] { return pipeline_.snapshot(); }) {}
 
   int run() {
     log::set_min_level(config_.log_level);
@@ -86,6 +82,7 @@ class Daemon {
     display_.on_client_count([this](std::size_t n) { pipeline_.set_output_wakeups(n > 0); });
     pipeline_.set_output_wakeups(false);
     display_.open();
+    wits_.open();
     loop_.add(pipeline_.output_eventfd(), EPOLLIN, [this](std::uint32_t) { drain_output(); });
     loop_.add_timer(config_.status_interval_s, [this] { publish_status(); });
     loop_.add_timer(1.0, [this] { persist_if_due(); });
@@ -107,6 +104,7 @@ class Daemon {
     if (auto fit = pipeline_.take_new_fit()) store_.offer(*fit, clock_ns(CLOCK_MONOTONIC), error);
     if (!store_.flush(clock_ns(CLOCK_MONOTONIC), error)) log::error("could not save the fit: " + error);
     display_.close();
+    wits_.close();
     ::close(sigfd_);
     log::notice("mwdd stopped");
     return 0;
@@ -237,6 +235,7 @@ class Daemon {
   StateStore store_;
   Pipeline pipeline_;
   DisplayServer display_;
+  WitsOutput wits_;
   int sigfd_ = -1;
   std::int64_t start_ns_ = 0;
   std::uint64_t last_acq_beat_ = 0, last_proc_beat_ = 0;

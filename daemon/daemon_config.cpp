@@ -196,6 +196,8 @@ DaemonConfig read(ConfigReader& r) {
   c.pipeline.output_lines =
       static_cast<std::size_t>(r.integer("pipeline", "output_lines", static_cast<std::int64_t>(c.pipeline.output_lines), 16, 1 << 22));
 
+  read_wits_config(r, c.wits);
+
   const std::string level = r.string("log", "level", "info");
   if (level == "error") c.log_level = log::Level::error;
   else if (level == "warning") c.log_level = log::Level::warning;

@@ -9,6 +9,7 @@
 #include "daemon/log.hpp"
 #include "daemon/pipeline.hpp"
 #include "daemon/state_store.hpp"
+#include "daemon/wits/wits_output.hpp"
 #include "drivers/can/can_config.hpp"
 #include "drivers/modbus/rtu_link_config.hpp"
 #include "drivers/sim/simulated_link.hpp"
@@ -27,6 +28,7 @@ struct DaemonConfig {
   DisplayConfig display;
   std::string state_directory = "/var/lib/mwdd";
   StatePolicy state;
+  WitsConfig wits;
   log::Level log_level = log::Level::info;
   double status_interval_s = 1.0;
 };

@@ -231,9 +231,41 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
       fits_refused_.fetch_add(1, std::memory_order_relaxed);
     }
   }
+  publish_snapshot(p);
   has_fit_.store(p.correction.has_fit, std::memory_order_relaxed);
   fit_stale_.store(p.correction.stale, std::memory_order_relaxed);
   sectors_filled_.store(p.sectors_filled, std::memory_order_relaxed);
+}
+
+void Pipeline::publish_snapshot(const ProcessedFrame& p) noexcept {
+  Snapshot s;
+  s.seq = p.frame.seq;
+  s.frames = processed_.load(std::memory_order_relaxed);
+  s.mono_ns = p.frame.mono_ns;
+  s.utc_ns = p.frame.utc_ns;
+  s.valid = p.survey.ok();
+  s.azimuth_defined = p.survey.ok() && p.survey.azimuth_defined;
+  s.inclination_deg = p.survey.inclination_deg;
+  s.azimuth_raw_deg = p.survey.azimuth_deg;
+  s.azimuth_raw_true_deg = p.azimuth_raw_true_deg;
+  s.azimuth_raw_grid_deg = p.azimuth_raw_grid_deg;
+  s.azimuth_deg = p.correction.azimuth_deg;
+  s.azimuth_true_deg = p.azimuth_true_deg;
+  s.azimuth_grid_deg = p.azimuth_grid_deg;
+  s.toolface_deg = p.survey.toolface_deg;
+  s.toolface_magnetic = p.survey.toolface_kind == ToolfaceKind::magnetic;
+  s.gravity_toolface_deg = p.survey.gravity_toolface_deg;
+  s.magnetic_toolface_deg = p.survey.magnetic_toolface_deg;
+  s.total_gravity = p.survey.total_gravity;
+  s.total_field = p.survey.total_field;
+  s.dip_deg = p.survey.dip_deg;
+  s.has_fit = p.correction.has_fit;
+  s.fit_stale = p.correction.has_fit && p.correction.stale;
+  s.fit_id = p.correction.has_fit ? processor_.compensator().fit().id : 0;
+  s.fit_residual_rms_deg = p.correction.has_fit ? processor_.compensator().fit().residual_after_rms_deg : 0.0;
+  s.sectors_filled = p.sectors_filled;
+  s.sectors = p.sectors;
+  snapshot_.publish(s);
 }
 
 void Pipeline::processing_loop() noexcept {

@@ -20,6 +20,7 @@
 #include "core/frame_processor.hpp"
 #include "daemon/display_protocol.hpp"
 #include "daemon/fit_state.hpp"
+#include "daemon/snapshot.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "drivers/tool_link.hpp"
 
@@ -54,6 +55,7 @@ class Pipeline {
   // drains the output on its timer, and is woken at once only for a FIT.
   void set_output_wakeups(bool every_frame) noexcept { wake_every_frame_ = every_frame; }
   std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
+  Snapshot snapshot() const noexcept { return snapshot_.read(); }  // the latest frame, consistent
   void fill_status(StatusReport& report) const;
   // Incremented by each thread's loop; the watchdog checks they move.
   std::uint64_t acquisition_heartbeat() const noexcept { return acq_beat_.load(std::memory_order_relaxed); }
@@ -63,6 +65,7 @@ class Pipeline {
   void acquisition_loop() noexcept;
   void processing_loop() noexcept;
   void process(const drivers::RawFrame& raw) noexcept;
+  void publish_snapshot(const ProcessedFrame& p) noexcept;
   void emit(LineClass cls, std::int64_t mono_ns, std::size_t (*format)(void*, char*, std::size_t), void* ctx) noexcept;
 
   PipelineConfig config_;
@@ -91,6 +94,7 @@ class Pipeline {
   std::string link_error_;
   std::string link_description_;
 
+  SnapshotCell snapshot_;
   std::mutex fit_mutex_;
   std::optional<FitState> new_fit_;
   int last_filled_ = -1;

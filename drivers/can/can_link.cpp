@@ -1,4 +1,5 @@
 #include "drivers/can/can_link.hpp"
+#include "drivers/clock.hpp"
 
 #include <time.h>
 
@@ -16,12 +17,6 @@ constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kFirstBackoffNs = 100 * kMs;
 constexpr std::int64_t kMaxBackoffNs = 2000 * kMs;
 constexpr int kTxRetryBudgetMs = 20;  // an ENOBUFS retry never holds a poll longer than this
-
-std::int64_t mono_now() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 void sleep_until(std::int64_t t_ns) noexcept {
   timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
@@ -64,7 +59,7 @@ void SocketCanLink::set_error(std::string text) noexcept { last_error_ = std::mo
 bool SocketCanLink::open(std::string& error) {
   close();
   opened_ = true;
-  const std::int64_t now = mono_now();
+  const std::int64_t now = monotonic_ns();
   backoff_ns_ = kFirstBackoffNs;
   const IoStatus s = socket_.open(config_.interface, socket_options_);
   if (s != IoStatus::ok) {
@@ -235,7 +230,7 @@ void SocketCanLink::update_state(std::int64_t now) noexcept {
 
 std::size_t SocketCanLink::poll(std::span<RawFrame> out, int max_wait_ms) noexcept {
   if (!opened_) return 0;
-  const std::int64_t start = mono_now();
+  const std::int64_t start = monotonic_ns();
   const std::int64_t deadline = start + static_cast<std::int64_t>(std::max(max_wait_ms, 0)) * kMs;
 
   if (!socket_.is_open()) {
@@ -252,7 +247,7 @@ std::size_t SocketCanLink::poll(std::span<RawFrame> out, int max_wait_ms) noexce
   std::size_t n = 0;
   bool synced = false;
   for (;;) {
-    std::int64_t now = mono_now();
+    std::int64_t now = monotonic_ns();
     if (!synced && now >= next_sync_ns_) {
       // One SYNC per call at most: that is the "one poll period of work".
       send(codec_.sync(), now);
@@ -273,7 +268,7 @@ std::size_t SocketCanLink::poll(std::span<RawFrame> out, int max_wait_ms) noexce
     if (n > 0) wake = now;  // frames in hand: drain what is queued, then return them
     ReceivedFrame rx;
     const IoStatus s = socket_.receive(rx, wait_ms(now, wake));
-    now = mono_now();
+    now = monotonic_ns();
     if (s == IoStatus::ok) {
       handle(rx, out, n, now);
       if (!socket_.is_open()) break;

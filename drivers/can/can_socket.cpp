@@ -1,4 +1,5 @@
 #include "drivers/can/can_socket.hpp"
+#include "drivers/clock.hpp"
 
 #include <linux/can.h>
 #include <linux/can/raw.h>
@@ -20,14 +21,8 @@ namespace {
 
 bool is_down_errno(int err) noexcept { return err == ENETDOWN || err == ENODEV || err == ENXIO; }
 
-std::int64_t now_ns(clockid_t clock) noexcept {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 int ms_left(std::int64_t deadline_mono_ns) noexcept {
-  const std::int64_t left = deadline_mono_ns - now_ns(CLOCK_MONOTONIC);
+  const std::int64_t left = deadline_mono_ns - clock_ns(CLOCK_MONOTONIC);
   if (left <= 0) return 0;
   return static_cast<int>((left + 999'999) / 1'000'000);
 }
@@ -171,7 +166,7 @@ IoStatus CanSocket::send(const CanFrame& frame, int retry_budget_ms, TxStats& st
     return IoStatus::error;
   }
 
-  const std::int64_t deadline = now_ns(CLOCK_MONOTONIC) + static_cast<std::int64_t>(retry_budget_ms) * 1'000'000;
+  const std::int64_t deadline = clock_ns(CLOCK_MONOTONIC) + static_cast<std::int64_t>(retry_budget_ms) * 1'000'000;
   for (;;) {
     const ssize_t n = ::write(fd_, &raw, size);
     if (n == static_cast<ssize_t>(size)) return IoStatus::ok;
@@ -221,8 +216,8 @@ IoStatus CanSocket::receive(ReceivedFrame& out, int timeout_ms) noexcept {
     if (e == EAGAIN || e == EWOULDBLOCK || e == EINTR) return IoStatus::would_block;
     return fail("recvmsg", e);
   }
-  const std::int64_t mono_now = now_ns(CLOCK_MONOTONIC);
-  const std::int64_t utc_now = now_ns(CLOCK_REALTIME);
+  const std::int64_t mono_now = clock_ns(CLOCK_MONOTONIC);
+  const std::int64_t utc_now = clock_ns(CLOCK_REALTIME);
   out = ReceivedFrame{};
   out.utc_ns = utc_now;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {

@@ -1,4 +1,5 @@
 #include "drivers/modbus/rtu_link.hpp"
+#include "drivers/clock.hpp"
 
 #include <modbus/modbus-rtu.h>
 #include <modbus/modbus.h>
@@ -22,12 +23,6 @@ namespace {
 
 constexpr std::int64_t kNsPerMs = 1'000'000;
 
-std::int64_t clock_ns(clockid_t id) noexcept {
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-std::int64_t mono_now() noexcept { return clock_ns(CLOCK_MONOTONIC); }
 
 void sleep_until_mono(std::int64_t t_ns) noexcept {
   timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
@@ -55,18 +50,18 @@ class RtuLink final : public ToolLink {
     if (!connect(error)) {
       set_error(error);
       state_ = LinkState::down;
-      schedule_retry(mono_now());  // poll() keeps trying: the adapter may be plugged in later
+      schedule_retry(monotonic_ns());  // poll() keeps trying: the adapter may be plugged in later
       return false;
     }
     state_ = LinkState::connecting;
-    next_poll_ns_ = mono_now();
+    next_poll_ns_ = monotonic_ns();
     return true;
   }
 
   std::size_t poll(std::span<RawFrame> out, int max_wait_ms) noexcept override {
     const LinkState s = state_.load();
     if (out.empty() || s == LinkState::closed) return 0;
-    const std::int64_t deadline = mono_now() + std::max(max_wait_ms, 0) * kNsPerMs;
+    const std::int64_t deadline = monotonic_ns() + std::max(max_wait_ms, 0) * kNsPerMs;
     const std::size_t n = poll_once(out[0], deadline);
     publish();
     return n;
@@ -92,9 +87,9 @@ class RtuLink final : public ToolLink {
  private:
   // Waits until `due` or the deadline, whichever is first; true if `due` was reached.
   static bool wait_for(std::int64_t due, std::int64_t deadline) noexcept {
-    if (mono_now() >= due) return true;
+    if (monotonic_ns() >= due) return true;
     sleep_until_mono(std::min(due, deadline));
-    return mono_now() >= due;
+    return monotonic_ns() >= due;
   }
 
   std::size_t poll_once(RawFrame& frame, std::int64_t deadline) noexcept {
@@ -104,18 +99,18 @@ class RtuLink final : public ToolLink {
       if (!connect(error)) {
         set_error(error);
         state_ = LinkState::down;
-        schedule_retry(mono_now());
+        schedule_retry(monotonic_ns());
         return 0;
       }
       state_ = LinkState::connecting;
       consecutive_timeouts_ = 0;
-      next_poll_ns_ = mono_now();
+      next_poll_ns_ = monotonic_ns();
     }
     // Pacing: the configured rate, or the backoff between probes of a silent tool.
     const std::int64_t due = state_ == LinkState::tool_offline ? next_probe_ns_ : next_poll_ns_;
     if (!wait_for(due, deadline)) return 0;
 
-    const std::int64_t t0 = mono_now();
+    const std::int64_t t0 = monotonic_ns();
     const std::int64_t byte_ns = cfg_.byte_timeout_ms * kNsPerMs;
     // The reply must start within the budget left, less one byte gap, so that
     // poll() returns by its deadline; 1 ms is the floor libmodbus is given.
@@ -134,7 +129,7 @@ class RtuLink final : public ToolLink {
                        : modbus_read_registers(ctx_, cfg_.register_address, cfg_.register_count, regs_.data());
     const int err = errno;
     if (rc == cfg_.register_count) {
-      frame.mono_ns = mono_now();
+      frame.mono_ns = monotonic_ns();
       frame.utc_ns = clock_ns(CLOCK_REALTIME);
       if (decode_registers(std::span(regs_.data(), static_cast<std::size_t>(rc)), frame) != DecodeStatus::ok) {
         ++c_.bad_frames;  // cannot happen with a validated count; counted all the same
@@ -172,7 +167,7 @@ class RtuLink final : public ToolLink {
         if (++consecutive_timeouts_ >= cfg_.offline_after_timeouts) {
           if (state_ != LinkState::tool_offline) set_error_text("no reply from slave ", cfg_.slave_id, "");
           state_ = LinkState::tool_offline;
-          next_probe_ns_ = mono_now() + backoff_ms_ * kNsPerMs;
+          next_probe_ns_ = monotonic_ns() + backoff_ms_ * kNsPerMs;
           grow_backoff();
         }
         break;
@@ -192,7 +187,7 @@ class RtuLink final : public ToolLink {
         set_error_text("device lost: ", -1, modbus_strerror(err));
         disconnect();
         state_ = LinkState::down;
-        schedule_retry(mono_now());
+        schedule_retry(monotonic_ns());
         break;
     }
   }
@@ -202,7 +197,7 @@ class RtuLink final : public ToolLink {
   // starts on a quiet line.
   void resync(std::int64_t deadline) noexcept {
     const auto quiet = static_cast<std::int64_t>(std::max(2.0 * frame_silence_s(cfg_.serial), 2e-3) * 1e9);
-    sleep_until_mono(std::min(mono_now() + quiet, deadline));
+    sleep_until_mono(std::min(monotonic_ns() + quiet, deadline));
     modbus_flush(ctx_);
   }
 

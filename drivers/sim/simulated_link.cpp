@@ -1,4 +1,5 @@
 #include "drivers/sim/simulated_link.hpp"
+#include "drivers/clock.hpp"
 
 #include <time.h>
 
@@ -8,14 +9,6 @@
 #include <thread>
 
 namespace mwd::drivers {
-
-namespace {
-std::int64_t now_ns(clockid_t clock) noexcept {
-  timespec ts{};
-  clock_gettime(clock, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-}  // namespace
 
 void SimulatedLinkConfig::validate() const {
   model.validate();
@@ -27,7 +20,7 @@ SimulatedLink::SimulatedLink(SimulatedLinkConfig config) : config_(std::move(con
 }
 
 bool SimulatedLink::open(std::string&) {
-  start_ns_ = now_ns(CLOCK_MONOTONIC);
+  start_ns_ = clock_ns(CLOCK_MONOTONIC);
   next_ = 0;
   state_ = LinkState::up;
   return true;
@@ -46,16 +39,16 @@ Attitude SimulatedLink::truth_of(std::uint64_t seq) const noexcept {
 std::size_t SimulatedLink::poll(std::span<RawFrame> out, int max_wait_ms) noexcept {
   if (state_ != LinkState::up || out.empty()) return 0;
   const double period_ns = 1e9 / config_.rate_hz;
-  std::int64_t now = now_ns(CLOCK_MONOTONIC);
+  std::int64_t now = clock_ns(CLOCK_MONOTONIC);
   auto due = [&] { return static_cast<std::uint64_t>(static_cast<double>(now - start_ns_) / period_ns) + 1; };
   if (due() <= next_) {
     // Sleep until the next sample is due, but never past max_wait_ms.
     const auto wait_ns = static_cast<std::int64_t>(static_cast<double>(next_) * period_ns) - (now - start_ns_);
     std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(wait_ns, max_wait_ms * 1'000'000LL)));
-    now = now_ns(CLOCK_MONOTONIC);
+    now = clock_ns(CLOCK_MONOTONIC);
     if (due() <= next_) return 0;
   }
-  const std::int64_t utc = now_ns(CLOCK_REALTIME);
+  const std::int64_t utc = clock_ns(CLOCK_REALTIME);
   const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(due() - next_, out.size()));
   for (std::size_t i = 0; i < n; ++i) {
     const sim::SimSample s = model_.sample(static_cast<double>(next_) / config_.rate_hz);

@@ -1,6 +1,6 @@
 # The daemon as a whole, run as a user (or systemd) would run it.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(t daemon_clients daemon_restart)
+foreach(t daemon_clients daemon_restart daemon_wits)
   add_test(NAME integration.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py --mwdd $<TARGET_FILE:mwdd>)
   set_tests_properties(integration.${t} PROPERTIES LABELS integration TIMEOUT 180)

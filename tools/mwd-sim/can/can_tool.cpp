@@ -15,6 +15,7 @@
 #include "drivers/can/can_socket.hpp"
 #include "tools/mwd-sim/can/can_tool_options.hpp"
 #include "tools/mwd-sim/sim_options.hpp"
+#include "drivers/clock.hpp"
 
 namespace mwd::sim {
 namespace {
@@ -24,12 +25,6 @@ using namespace mwd::drivers::can;
 constexpr std::int64_t kMs = 1'000'000;
 constexpr int kTxRetryBudgetMs = 20;
 constexpr int kReopenIntervalMs = 200;
-
-std::int64_t mono_now() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 class SimulatedCanNode {
  public:
@@ -45,12 +40,12 @@ class SimulatedCanNode {
   }
 
   int run() {
-    start_ns_ = mono_now();
+    start_ns_ = monotonic_ns();
     if (!reopen()) return 0;  // stopped while waiting for the interface
     boot();
-    next_heartbeat_ns_ = mono_now() + options_.heartbeat_ms * kMs;
+    next_heartbeat_ns_ = monotonic_ns() + options_.heartbeat_ms * kMs;
     while (!stopping()) {
-      const std::int64_t now = mono_now();
+      const std::int64_t now = monotonic_ns();
       if (options_.heartbeat_ms > 0 && now >= next_heartbeat_ns_) {
         send(codec_.heartbeat(state_));
         next_heartbeat_ns_ += options_.heartbeat_ms * kMs;
@@ -79,7 +74,7 @@ class SimulatedCanNode {
     if (g_stop.load()) return true;
     return duration_s_ > 0.0 && seconds_since_start() >= duration_s_;
   }
-  double seconds_since_start() const { return static_cast<double>(mono_now() - start_ns_) * 1e-9; }
+  double seconds_since_start() const { return static_cast<double>(monotonic_ns() - start_ns_) * 1e-9; }
 
   void log(const std::string& what) const {
     if (options_.verbose) std::cerr << "mwd-sim can: " << what << '\n';

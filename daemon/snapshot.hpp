@@ -1,0 +1,86 @@
+// The latest processed frame as one consistent value, for the outputs that
+// read "the current survey" rather than every line (the PLC register map,
+// WITS0). The processing thread publishes one per frame; readers on the I/O
+// loop take a copy through a seqlock, so every value they see comes from the
+// same frame: a PLC never reads half of one frame and half of the next.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace mwd::daemon {
+
+struct Snapshot {
+  std::uint64_t seq = 0;        // frame sequence number
+  std::uint64_t frames = 0;     // frames processed so far (0: no frame yet)
+  std::int64_t mono_ns = 0;     // frame receive time, CLOCK_MONOTONIC
+  std::int64_t utc_ns = 0;      // frame receive time, UTC
+  bool valid = false;           // survey computed (not a rejected frame)
+  bool azimuth_defined = false;
+  double inclination_deg = 0.0;
+  double azimuth_raw_deg = 0.0;       // magnetic
+  double azimuth_raw_true_deg = 0.0;
+  double azimuth_raw_grid_deg = 0.0;
+  double azimuth_deg = 0.0;           // compensated, magnetic
+  double azimuth_true_deg = 0.0;
+  double azimuth_grid_deg = 0.0;
+  double toolface_deg = 0.0;
+  bool toolface_magnetic = false;     // toolface_deg is the magnetic toolface
+  double gravity_toolface_deg = 0.0;
+  double magnetic_toolface_deg = 0.0;
+  double total_gravity = 0.0;
+  double total_field = 0.0;
+  double dip_deg = 0.0;
+  bool has_fit = false;
+  bool fit_stale = false;
+  std::uint64_t fit_id = 0;
+  double fit_residual_rms_deg = 0.0;
+  int sectors_filled = 0;
+  int sectors = 0;
+};
+static_assert(std::is_trivially_copyable_v<Snapshot>);
+
+// Single writer, any number of readers. The writer never waits; a reader
+// retries while a write is in progress (a write is a few hundred bytes).
+class SnapshotCell {
+ public:
+  void publish(const Snapshot& s) noexcept {
+    const std::uint32_t v = version_.load(std::memory_order_relaxed);
+    version_.store(v + 1, std::memory_order_relaxed);  // odd: writing
+    std::atomic_thread_fence(std::memory_order_release);
+    copy_in(s);
+    version_.store(v + 2, std::memory_order_release);  // even: stable
+  }
+
+  Snapshot read() const noexcept {
+    Snapshot out;
+    while (true) {
+      const std::uint32_t before = version_.load(std::memory_order_acquire);
+      if (before & 1u) continue;
+      copy_out(out);
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (version_.load(std::memory_order_relaxed) == before) return out;
+    }
+  }
+
+ private:
+  // Word-wise relaxed atomic copies keep the seqlock free of data races.
+  static constexpr std::size_t kWords = (sizeof(Snapshot) + 7) / 8;
+  void copy_in(const Snapshot& s) noexcept {
+    std::uint64_t tmp[kWords] = {};
+    std::memcpy(tmp, &s, sizeof s);
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(tmp[i], std::memory_order_relaxed);
+  }
+  void copy_out(Snapshot& s) const noexcept {
+    std::uint64_t tmp[kWords];
+    for (std::size_t i = 0; i < kWords; ++i) tmp[i] = words_[i].load(std::memory_order_relaxed);
+    std::memcpy(&s, tmp, sizeof s);
+  }
+
+  std::atomic<std::uint32_t> version_{0};
+  std::atomic<std::uint64_t> words_[kWords] = {};
+};
+
+}  // namespace mwd::daemon
