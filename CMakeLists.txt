@@ -36,3 +36,4 @@ if(MWD_BENCH)
   add_subdirectory(bench)
 endif()
 
+include(cmake/Packaging.cmake)

@@ -60,9 +60,14 @@ void DisplayServer::open() {
   if (!config_.group.empty()) {
     const group* g = ::getgrnam(config_.group.c_str());
     if (!g) throw std::runtime_error("display.group: no such group '" + config_.group + "'");
-    if (::chown(config_.path.c_str(), static_cast<uid_t>(-1), g->gr_gid) != 0)
-      throw std::runtime_error("cannot give " + config_.path + " to group " + config_.group + ": " +
-                               std::strerror(errno));
+    // Under systemd the socket already has the service's group: no chown()
+    // needed, so the unit can keep chown() out of its system-call filter.
+    struct stat st{};
+    if (::stat(config_.path.c_str(), &st) != 0 || st.st_gid != g->gr_gid) {
+      if (::chown(config_.path.c_str(), static_cast<uid_t>(-1), g->gr_gid) != 0)
+        throw std::runtime_error("cannot give " + config_.path + " to group " + config_.group + ": " +
+                                 std::strerror(errno));
+    }
   }
   if (::chmod(config_.path.c_str(), config_.mode) != 0)
     throw std::runtime_error("cannot chmod " + config_.path + ": " + std::strerror(errno));

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# systemd's own checks of the units as the package installs them (OUT/root from
+# build_package.sh):
+#     systemd_check.sh verify OUT_DIR
+#         systemd-analyze verify, with the unpacked package as the root (so the
+#         ExecStart= binaries it checks are the packaged ones): no output at all.
+#     systemd_check.sh security OUT_DIR MAX
+#         systemd-analyze security --offline=true: overall exposure <= MAX.
+set -u
+mode=$1; out=$2; root=$out/root
+units=(lib/systemd/system/mwdd.service lib/systemd/system/mwdd-plc.socket)
+command -v systemd-analyze >/dev/null || { echo "FAIL systemd-analyze not installed (package systemd)"; exit 1; }
+
+case $mode in
+verify)
+  # A copy of the unpacked package (the other tests keep theirs as unpacked)
+  # with what the package relies on from the system: the host's own units
+  # (sysinit.target, network.target, ...) and /bin/kill, which ExecReload=
+  # runs. verify then loads the units from this root and checks every Exec
+  # line against a file in it: a binary installed elsewhere is an error.
+  vroot=$out/verify-root
+  rm -rf "$vroot"; cp -a "$root" "$vroot"
+  mkdir -p "$vroot/bin"; cp /bin/kill "$vroot/bin/kill"
+  cp -an /lib/systemd/system/. "$vroot/lib/systemd/system/"
+  root=$vroot
+  log=$out/verify.log
+  (cd "$root" && SYSTEMD_LOG_LEVEL=notice systemd-analyze verify --man=no --root="$root" "${units[@]/#/$root/}") \
+      >"$log" 2>&1
+  rc=$?
+  cat "$log"
+  if [ $rc -ne 0 ] || [ -s "$log" ]; then echo "FAIL systemd-analyze verify (exit $rc, output above)"; exit 1; fi
+  echo "ok   systemd-analyze verify: clean on ${units[*]}"
+  ;;
+security)
+  max=$3
+  log=$out/security.log
+  systemd-analyze security --offline=true --root="$root" "$root/${units[0]}" >"$log" 2>&1
+  rc=$?
+  grep -v '✓' "$log"
+  score=$(sed -n 's/.*Overall exposure level for mwdd\.service: \([0-9][0-9]*\.[0-9]\).*/\1/p' "$log")
+  [ -n "$score" ] || { echo "FAIL no overall exposure level in the output (exit $rc)"; exit 1; }
+  if awk -v s="$score" -v m="$max" 'BEGIN { exit !(s <= m) }'; then
+    echo "ok   systemd-analyze security: mwdd.service exposure $score <= $max"
+  else
+    echo "FAIL systemd-analyze security: mwdd.service exposure $score > $max"; exit 1
+  fi
+  ;;
+*) echo "usage: $0 verify|security OUT_DIR [MAX]"; exit 2 ;;
+esac
