@@ -26,3 +26,6 @@ target_link_libraries(mwdd_lib PUBLIC mwd::core mwd_tool_link mwd_sim_link mwd_c
 add_executable(mwdd main.cpp)
 target_link_libraries(mwdd PRIVATE mwdd_lib)
 install(TARGETS mwdd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
+add_subdirectory(plc)
+# mwdd_plc uses the loop, log and config reader of mwdd_lib, and mwdd_lib uses it: two static libraries in a cycle.
+target_link_libraries(mwdd_lib PUBLIC mwdd_plc)

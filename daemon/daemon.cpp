@@ -16,6 +16,7 @@
 #include "daemon/event_loop.hpp"
 #include "daemon/json_writer.hpp"
 #include "daemon/log.hpp"
+#include "daemon/plc/plc_server.hpp"
 #include "drivers/clock.hpp"
 #include "drivers/can/can_link.hpp"
 #include "drivers/modbus/rtu_link.hpp"
@@ -54,7 +55,10 @@ class Daemon {
         pipeline_(config_.pipeline, make_link(config_)),
         display_(loop_, config_.display, [this](const DisplayCommand& c) { return on_command(c); },
                  [this] { return greeting(); }),
-        wits_(loop_, config_.wits, [this] { return pipeline_.snapshot(); }) {}
+        wits_(loop_, config_.wits, [this] { return pipeline_.snapshot(); }),
+        plc_(loop_, config_.plc,
+             {[this] { return pipeline_.snapshot(); }, [this] { return pipeline_.link_up(); },
+              [] { return monotonic_ns(); }}) {}
 
   int run() {
     log::set_min_level(config_.log_level);
@@ -83,6 +87,7 @@ class Daemon {
     pipeline_.set_output_wakeups(false);
     display_.open();
     wits_.open();
+    plc_.open();
     loop_.add(pipeline_.output_eventfd(), EPOLLIN, [this](std::uint32_t) { drain_output(); });
     loop_.add_timer(config_.status_interval_s, [this] { publish_status(); });
     loop_.add_timer(1.0, [this] { persist_if_due(); });
@@ -93,7 +98,7 @@ class Daemon {
 
     pipeline_.start();
     log::notice(std::string("mwdd ") + kRelease + " started: " + config_.source + ", display " +
-                config_.display.path + ", state " + config_.state_directory);
+                config_.display.path + ", PLC " + plc_.description() + ", state " + config_.state_directory);
     sd_notify(0, "READY=1\nSTATUS=running");
     loop_.run();
 
@@ -105,6 +110,7 @@ class Daemon {
     if (!store_.flush(clock_ns(CLOCK_MONOTONIC), error)) log::error("could not save the fit: " + error);
     display_.close();
     wits_.close();
+    plc_.close();
     ::close(sigfd_);
     log::notice("mwdd stopped");
     return 0;
@@ -236,6 +242,7 @@ class Daemon {
   Pipeline pipeline_;
   DisplayServer display_;
   WitsOutput wits_;
+  plc::PlcServer plc_;
   int sigfd_ = -1;
   std::int64_t start_ns_ = 0;
   std::uint64_t last_acq_beat_ = 0, last_proc_beat_ = 0;

@@ -197,6 +197,7 @@ DaemonConfig read(ConfigReader& r) {
       static_cast<std::size_t>(r.integer("pipeline", "output_lines", static_cast<std::int64_t>(c.pipeline.output_lines), 16, 1 << 22));
 
   read_wits_config(r, c.wits);
+  plc::read_plc_config(r, c.plc);
 
   const std::string level = r.string("log", "level", "info");
   if (level == "error") c.log_level = log::Level::error;

@@ -8,6 +8,7 @@
 #include "daemon/display_server.hpp"
 #include "daemon/log.hpp"
 #include "daemon/pipeline.hpp"
+#include "daemon/plc/plc_config.hpp"
 #include "daemon/state_store.hpp"
 #include "daemon/wits/wits_output.hpp"
 #include "drivers/can/can_config.hpp"
@@ -29,6 +30,7 @@ struct DaemonConfig {
   std::string state_directory = "/var/lib/mwdd";
   StatePolicy state;
   WitsConfig wits;
+  plc::PlcConfig plc;
   log::Level log_level = log::Level::info;
   double status_interval_s = 1.0;
 };

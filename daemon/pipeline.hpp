@@ -56,6 +56,10 @@ class Pipeline {
   void set_output_wakeups(bool every_frame) noexcept { wake_every_frame_ = every_frame; }
   std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
   Snapshot snapshot() const noexcept { return snapshot_.read(); }  // the latest frame, consistent
+  bool link_up() const {
+    std::lock_guard lock(link_mutex_);
+    return link_state_ == drivers::LinkState::up;
+  }
   void fill_status(StatusReport& report) const;
   // Incremented by each thread's loop; the watchdog checks they move.
   std::uint64_t acquisition_heartbeat() const noexcept { return acq_beat_.load(std::memory_order_relaxed); }

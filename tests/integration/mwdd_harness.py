@@ -45,8 +45,11 @@ class Daemon:
         self.state = os.path.join(workdir, "state")
         self.config = os.path.join(workdir, f"{name}.toml")
         self.log = os.path.join(workdir, f"{name}.log")
+        body = config_body.format(socket=self.socket, state=self.state)
+        if "[plc]" not in body:
+            body += "\n[plc]\nport = 0   # any free port: tests run side by side\n"
         with open(self.config, "w") as f:
-            f.write(config_body.format(socket=self.socket, state=self.state))
+            f.write(body)
         self.proc = None
 
     def start(self, wait=10.0):
