@@ -20,7 +20,8 @@ set(MWD_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-pymod
 foreach(t plc_tcp plc_robustness plc_rtu plc_listening)
   add_test(NAME integration.${t}
            COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py
-                   --probe $<TARGET_FILE:plc_server_probe> --mwdd $<TARGET_FILE:mwdd>)
+                   --probe $<TARGET_FILE:plc_server_probe> --mwdd $<TARGET_FILE:mwdd>
+                   --mwd-sim $<TARGET_FILE:mwd-sim>)
   set_tests_properties(integration.${t} PROPERTIES LABELS integration TIMEOUT 120)
 endforeach()
 

@@ -15,6 +15,7 @@ from plc_harness import *  # noqa: F401,F403
 ap = argparse.ArgumentParser()
 ap.add_argument("--probe", required=True)
 ap.add_argument("--mwdd", required=True)
+ap.add_argument("--mwd-sim")  # given to every PLC test; used by plc_tcp
 args = ap.parse_args()
 c = Checks()
 

@@ -14,6 +14,7 @@ from pymodbus.client import ModbusTcpClient
 ap = argparse.ArgumentParser()
 ap.add_argument("--probe", required=True)
 ap.add_argument("--mwdd", required=True)
+ap.add_argument("--mwd-sim", required=True)
 args = ap.parse_args()
 c = Checks()
 
@@ -152,18 +153,19 @@ try:
 finally:
     p.stop()
 
-# --- through the daemon, once it serves the map ---------------------------------------
-daemon_src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "daemon", "daemon.cpp")
-if "PlcServer" not in open(daemon_src).read():
-    print("skip daemon: daemon/daemon.cpp does not serve the PLC map yet", flush=True)
-else:
+# --- through the daemon, reading mwd-sim over Modbus-RTU while it rotates -------------
+from mwdd_harness import DEFAULT_SCALES, start_rtu_sim  # noqa: E402
+if True:
     port = free_port()
-    d = Daemon(args.mwdd, workdir("mwdd-plc-"), """
+    wd = workdir("mwdd-plc-")
+    sim, pty = start_rtu_sim(args.mwd_sim, wd, "--baud", "115200", "--scenario", "demo", "--rpm", "20")
+    d = Daemon(args.mwdd, wd, """
 [link]
-kind = "sim"
-[sim]
-scenario = "demo"
-rate_hz = 50
+kind = "rtu"
+[rtu]
+device = "%s"
+baud = 115200
+poll_rate_hz = 50
 [reference]
 mode = "fixed"
 azimuth_deg = 30.0
@@ -173,7 +175,7 @@ socket = "{socket}"
 directory = "{state}"
 [plc]
 port = %d
-""" % port)
+""" % (pty, port) + DEFAULT_SCALES)
     d.start()
     try:
         cl = Client(d.socket)
@@ -202,8 +204,15 @@ port = %d
         r = m.read_holding_registers(0, 10, slave=1).registers
         c.check("daemon: link up and data valid", r[STATUS] & (BIT_LINK_UP | BIT_DATA_VALID) == BIT_LINK_UP | BIT_DATA_VALID,
                 hex(r[STATUS]))
+        out = subprocess.run(["mbpoll", "-m", "tcp", "-p", str(port), "-a", "1", "-0", "-r", str(INC), "-c", "1", "-t", "4",
+                              "-1", "127.0.0.1"], capture_output=True, text=True, timeout=10).stdout
+        mm = re.search(r"\[%d\]:\s+(-?\d+)" % INC, out)
+        c.check("daemon: mbpoll reads the live inclination (about 9000)", mm and abs(int(mm.group(1)) - 9000) < 100,
+                out[-300:])
         m.close()
         cl.close()
     finally:
         d.stop()
+        sim.terminate()
+        sim.wait()
 c.finish()
