@@ -21,8 +21,8 @@ if(NOT MWD_SANITIZE)  # ASan binaries do not start inside User-Mode Linux
   set(e2e_env "MWD_E2E=${CMAKE_CURRENT_SOURCE_DIR}/daemon_e2e_test.py MWDD=$<TARGET_FILE:mwdd> MWDCTL=$<TARGET_FILE:mwdctl>")
   add_test(NAME vcan.daemon_e2e
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/drivers/can/vcan_run.sh
-                   ${CMAKE_CURRENT_SOURCE_DIR}/daemon_vcan_check.sh 170)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/daemon_vcan_check.sh 290)
   set_tests_properties(vcan.daemon_e2e PROPERTIES
-    LABELS "integration;vcan" TIMEOUT 180 RUN_SERIAL TRUE
+    LABELS "integration;vcan" TIMEOUT 300 RUN_SERIAL TRUE
     ENVIRONMENT "MWD_SIM=$<TARGET_FILE:mwd-sim>;CAN_PROBE=$<TARGET_FILE:can_link_probe>;MWD_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/vcan_daemon;MWD_GUEST_ENV=${e2e_env};MWDD=$<TARGET_FILE:mwdd>;MWDCTL=$<TARGET_FILE:mwdctl>;MWD_E2E=${CMAKE_CURRENT_SOURCE_DIR}/daemon_e2e_test.py")
 endif()

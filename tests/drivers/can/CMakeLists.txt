@@ -22,7 +22,8 @@ mwd_add_fuzzer(can_wire_fuzz SOURCES can_wire_fuzz.cpp LIBS mwd_can_wire)
 if(NOT MWD_SANITIZE)
   # check name, then the ctest timeout (the guest gets 10 s less, so a hung
   # guest is reported by the harness rather than killed by ctest).
-  foreach(check_timeout end_to_end:80 faults:110)
+  # Generous bounds: they catch a hung guest; on a loaded machine UML runs at a fraction of its speed.
+  foreach(check_timeout end_to_end:200 faults:300)
     string(REPLACE ":" ";" parts ${check_timeout})
     list(GET parts 0 check)
     list(GET parts 1 timeout)
