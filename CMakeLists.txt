@@ -25,6 +25,7 @@ pkg_check_modules(libmodbus REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
 include(cmake/Fuzzing.cmake)
 
 add_subdirectory(core)
+add_subdirectory(geo)
 add_subdirectory(drivers)
 add_subdirectory(tools/mwdctl)
 add_subdirectory(tools/mwd-sim)

@@ -89,7 +89,7 @@ if(MWD_DPKG_SHLIBDEPS AND MWD_FILE_PROGRAM)
 else()
   message(STATUS "Packaging: dpkg-shlibdeps or file not found; the .deb lists its library dependencies by hand")
   string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
-         ", libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libmodbus5 (>= 3.1.6), libsystemd0")
+         ", libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libmodbus5 (>= 3.1.6), libsystemd0, libgeographiclib23")
 endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils")
 

@@ -9,6 +9,8 @@ add_library(mwd_core STATIC
   sweep_fit.cpp
   frame_processor.cpp
   sensor_model.cpp
+  vector_model.cpp
+  geomagnetic_model.cpp
 )
 add_library(mwd::core ALIAS mwd_core)
 target_include_directories(mwd_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -2,7 +2,9 @@
 #include <cstring>
 #include <iostream>
 
+#include "tools/mwdctl/field_command.hpp"
 #include "tools/mwdctl/fit_command.hpp"
+#include "tools/mwdctl/vector_command.hpp"
 #include "tools/mwdctl/watch_command.hpp"
 
 namespace {
@@ -11,7 +13,9 @@ constexpr const char* kUsage =
     "commands:\n"
     "  fit FILE.csv   fit the error polynomial to a rotation sweep (mwdctl fit --help)\n"
     "  watch          live view of mwdd: surveys, sweep progress, refits, staleness\n"
-    "  status         one status report from mwdd\n";
+    "  status         one status report from mwdd\n"
+    "  vector FILE.csv  fit a tool-fixed magnetic bias to rotation sweeps (mwdctl vector --help)\n"
+    "  field          WMM2025 reference field and grid convergence at a site (mwdctl field --help)\n";
 }
 
 int main(int argc, char** argv) {
@@ -22,6 +26,8 @@ int main(int argc, char** argv) {
   const std::string_view command = argv[1];
   if (command == "fit") return mwd::tools::fit_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "watch") return mwd::tools::watch_main(argc - 2, argv + 2, std::cout, std::cerr);
+  if (command == "vector") return mwd::tools::vector_main(argc - 2, argv + 2, std::cout, std::cerr);
+  if (command == "field") return mwd::tools::field_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "status") return mwd::tools::status_main(argc - 2, argv + 2, std::cout, std::cerr);
   std::cerr << "mwdctl: unknown command '" << command << "'\n" << kUsage;
   return 2;
