@@ -1,4 +1,5 @@
 #include "daemon/plc/plc_tcp_server.hpp"
+#include "daemon/send_pending.hpp"
 
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -163,22 +164,18 @@ bool PlcTcpServer::serve_frames(Client& c, const std::uint8_t* data, std::size_t
 }
 
 bool PlcTcpServer::write_some(Client& c) noexcept {
-  while (c.out_off < c.out.size()) {
-    const ssize_t n = ::send(c.fd, c.out.data() + c.out_off, c.out.size() - c.out_off, MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (n > 0) {
-      c.out_off += static_cast<std::size_t>(n);
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+  switch (send_pending(c.fd, c.out, c.out_off)) {
+    case SendResult::would_block:
       if (!c.want_write) {
         c.want_write = true;
         loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP | EPOLLOUT);
       }
       return true;
-    }
-    drop(c.fd);
-    return false;
+    case SendResult::peer_gone:
+      drop(c.fd);
+      return false;
+    case SendResult::done:
+      break;
   }
   c.out.clear();
   c.out_off = 0;
