@@ -11,6 +11,10 @@ add_library(mwd_core STATIC
   sensor_model.cpp
   vector_model.cpp
   geomagnetic_model.cpp
+  station_survey.cpp
+  sweep_frames.cpp
+  vector_tracker.cpp
+  survey_qc.cpp
 )
 add_library(mwd::core ALIAS mwd_core)
 target_include_directories(mwd_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -17,10 +17,15 @@ void StationTolerance::validate() const {
 }
 
 const char* to_string(InstallResult r) noexcept {
-  return r == InstallResult::installed
-             ? "installed"
-             : "refused: a sweep-mean fit may not replace a fit made with a given reference at "
-               "the same station";
+  switch (r) {
+    case InstallResult::installed: return "installed";
+    case InstallResult::refused_would_replace_given_reference:
+      return "refused: a sweep-mean fit may not replace a fit made with a given reference at "
+             "the same station";
+    case InstallResult::refused_vector_basis:
+      return "refused: the fit was made on top of a vector model that is not in force";
+  }
+  return "unknown";
 }
 
 Compensator::Compensator(const StationTolerance& tolerance) : tol_(tolerance) {

@@ -42,6 +42,9 @@ struct ActiveFit {
   double residual_after_rms_deg = 0.0;
   double residual_after_max_deg = 0.0;
   std::uint64_t samples = 0;
+  // The vector solution the polynomial was fitted on top of (its azimuths
+  // were those of h - b); 0 when it was fitted to the raw azimuths.
+  std::uint64_t vector_id = 0;
 };
 
 struct Correction {
@@ -56,6 +59,8 @@ enum class InstallResult : std::uint8_t {
   // A sweep-mean fit must not replace a fit made against a given reference at
   // the same station: it would bring the constant error back.
   refused_would_replace_given_reference,
+  // A saved fit made on top of a vector solution that is not in force.
+  refused_vector_basis,
 };
 const char* to_string(InstallResult r) noexcept;
 

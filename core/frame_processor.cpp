@@ -33,6 +33,17 @@ void ProcessorConfig::validate() const {
     throw std::invalid_argument("north.declination_deg must be in [-180, 180]");
   if (!std::isfinite(north.grid_convergence_deg) || std::abs(north.grid_convergence_deg) > 10.0)
     throw std::invalid_argument("north.grid_convergence_deg must be in [-10, 10]");
+  qc.validate();
+  if (reference_field) {
+    if (!std::isfinite(reference_field->total) || !(reference_field->total > 0.0))
+      throw std::invalid_argument("field.total_nt must be a positive number");
+    if (!std::isfinite(reference_field->dip_deg) || std::abs(reference_field->dip_deg) >= 90.0)
+      throw std::invalid_argument("field.dip_deg must be in (-90, 90)");
+    if (vector_enabled) vector.validate();
+  }
+  if (reference_mode == ReferenceMode::vector && !(reference_field && vector_enabled))
+    throw std::invalid_argument(
+        "reference.mode = \"vector\" needs a reference field ([field]) and the vector model enabled");
 }
 
 const char* to_string(FitEvent e) noexcept {
@@ -60,6 +71,10 @@ FrameProcessor::FrameProcessor(const ProcessorConfig& config)
       collector_(config_.sweep),
       reference_(config_.reference_mode),
       last_inclination_deg_(std::numeric_limits<double>::quiet_NaN()) {
+  if (config_.reference_field && config_.vector_enabled) {
+    tracker_.emplace(config_.vector, *config_.reference_field);
+    frames_.emplace(config_.sweep.sectors, config_.vector.frames_per_sector);
+  }
   if (config_.reference_azimuth_deg)
     reference_.give(*config_.reference_azimuth_deg, last_inclination_deg_,
                     config_.station.inclination_deg);
@@ -69,22 +84,64 @@ void FrameProcessor::give_reference(double azimuth_deg) noexcept {
   reference_.give(azimuth_deg, last_inclination_deg_, config_.station.inclination_deg);
 }
 
+void FrameProcessor::restore_vector(const VectorSolution& solution) noexcept {
+  if (tracker_) tracker_->restore(solution);
+}
+
 InstallResult FrameProcessor::restore(const ActiveFit& fit) noexcept {
+  // A polynomial fitted on top of a vector solution is only valid with that
+  // solution; without it (model disabled, or not restored) it is dropped.
+  if (fit.vector_id != 0 && !(tracker_ && tracker_->solution().valid && tracker_->solution().id == fit.vector_id))
+    return InstallResult::refused_vector_basis;
   const InstallResult r = compensator_.install(fit);
   if (r == InstallResult::installed && fit.id >= next_fit_id_) next_fit_id_ = fit.id + 1;
   return r;
 }
 
-FitEvent FrameProcessor::refit(const Frame& frame) noexcept {
+VectorEvent FrameProcessor::solve_vector(const Frame& frame) noexcept {
   const Sweep& sweep = collector_.sweep();
-  last_fit_ = fit_sweep(sweep, reference_.for_sweep(sweep), config_.sweep.order,
+  try {
+    return tracker_->add_sweep(frames_->to_vector_sweep(), sweep.inclination_deg,
+                               sweep.azimuth_raw_mean_deg, frame.utc_ns);
+  } catch (const std::bad_alloc&) {
+    // Once per sweep the solve needs memory; without it the sweep is not solved.
+    return VectorEvent::failed;
+  }
+}
+
+FitEvent FrameProcessor::refit(const Frame& frame, VectorEvent vector_event) noexcept {
+  const Sweep& collected = collector_.sweep();
+  // In vector mode the polynomial is fitted to the vector-corrected azimuths
+  // against the vector model's station azimuth: it removes what the vector
+  // model leaves at this station. Without a solution it falls back (and says so).
+  const bool vector_mode = config_.reference_mode == ReferenceMode::vector;
+  const bool vector_basis = vector_mode && tracker_ && tracker_->solution().valid;
+  const Sweep sweep = vector_basis
+                          ? frames_->corrected_sweep(collected, tracker_->solution().bias, config_.survey)
+                          : collected;
+  double vector_azimuth = std::numeric_limits<double>::quiet_NaN();
+  const char* why = nullptr;
+  if (vector_basis) {
+    vector_azimuth = vector_event == VectorEvent::installed ? tracker_->last_station_azimuth_deg()
+                                                            : sweep.azimuth_raw_mean_deg;
+  } else if (vector_mode && tracker_ && !tracker_->last_reason().empty()) {
+    why = tracker_->last_reason().c_str();  // lives until the next sweep
+  }
+  last_fit_ = fit_sweep(sweep, reference_.for_sweep(sweep, vector_azimuth, why), config_.sweep.order,
                         config_.fit_limits);
+  // A polynomial made on an older basis is meaningless on top of a new vector solution.
+  const std::uint64_t basis_id = vector_basis ? tracker_->solution().id : 0;
+  const auto drop_outdated = [&] {
+    if (compensator_.has_fit() && compensator_.fit().vector_id != basis_id && vector_mode) compensator_.clear();
+  };
   if (!last_fit_.fit.ok()) {
     ++fits_refused_;
+    drop_outdated();
     return FitEvent::refused_fit;
   }
   if (last_fit_.fit.residual_rms > config_.max_fit_residual_rms_deg) {
     ++fits_refused_;
+    drop_outdated();
     return FitEvent::refused_residual;
   }
   ActiveFit fit;
@@ -101,8 +158,10 @@ FitEvent FrameProcessor::refit(const Frame& frame) noexcept {
   fit.residual_after_max_deg = last_fit_.fit.residual_max_abs;
   fit.residual_after_rms_deg = last_fit_.fit.residual_rms;
   fit.samples = sweep.samples;
+  fit.vector_id = basis_id;
   if (compensator_.install(fit) != InstallResult::installed) {
     ++fits_refused_;
+    drop_outdated();
     return FitEvent::refused_given_reference;
   }
   ++next_fit_id_;
@@ -116,20 +175,60 @@ ProcessedFrame FrameProcessor::process(const Frame& frame) noexcept {
   out.frame = frame;
   out.survey = compute_survey(frame.g, frame.h, config_.survey);
   if (out.survey.ok()) last_inclination_deg_ = out.survey.inclination_deg;
-  out.correction = compensator_.correct(out.survey);
+  if (tracker_ && tracker_->solution().valid) {
+    out.has_vector = true;
+    out.vector_survey = compute_survey(frame.g, frame.h - tracker_->solution().bias, config_.survey);
+  }
+
+  // The polynomial applies to the azimuths it was fitted to: the vector-corrected
+  // ones when it was made on top of a vector solution, else the raw ones.
+  const bool on_vector = compensator_.has_fit() && compensator_.fit().vector_id != 0 && out.has_vector;
+  out.correction = compensator_.correct(on_vector ? out.vector_survey : out.survey);
   if (out.correction.stale && !was_stale_) reference_.station_left();
   was_stale_ = out.correction.stale;
+  if (on_vector) {
+    out.model = CorrectionModel::vector_polynomial;
+    if (out.correction.stale) {
+      // Away from the fit's station only the vector model carries.
+      out.model = CorrectionModel::vector;
+      out.correction.delta_deg = 0.0;
+      out.correction.azimuth_deg = out.vector_survey.azimuth_deg;
+    }
+  } else if (config_.reference_mode == ReferenceMode::vector && out.has_vector) {
+    out.model = CorrectionModel::vector;
+    out.correction.delta_deg = 0.0;
+    out.correction.azimuth_deg = out.vector_survey.azimuth_deg;
+  } else if (out.correction.has_fit) {
+    out.model = CorrectionModel::polynomial;
+  }
 
   out.sweep_event = collector_.add(out.survey, frame.mono_ns);
-  if (out.sweep_event == SweepEvent::complete) out.fit_event = refit(frame);
+  if (frames_) {
+    // The frame store mirrors the collector's open sweep.
+    if (is_restart(out.sweep_event)) frames_->reset();
+    if (out.sweep_event == SweepEvent::added || out.sweep_event == SweepEvent::complete ||
+        is_restart(out.sweep_event))
+      frames_->add(collector_.sector_of(out.survey.toolface_deg), frame.g, frame.h);
+  }
+  if (out.sweep_event == SweepEvent::complete) {
+    if (tracker_) out.vector_event = solve_vector(frame);
+    out.fit_event = refit(frame, out.vector_event);
+    if (frames_) frames_->reset();
+  }
   out.sectors_filled = collector_.sectors_filled();
   out.sectors = collector_.sectors();
+
+  const Survey& field_survey = out.has_vector ? out.vector_survey : out.survey;
+  out.qc = check_survey_qc(out.survey.total_gravity, field_survey.total_field, field_survey.dip_deg,
+                           config_.reference_field, config_.qc);
 
   const NorthReference& n = config_.north;
   out.azimuth_raw_true_deg = n.to_true(out.survey.azimuth_deg);
   out.azimuth_raw_grid_deg = n.to_grid(out.survey.azimuth_deg);
   out.azimuth_true_deg = n.to_true(out.correction.azimuth_deg);
   out.azimuth_grid_deg = n.to_grid(out.correction.azimuth_deg);
+  out.azimuth_vector_true_deg = n.to_true(out.vector_survey.azimuth_deg);
+  out.azimuth_vector_grid_deg = n.to_grid(out.vector_survey.azimuth_deg);
   return out;
 }
 

@@ -10,10 +10,15 @@
 #include "core/compensator.hpp"
 #include "core/frame.hpp"
 #include "core/reference_azimuth.hpp"
+#include "core/sensor_model.hpp"
+#include "core/station_survey.hpp"
 #include "core/survey.hpp"
+#include "core/survey_qc.hpp"
 #include "core/sweep_collector.hpp"
 #include "core/sweep_fit.hpp"
+#include "core/sweep_frames.hpp"
 #include "core/trig_polynomial.hpp"
+#include "core/vector_tracker.hpp"
 
 namespace mwd {
 
@@ -34,6 +39,12 @@ struct ProcessorConfig {
   ReferenceMode reference_mode = ReferenceMode::fixed;
   std::optional<double> reference_azimuth_deg;  // known azimuth for the first station
   NorthReference north;
+  // The reference field at the rig (total in the magnetometer's units, dip):
+  // it enables the field and dip QC and, with vector_enabled, the vector model.
+  std::optional<EarthField> reference_field;
+  bool vector_enabled = true;
+  VectorTrackerConfig vector;
+  QcLimits qc;
 
   void validate() const;  // throws std::invalid_argument naming the setting
 };
@@ -59,6 +70,14 @@ struct ProcessedFrame {
   int sectors_filled = 0;
   int sectors = 0;
   FitEvent fit_event = FitEvent::none;
+  // The vector model: the survey of h - b when a solution is in force.
+  bool has_vector = false;
+  Survey vector_survey;
+  double azimuth_vector_true_deg = 0.0;
+  double azimuth_vector_grid_deg = 0.0;
+  VectorEvent vector_event = VectorEvent::none;  // a sweep was solved on this frame
+  CorrectionModel model = CorrectionModel::none;  // what correction.azimuth_deg is
+  SurveyQc qc;
 };
 
 class FrameProcessor {
@@ -71,7 +90,9 @@ class FrameProcessor {
   // A known azimuth for the next sweep at the current station (calibrate command).
   void give_reference(double azimuth_deg) noexcept;
   // Restores a fit saved before a restart; it is treated as any installed fit.
+  // A fit made on top of a vector solution needs that solution restored first.
   InstallResult restore(const ActiveFit& fit) noexcept;
+  void restore_vector(const VectorSolution& solution) noexcept;
 
   const ProcessorConfig& config() const noexcept { return config_; }
   const Compensator& compensator() const noexcept { return compensator_; }
@@ -80,16 +101,21 @@ class FrameProcessor {
   // The sweep and fit of the last completed sweep, accepted or not.
   const Sweep& last_sweep() const noexcept { return collector_.sweep(); }
   const SweepFit& last_sweep_fit() const noexcept { return last_fit_; }
+  // The vector model, when a reference field is configured (else nullptr).
+  const VectorTracker* vector() const noexcept { return tracker_ ? &*tracker_ : nullptr; }
   std::uint64_t fits_installed() const noexcept { return fits_installed_; }
   std::uint64_t fits_refused() const noexcept { return fits_refused_; }
 
  private:
-  FitEvent refit(const Frame& frame) noexcept;
+  FitEvent refit(const Frame& frame, VectorEvent vector_event) noexcept;
+  VectorEvent solve_vector(const Frame& frame) noexcept;
 
   ProcessorConfig config_;
   Compensator compensator_;
   SweepCollector collector_;
   ReferenceAzimuth reference_;
+  std::optional<VectorTracker> tracker_;
+  std::optional<SweepFrameStore> frames_;  // the open sweep's frames, for the vector model
   SweepFit last_fit_{};
   double last_inclination_deg_;
   bool was_stale_ = false;

@@ -7,12 +7,18 @@
 namespace mwd {
 
 const char* to_string(ReferenceMode m) noexcept {
-  return m == ReferenceMode::fixed ? "fixed" : "sweep-mean";
+  switch (m) {
+    case ReferenceMode::fixed: return "fixed";
+    case ReferenceMode::sweep_mean: return "sweep-mean";
+    case ReferenceMode::vector: return "vector";
+  }
+  return "unknown";
 }
 
 std::optional<ReferenceMode> parse_reference_mode(std::string_view s) noexcept {
   if (s == "fixed") return ReferenceMode::fixed;
   if (s == "sweep-mean") return ReferenceMode::sweep_mean;
+  if (s == "vector") return ReferenceMode::vector;
   return std::nullopt;
 }
 
@@ -26,7 +32,8 @@ void ReferenceAzimuth::give(double azimuth_deg, double inclination_deg,
 
 void ReferenceAzimuth::station_left() noexcept { given_.reset(); }
 
-SweepReference ReferenceAzimuth::for_sweep(const Sweep& sweep) noexcept {
+SweepReference ReferenceAzimuth::for_sweep(const Sweep& sweep, double vector_azimuth_deg,
+                                           const char* vector_unusable_reason) noexcept {
   SweepReference r;
   r.azimuth_deg = sweep.azimuth_raw_mean_deg;
   r.mode = ReferenceMode::sweep_mean;
@@ -43,6 +50,13 @@ SweepReference ReferenceAzimuth::for_sweep(const Sweep& sweep) noexcept {
     // Bound to this station from now on; station_left() ends it.
     inclination_known_ = true;
     given_inclination_deg_ = sweep.inclination_deg;
+  } else if (mode_ == ReferenceMode::vector && std::isfinite(vector_azimuth_deg)) {
+    r.azimuth_deg = wrap_360(vector_azimuth_deg);
+    r.mode = ReferenceMode::vector;
+  } else if (mode_ == ReferenceMode::vector && r.fallback_reason == nullptr) {
+    r.fallback_reason = vector_unusable_reason != nullptr
+                            ? vector_unusable_reason
+                            : "no usable vector model for this sweep; fitted against the sweep mean";
   } else if (mode_ == ReferenceMode::fixed && r.fallback_reason == nullptr) {
     r.fallback_reason = "no reference azimuth given for this station; fitted against the sweep mean";
   }

@@ -8,12 +8,16 @@
 //   sweep_mean  the circular mean of the sweep's raw azimuths. It removes the
 //               toolface-dependent part of the error but cannot see the
 //               constant part: the polynomial has nothing to measure it against.
-//
-// The enum is the extension point: a physics-based mode (a vector model of
-// the interference against a reference field) slots in beside these.
+//   vector      the station azimuth the vector interference model estimates
+//               against the reference field (core/vector_tracker.hpp). The
+//               polynomial is then fitted to the vector-corrected azimuths
+//               and removes what the vector model leaves at that station.
+//               Without a usable vector solution it falls back to the sweep
+//               mean, and says why. A given azimuth still takes precedence.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string_view>
 
@@ -21,7 +25,7 @@
 
 namespace mwd {
 
-enum class ReferenceMode : std::uint8_t { fixed, sweep_mean };
+enum class ReferenceMode : std::uint8_t { fixed, sweep_mean, vector };
 const char* to_string(ReferenceMode m) noexcept;
 std::optional<ReferenceMode> parse_reference_mode(std::string_view s) noexcept;
 
@@ -43,8 +47,12 @@ class ReferenceAzimuth {
   // (beyond tolerance_deg) is another station and does not get it.
   void give(double azimuth_deg, double inclination_deg, double tolerance_deg) noexcept;
 
-  // The reference for a completed sweep.
-  SweepReference for_sweep(const Sweep& sweep) noexcept;
+  // The reference for a completed sweep. vector_azimuth_deg is the vector
+  // model's estimate of the station's azimuth (NaN when there is none); it is
+  // used in vector mode when no azimuth was given. vector_unusable_reason says
+  // why there is none (for the fallback reason).
+  SweepReference for_sweep(const Sweep& sweep, double vector_azimuth_deg = std::numeric_limits<double>::quiet_NaN(),
+                           const char* vector_unusable_reason = nullptr) noexcept;
 
   // The station the given reference belongs to went stale: it lapses.
   void station_left() noexcept;

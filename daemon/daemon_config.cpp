@@ -1,5 +1,7 @@
 #include "daemon/daemon_config.hpp"
 
+#include "geo/site_input.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -147,10 +149,33 @@ DaemonConfig read(ConfigReader& r) {
   p.fit_limits.max_condition = r.number("fit", "max_condition", p.fit_limits.max_condition, 1.0, 1e12);
   p.max_fit_residual_rms_deg = r.number("fit", "max_residual_rms_deg", p.max_fit_residual_rms_deg, 0.001, 90.0);
 
-  const std::string mode = r.string("reference", "mode", "fixed");
+  // The reference field decides the default mode: with one, the vector model
+  // gives every sweep its station azimuth (the recommended setting).
+  c.field = read_field_config(r, geo::current_decimal_year());
+  if (c.field.configured) p.reference_field = c.field.earth_field();
+  const std::string mode = r.string("reference", "mode", c.field.configured ? "vector" : "fixed");
   const auto m = parse_reference_mode(mode);
-  if (!m) r.fail("reference", "mode", "must be \"fixed\" or \"sweep-mean\", got \"" + mode + "\"");
+  if (!m) r.fail("reference", "mode", "must be \"fixed\", \"sweep-mean\" or \"vector\", got \"" + mode + "\"");
   p.reference_mode = *m;
+  p.vector_enabled = r.boolean("vector", "enabled", p.vector_enabled);
+  if (p.reference_mode == ReferenceMode::vector && !c.field.configured)
+    r.fail("reference", "mode",
+           "\"vector\" needs a reference field: give [field] latitude_deg and longitude_deg (WMM2025), "
+           "or total_nt and dip_deg");
+  if (p.reference_mode == ReferenceMode::vector && !p.vector_enabled)
+    r.fail("vector", "enabled", "reference.mode = \"vector\" needs the vector model");
+  VectorTrackerConfig& vc = p.vector;
+  vc.max_stations = static_cast<int>(r.integer("vector", "max_stations", vc.max_stations, 1, 20));
+  vc.frames_per_sector = static_cast<int>(r.integer("vector", "frames_per_sector", vc.frames_per_sector, 1, 4096));
+  vc.limits.max_bias_sigma_nt = r.number("vector", "max_bias_sigma_nt", vc.limits.max_bias_sigma_nt, 0.1, 100000.0);
+  vc.limits.max_azimuth_sigma_deg =
+      r.number("vector", "max_azimuth_sigma_deg", vc.limits.max_azimuth_sigma_deg, 0.001, 45.0);
+  vc.same_station_inclination_deg =
+      r.number("vector", "same_station_inclination_deg", vc.same_station_inclination_deg, 0.01, 20.0);
+  vc.same_station_azimuth_deg = r.number("vector", "same_station_azimuth_deg", vc.same_station_azimuth_deg, 0.01, 90.0);
+  p.qc.gravity_tolerance_g = r.number("qc", "gravity_tolerance_g", p.qc.gravity_tolerance_g, 0.0001, 0.4);
+  p.qc.field_tolerance_nt = r.number("qc", "field_tolerance_nt", p.qc.field_tolerance_nt, 1.0, 50000.0);
+  p.qc.dip_tolerance_deg = r.number("qc", "dip_tolerance_deg", p.qc.dip_tolerance_deg, 0.001, 45.0);
   double az = 0;
   if (r.optional_number("reference", "azimuth_deg", -360.0, 720.0, az)) p.reference_azimuth_deg = wrap_360(az);
 
@@ -160,8 +185,17 @@ DaemonConfig read(ConfigReader& r) {
   p.station.window_frames =
       static_cast<std::uint32_t>(r.integer("station", "window_frames", p.station.window_frames, 1, 100000));
 
-  p.north.declination_deg = r.number("north", "declination_deg", 0.0, -180.0, 180.0);
-  p.north.grid_convergence_deg = r.number("north", "grid_convergence_deg", 0.0, -10.0, 10.0);
+  // [north] values, when given, override what [field] derives (the model's
+  // declination, the UTM zone's convergence).
+  double north_value = 0.0;
+  if (r.optional_number("north", "declination_deg", -180.0, 180.0, north_value))
+    p.north.declination_deg = north_value;
+  else if (c.field.uses_model || c.field.reference.declination_source == FieldValueSource::configured)
+    p.north.declination_deg = c.field.reference.declination_deg;
+  if (r.optional_number("north", "grid_convergence_deg", -10.0, 10.0, north_value))
+    p.north.grid_convergence_deg = north_value;
+  else if (c.field.grid_convergence_deg)
+    p.north.grid_convergence_deg = *c.field.grid_convergence_deg;
 
   c.display.path = r.string("display", "socket", c.display.path);
   if (c.display.path.empty() || c.display.path.front() != '/')

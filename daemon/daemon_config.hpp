@@ -6,6 +6,7 @@
 #include <string>
 
 #include "daemon/display_server.hpp"
+#include "daemon/field_config.hpp"
 #include "daemon/log.hpp"
 #include "daemon/pipeline.hpp"
 #include "daemon/plc/plc_config.hpp"
@@ -26,6 +27,7 @@ struct DaemonConfig {
   drivers::rtu::RtuLinkConfig rtu;
   drivers::SimulatedLinkConfig sim;
   PipelineConfig pipeline;
+  FieldSetup field;  // the reference field as resolved at start-up
   DisplayConfig display;
   std::string state_directory = "/var/lib/mwdd";
   StatePolicy state;

@@ -12,6 +12,6 @@ target_include_directories(mwd_wmm_embedded PUBLIC ${PROJECT_SOURCE_DIR})
 
 # Debian 12's libgeographiclib-dev ships a pkg-config file, not a CMake package config.
 pkg_check_modules(geographiclib REQUIRED IMPORTED_TARGET geographiclib)
-add_library(mwd_geo STATIC grid_convergence.cpp)
+add_library(mwd_geo STATIC grid_convergence.cpp site_input.cpp)
 target_include_directories(mwd_geo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mwd_geo PRIVATE PkgConfig::geographiclib)

@@ -9,3 +9,8 @@ add_test(NAME cli.mwdctl_vector
          COMMAND ${CMAKE_COMMAND} -E env MWDCTL=$<TARGET_FILE:mwdctl> DATA=${MWD_DATA_DIR}
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/mwdctl_vector_test.sh)
 set_tests_properties(cli.mwdctl_vector PROPERTIES LABELS unit)
+
+# The vector model inside the per-frame processor (vector reference mode, joint solve, QC).
+add_executable(vector_mode_tests vector_mode_test.cpp)
+target_link_libraries(vector_mode_tests PRIVATE mwd::core mwd_test_support GTest::gtest_main)
+gtest_discover_tests(vector_mode_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -11,6 +11,7 @@
 
 #include "core/geomagnetic_model.hpp"
 #include "geo/grid_convergence.hpp"
+#include "geo/site_input.hpp"
 
 namespace mwd::tools {
 
@@ -24,22 +25,11 @@ struct FieldOptions {
   bool json = false;
 };
 
-class FieldDateError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
-
-// "2026.5" or "2026-07-02" to a decimal year; a calendar date counts its day
-// as the WMM software does: year + (day_of_year - 1) / days_in_year.
-// Throws FieldDateError.
-double parse_field_date(std::string_view text);
-
-// "31", "31N" or "31S"; a bare number takes its hemisphere from the latitude.
-// Throws std::invalid_argument.
-geo::UtmZone parse_utm_zone(std::string_view text, double latitude_deg);
-
-// Today as a decimal year, from the system clock (UTC).
-double current_decimal_year();
+// Site text (dates, UTM zones) is parsed by geo/site_input.hpp, shared with mwdd.
+using geo::FieldDateError;
+using geo::current_decimal_year;
+using geo::parse_field_date;
+using geo::parse_utm_zone;
 
 struct FieldReport {
   GeomagneticModel model;
