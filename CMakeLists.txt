@@ -26,6 +26,7 @@ include(cmake/Fuzzing.cmake)
 
 add_subdirectory(core)
 add_subdirectory(geo)
+add_subdirectory(survey_log)
 add_subdirectory(drivers)
 add_subdirectory(tools/mwdctl)
 add_subdirectory(tools/mwd-sim)

@@ -4,3 +4,4 @@ target_link_libraries(core_bench PRIVATE mwd::core mwd_test_support benchmark::b
 add_subdirectory(can)
 add_subdirectory(modbus)
 add_subdirectory(daemon)
+add_subdirectory(vector)

@@ -12,6 +12,7 @@ add_library(mwd_core STATIC
   vector_model.cpp
   geomagnetic_model.cpp
   station_survey.cpp
+  station_detector.cpp
   sweep_frames.cpp
   vector_tracker.cpp
   survey_qc.cpp

@@ -41,6 +41,9 @@ void ProcessorConfig::validate() const {
       throw std::invalid_argument("field.dip_deg must be in (-90, 90)");
     if (vector_enabled) vector.validate();
   }
+  if (station_surveys) still.validate();
+  if (!(max_frame_rate_hz > 0.0 && max_frame_rate_hz <= 10000.0))
+    throw std::invalid_argument("max_frame_rate_hz must be in (0, 10000]");
   if (reference_mode == ReferenceMode::vector && !(reference_field && vector_enabled))
     throw std::invalid_argument(
         "reference.mode = \"vector\" needs a reference field ([field]) and the vector model enabled");
@@ -75,6 +78,7 @@ FrameProcessor::FrameProcessor(const ProcessorConfig& config)
     tracker_.emplace(config_.vector, *config_.reference_field);
     frames_.emplace(config_.sweep.sectors, config_.vector.frames_per_sector);
   }
+  if (config_.station_surveys) detector_.emplace(config_.still, config_.max_frame_rate_hz);
   if (config_.reference_azimuth_deg)
     reference_.give(*config_.reference_azimuth_deg, last_inclination_deg_,
                     config_.station.inclination_deg);
@@ -82,6 +86,59 @@ FrameProcessor::FrameProcessor(const ProcessorConfig& config)
 
 void FrameProcessor::give_reference(double azimuth_deg) noexcept {
   reference_.give(azimuth_deg, last_inclination_deg_, config_.station.inclination_deg);
+}
+
+void FrameProcessor::request_survey(double md_m) noexcept {
+  if (detector_) detector_->request_survey(md_m);
+}
+
+// The averaged frame goes through the same computation as every frame,
+// without touching the running state (station window, sweep): a survey is
+// an observation, not a step of the pipeline.
+void FrameProcessor::take_station_survey(const AveragedFrame& a) noexcept {
+  StationSurvey& st = station_;
+  st = StationSurvey{};
+  st.utc_ns = a.last_utc_ns;
+  st.trigger = a.trigger;
+  st.md_m = a.md_m;
+  st.frames = a.frames;
+  st.g = a.g;
+  st.h = a.h;
+  const Survey raw = compute_survey(a.g, a.h, config_.survey);
+  st.inclination_deg = raw.inclination_deg;
+  st.azimuth_defined = raw.ok() && raw.azimuth_defined;
+  st.azimuth_raw_deg = raw.azimuth_deg;
+  st.toolface_deg = raw.toolface_deg;
+  st.toolface_kind = raw.toolface_kind;
+  st.total_gravity = raw.total_gravity;
+  Survey field = raw;
+  const bool has_vector = tracker_ && tracker_->solution().valid;
+  if (has_vector) {
+    field = compute_survey(a.g, a.h - tracker_->solution().bias, config_.survey);
+    st.azimuth_vector_deg = field.azimuth_deg;
+  }
+  st.total_field = field.total_field;
+  st.dip_deg = field.dip_deg;
+
+  // The best correction that holds here: a polynomial only at its own
+  // station (a stale one is not applied to a survey), else the vector model.
+  st.azimuth_compensated_deg = raw.azimuth_deg;
+  st.model = CorrectionModel::none;
+  if (compensator_.has_fit() && !compensator_.stale()) {
+    const ActiveFit& fit = compensator_.fit();
+    const bool on_vector = fit.vector_id != 0 && has_vector;
+    const Survey& basis = on_vector ? field : raw;
+    st.azimuth_compensated_deg = wrap_360(basis.azimuth_deg + fit.polynomial.evaluate_deg(basis.toolface_deg));
+    st.model = on_vector ? CorrectionModel::vector_polynomial : CorrectionModel::polynomial;
+    st.fit_id = fit.id;
+  } else if (has_vector) {
+    st.azimuth_compensated_deg = field.azimuth_deg;
+    st.model = CorrectionModel::vector;
+  }
+  st.azimuth_true_deg = config_.north.to_true(st.azimuth_compensated_deg);
+  st.azimuth_grid_deg = config_.north.to_grid(st.azimuth_compensated_deg);
+  st.qc = check_survey_qc(raw.total_gravity, field.total_field, field.dip_deg, config_.reference_field, config_.qc);
+  ++station_surveys_;
 }
 
 void FrameProcessor::restore_vector(const VectorSolution& solution) noexcept {
@@ -116,9 +173,10 @@ FitEvent FrameProcessor::refit(const Frame& frame, VectorEvent vector_event) noe
   // model leaves at this station. Without a solution it falls back (and says so).
   const bool vector_mode = config_.reference_mode == ReferenceMode::vector;
   const bool vector_basis = vector_mode && tracker_ && tracker_->solution().valid;
-  const Sweep sweep = vector_basis
-                          ? frames_->corrected_sweep(collected, tracker_->solution().bias, config_.survey)
-                          : collected;
+  fitted_sweep_ = vector_basis
+                     ? frames_->corrected_sweep(collected, tracker_->solution().bias, config_.survey)
+                     : collected;
+  const Sweep& sweep = fitted_sweep_;
   double vector_azimuth = std::numeric_limits<double>::quiet_NaN();
   const char* why = nullptr;
   if (vector_basis) {
@@ -217,6 +275,14 @@ ProcessedFrame FrameProcessor::process(const Frame& frame) noexcept {
   }
   out.sectors_filled = collector_.sectors_filled();
   out.sectors = collector_.sectors();
+
+  if (detector_) {
+    const StationEvent e = detector_->update(frame, out.survey);
+    if (e != StationEvent::none) {
+      take_station_survey(detector_->last());
+      out.station_survey = true;
+    }
+  }
 
   const Survey& field_survey = out.has_vector ? out.vector_survey : out.survey;
   out.qc = check_survey_qc(out.survey.total_gravity, field_survey.total_field, field_survey.dip_deg,

@@ -11,6 +11,7 @@
 #include "core/frame.hpp"
 #include "core/reference_azimuth.hpp"
 #include "core/sensor_model.hpp"
+#include "core/station_detector.hpp"
 #include "core/station_survey.hpp"
 #include "core/survey.hpp"
 #include "core/survey_qc.hpp"
@@ -45,6 +46,11 @@ struct ProcessorConfig {
   bool vector_enabled = true;
   VectorTrackerConfig vector;
   QcLimits qc;
+  // Station surveys: taken when the tool has been still (see core/station_detector.hpp)
+  // or on request. max_frame_rate_hz sizes the look-back of a requested survey.
+  bool station_surveys = true;
+  StillConfig still;
+  double max_frame_rate_hz = StationDetector::kDefaultMaxRateHz;
 
   void validate() const;  // throws std::invalid_argument naming the setting
 };
@@ -78,6 +84,7 @@ struct ProcessedFrame {
   VectorEvent vector_event = VectorEvent::none;  // a sweep was solved on this frame
   CorrectionModel model = CorrectionModel::none;  // what correction.azimuth_deg is
   SurveyQc qc;
+  bool station_survey = false;  // this frame completed a station survey: see last_station_survey()
 };
 
 class FrameProcessor {
@@ -89,6 +96,14 @@ class FrameProcessor {
 
   // A known azimuth for the next sweep at the current station (calibrate command).
   void give_reference(double azimuth_deg) noexcept;
+  // A station survey on the next frame, averaged over the last few frames;
+  // md_m is its measured depth (NaN: none given). Ignored when station surveys are off.
+  void request_survey(double md_m) noexcept;
+  // The last station survey (valid after process() returned station_survey).
+  // Its id is 0: the survey log numbers it.
+  const StationSurvey& last_station_survey() const noexcept { return station_; }
+  bool survey_pending() const noexcept { return detector_ && detector_->command_pending(); }
+  std::uint64_t station_surveys() const noexcept { return station_surveys_; }
   // Restores a fit saved before a restart; it is treated as any installed fit.
   // A fit made on top of a vector solution needs that solution restored first.
   InstallResult restore(const ActiveFit& fit) noexcept;
@@ -98,8 +113,10 @@ class FrameProcessor {
   const Compensator& compensator() const noexcept { return compensator_; }
   const SweepCollector& collector() const noexcept { return collector_; }
   const ReferenceAzimuth& reference() const noexcept { return reference_; }
-  // The sweep and fit of the last completed sweep, accepted or not.
-  const Sweep& last_sweep() const noexcept { return collector_.sweep(); }
+  // The sweep and fit of the last completed sweep, accepted or not. In vector
+  // mode the sweep is the one the polynomial was fitted to: its sector
+  // azimuths are those of h - b.
+  const Sweep& last_sweep() const noexcept { return fitted_sweep_; }
   const SweepFit& last_sweep_fit() const noexcept { return last_fit_; }
   // The vector model, when a reference field is configured (else nullptr).
   const VectorTracker* vector() const noexcept { return tracker_ ? &*tracker_ : nullptr; }
@@ -108,6 +125,7 @@ class FrameProcessor {
 
  private:
   FitEvent refit(const Frame& frame, VectorEvent vector_event) noexcept;
+  void take_station_survey(const AveragedFrame& a) noexcept;
   VectorEvent solve_vector(const Frame& frame) noexcept;
 
   ProcessorConfig config_;
@@ -116,7 +134,11 @@ class FrameProcessor {
   ReferenceAzimuth reference_;
   std::optional<VectorTracker> tracker_;
   std::optional<SweepFrameStore> frames_;  // the open sweep's frames, for the vector model
+  std::optional<StationDetector> detector_;
+  StationSurvey station_{};
+  std::uint64_t station_surveys_ = 0;
   SweepFit last_fit_{};
+  Sweep fitted_sweep_{};
   double last_inclination_deg_;
   bool was_stale_ = false;
   std::uint64_t fits_installed_ = 0;

@@ -16,6 +16,7 @@ add_library(mwdd_lib STATIC
   config_reader.cpp
   daemon_config.cpp
   field_config.cpp
+  station_survey_output.cpp
   daemon.cpp
   wits/wits_record.cpp
   wits/wits_output.cpp
@@ -23,7 +24,7 @@ add_library(mwdd_lib STATIC
 target_include_directories(mwdd_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mwdd_lib PUBLIC mwd::core mwd_tool_link mwd_sim_link mwd_can_link mwd_rtu_link
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::libsystemd Threads::Threads
-                      mwd_geo mwd_wmm_embedded)
+                      mwd_geo mwd_wmm_embedded mwd_survey_log)
 
 add_executable(mwdd main.cpp)
 target_link_libraries(mwdd PRIVATE mwdd_lib)

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <optional>
 #include <cstring>
 #include <stdexcept>
 
@@ -17,9 +19,11 @@
 #include "daemon/json_writer.hpp"
 #include "daemon/log.hpp"
 #include "daemon/plc/plc_server.hpp"
+#include "daemon/station_survey_output.hpp"
 #include "drivers/clock.hpp"
 #include "drivers/can/can_link.hpp"
 #include "drivers/modbus/rtu_link.hpp"
+#include "survey_log/survey_log.hpp"
 
 namespace mwd::daemon {
 
@@ -34,6 +38,11 @@ void make_directories(const std::string& path) {
         throw std::runtime_error("cannot create state directory " + partial + ": " + std::strerror(errno));
     }
   }
+}
+
+std::string format_error_line(std::string_view message) {
+  char buf[512];
+  return std::string(buf, format_error(message, "", buf, sizeof buf));
 }
 
 std::string reply_line(const char* cls, const char* key, double value, const char* note) {
@@ -64,11 +73,21 @@ class Daemon {
     log::set_min_level(config_.log_level);
     start_ns_ = clock_ns(CLOCK_MONOTONIC);
     make_directories(config_.state_directory);
+    if (!config_.field.summary.empty()) log::notice(config_.field.summary);
+    if (!config_.field.warning.empty()) log::warning("reference field: " + config_.field.warning);
+    survey_log_.emplace(config_.state_directory);  // throws naming the path
+    for (const std::string& w : survey_log_->open_report().warnings) log::warning(survey_log_->path() + ": " + w);
+    log::info(survey_log_->path() + ": " + std::to_string(survey_log_->open_report().records) +
+              " surveys; the next is " + std::to_string(survey_log_->next_id()));
     const StateStore::Loaded loaded = store_.load(clock_ns(CLOCK_REALTIME));
     if (!loaded.warning.empty()) log::warning(loaded.warning);
     if (loaded.state) {
-      if (pipeline_.restore(*loaded.state) == InstallResult::installed)
-        log::notice("restored fit " + std::to_string(loaded.state->fit.id) + " from " + store_.fit_path());
+      const InstallResult r = pipeline_.restore(*loaded.state);
+      if (r == InstallResult::installed)
+        log::notice("restored fit " + std::to_string(loaded.state->fit.id) + " from " + store_.fit_path() +
+                    (loaded.state->vector ? " with vector model " + std::to_string(loaded.state->vector->id) : ""));
+      else
+        log::warning("saved fit " + std::to_string(loaded.state->fit.id) + " not restored: " + to_string(r));
     }
 
     // Signals are handled by the loop, so every thread must have them blocked.
@@ -151,6 +170,12 @@ class Daemon {
                     " deg given by a display client for the next sweep");
         return reply_line("CALIBRATE", "reference_azimuth_deg", c.reference_azimuth_deg,
                           "applies to the next complete sweep at this station");
+      case DisplayCommand::Kind::survey:
+        if (!config_.pipeline.processor.station_surveys)
+          return format_error_line("station surveys are off ([station_survey] enabled = false)");
+        if (!pipeline_.request_survey(c.md_m))
+          return format_error_line("survey refused: 64 survey requests are already waiting for frames");
+        return reply_line("SURVEY_REQUEST", "md_m", c.md_m, "the survey follows as a STATION line once logged");
     }
     return {};
   }
@@ -168,11 +193,34 @@ class Daemon {
       if (++n % 256 == 0) display_.flush();  // keep client buffers short on a burst
     }
     display_.flush();
+    log_station_surveys();
     if (fit_seen) {
       if (auto fit = pipeline_.take_new_fit()) {
         std::string error;
         if (!store_.offer(*fit, clock_ns(CLOCK_MONOTONIC), error))
           log::limited(log::Level::error, "state-write", "could not save the fit: " + error);
+      }
+    }
+  }
+
+  // Each station survey is appended to the log (fsync) before it is
+  // announced: a STATION line with "logged":true means it is on disk.
+  void log_station_surveys() {
+    while (const StationSurvey* queued = pipeline_.station_surveys().begin_read()) {
+      StationSurvey s = *queued;
+      pipeline_.station_surveys().commit_read();
+      s.id = survey_log_->next_id();
+      std::string error;
+      const bool logged = survey_log_->append(s, error);
+      if (logged) log::notice(station_survey_summary(s));
+      else log::limited(log::Level::error, "survey-log", "survey not logged: " + error);
+      try {
+        display_.broadcast(format_station_line(s, logged, error));
+        display_.flush();
+        const Snapshot snap = station_survey_snapshot(s);
+        wits_.send_survey(snap, std::isfinite(s.md_m) ? std::optional<double>(s.md_m) : std::nullopt);
+      } catch (const std::bad_alloc&) {
+        log::limited(log::Level::error, "survey-out", "out of memory announcing a survey");
       }
     }
   }
@@ -243,6 +291,7 @@ class Daemon {
   DisplayServer display_;
   WitsOutput wits_;
   plc::PlcServer plc_;
+  std::optional<survey_log::SurveyLog> survey_log_;
   int sigfd_ = -1;
   std::int64_t start_ns_ = 0;
   std::uint64_t last_acq_beat_ = 0, last_proc_beat_ = 0;

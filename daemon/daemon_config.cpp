@@ -176,6 +176,14 @@ DaemonConfig read(ConfigReader& r) {
   p.qc.gravity_tolerance_g = r.number("qc", "gravity_tolerance_g", p.qc.gravity_tolerance_g, 0.0001, 0.4);
   p.qc.field_tolerance_nt = r.number("qc", "field_tolerance_nt", p.qc.field_tolerance_nt, 1.0, 50000.0);
   p.qc.dip_tolerance_deg = r.number("qc", "dip_tolerance_deg", p.qc.dip_tolerance_deg, 0.001, 45.0);
+  p.station_surveys = r.boolean("station_survey", "enabled", p.station_surveys);
+  StillConfig& still = p.still;
+  still.still_time_s = r.number("station_survey", "still_time_s", still.still_time_s, 0.5, 3600.0);
+  still.max_toolface_change_deg = r.number("station_survey", "max_toolface_change_deg", still.max_toolface_change_deg, 0.1, 90.0);
+  still.gravity_tolerance_g = r.number("station_survey", "gravity_tolerance_g", still.gravity_tolerance_g, 0.0001, 0.1);
+  still.max_gravity_axis_change_g =
+      r.number("station_survey", "max_gravity_axis_change_g", still.max_gravity_axis_change_g, 0.0001, 0.1);
+  still.command_window_s = r.number("station_survey", "command_window_s", still.command_window_s, 0.01, 10.0);
   double az = 0;
   if (r.optional_number("reference", "azimuth_deg", -360.0, 720.0, az)) p.reference_azimuth_deg = wrap_360(az);
 

@@ -43,6 +43,17 @@ ParsedCommand parse_display_command(std::string_view line) noexcept {
       if (!std::isfinite(v) || v < -360.0 || v > 720.0)
         return refuse("calibrate: \"reference_azimuth_deg\" must be an azimuth in degrees");
       p.command.reference_azimuth_deg = v;
+    } else if (name == "survey") {
+      // A station survey now, averaged over the last few frames; the depth is optional.
+      p.command.kind = DisplayCommand::Kind::survey;
+      const auto r = j.find("md_m");
+      if (r != j.end() && !r->is_null()) {
+        if (!r->is_number()) return refuse("survey: \"md_m\" must be a number (measured depth in metres)");
+        const double v = r->get<double>();
+        if (!std::isfinite(v) || v < 0.0 || v > 50000.0)
+          return refuse("survey: \"md_m\" must be a measured depth between 0 and 50000 m");
+        p.command.md_m = v;
+      }
     } else {
       return refuse("unknown command \"" + name.substr(0, 64) + "\"");
     }

@@ -2,20 +2,23 @@
 //   {"cmd":"status"}
 //   {"cmd":"watch","rate_hz":N}        N > 0 throttles SURVEY to N per second; 0 = every frame
 //   {"cmd":"calibrate","reference_azimuth_deg":30.0}
+//   {"cmd":"survey","md_m":1234.5}     a station survey now; md_m (measured depth) is optional
 // Unknown keys are ignored (forward compatibility); anything else is an error.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 
 namespace mwd::daemon {
 
 struct DisplayCommand {
-  enum class Kind : std::uint8_t { status, watch, calibrate };
+  enum class Kind : std::uint8_t { status, watch, calibrate, survey };
   Kind kind = Kind::status;
   double rate_hz = 0.0;
   double reference_azimuth_deg = 0.0;
+  double md_m = std::numeric_limits<double>::quiet_NaN();  // survey: NaN when no depth was given
 };
 
 struct ParsedCommand {

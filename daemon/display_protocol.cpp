@@ -61,6 +61,24 @@ std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* b
     w.field("toolface", s.toolface_deg, 3).field("toolface_kind", to_string(s.toolface_kind));
     w.field("gtf", s.gravity_toolface_deg, 3).field("mtf", s.magnetic_toolface_deg, 3);
     w.field("g", s.total_gravity, 5).field("b", s.total_field, 2).field("dip", s.dip_deg, 4);
+    if (p.has_vector && p.vector_survey.ok()) {
+      w.object("azi_vec").field("mag", p.vector_survey.azimuth_deg, 4).field("true", p.azimuth_vector_true_deg, 4)
+          .field("grid", p.azimuth_vector_grid_deg, 4).end();
+      w.field("b_vec", p.vector_survey.total_field, 2).field("dip_vec", p.vector_survey.dip_deg, 4);
+    } else {
+      w.null_field("azi_vec");
+    }
+    w.field("model", to_string(p.model));
+    // QC errors (measured minus expected); null where the check is not made.
+    const auto err = [&w](std::string_view key, const QcCheck& c, int decimals) {
+      if (c.checked) w.field(key, c.error(), decimals);
+      else w.null_field(key);
+    };
+    w.object("qc").field("pass", p.qc.pass());
+    err("g_err", p.qc.gravity, 5);
+    err("b_err", p.qc.field, 1);
+    err("dip_err", p.qc.dip, 3);
+    w.end();
   }
   if (p.correction.has_fit) w.field("fit_id", fit_id);
   else w.null_field("fit_id");
@@ -68,6 +86,9 @@ std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* b
       .field("azimuth_undefined", s.ok() && !s.azimuth_defined)
       .field("fit_stale", p.correction.has_fit && p.correction.stale)
       .field("no_fit", !p.correction.has_fit)
+      .field("qc_gravity", s.ok() && p.qc.gravity.checked && !p.qc.gravity.pass)
+      .field("qc_field", s.ok() && p.qc.field.checked && !p.qc.field.pass)
+      .field("qc_dip", s.ok() && p.qc.dip.checked && !p.qc.dip.pass)
       .end();
   w.end();
   return w.finish_line();
@@ -108,6 +129,42 @@ std::size_t format_fit(const FrameProcessor& proc, FitEvent event, std::int64_t 
   w.object("residual_before").field("max", sf.before_max_abs_deg, 4).field("rms", sf.before_rms_deg, 4).end();
   w.object("residual_after").field("max", sf.fit.residual_max_abs, 4).field("rms", sf.fit.residual_rms, 4).end();
   w.field("samples", sweep.samples).field("sectors", sweep.sectors);
+  w.end();
+  return w.finish_line();
+}
+
+std::size_t format_vector(const FrameProcessor& proc, VectorEvent event, std::int64_t utc_ns, char* buf,
+                          std::size_t cap) noexcept {
+  const VectorTracker* v = proc.vector();
+  if (v == nullptr) return 0;
+  const VectorFit& fit = v->last_fit();
+  char time[kUtcTextLength + 1];
+  format_utc(utc_ns, time);
+  JsonWriter w(buf, cap);
+  w.begin().field("class", "VECTOR").field("time", std::string_view(time, kUtcTextLength));
+  w.field("event", to_string(event)).field("accepted", event == VectorEvent::installed);
+  if (event != VectorEvent::installed) w.field("reason", v->last_reason());
+  if (fit.ok()) {
+    w.object("solve").field("bias_x", fit.bias.x(), 1).field("bias_y", fit.bias.y(), 1).field("bias_z", fit.bias.z(), 1)
+        .field("sigma_x", fit.bias_sigma.x(), 1).field("sigma_y", fit.bias_sigma.y(), 1)
+        .field("sigma_z", fit.bias_sigma.z(), 1).field("residual_rms", fit.residual_rms, 2)
+        .field("iterations", fit.iterations).field("weak", fit.weak)
+        .field("stations", static_cast<std::uint64_t>(fit.stations.size()));
+    // The newest station: the one this sweep was taken at.
+    const VectorStationResult& st = fit.stations.back();
+    w.field("inc", st.inclination_deg, 3).field("azi", st.azimuth_deg, 4).field("azi_sigma", st.azimuth_sigma_deg, 4);
+    w.end();
+  } else {
+    w.null_field("solve");
+  }
+  const VectorSolution& sol = v->solution();
+  if (sol.valid) {
+    w.object("in_force").field("id", sol.id).field("bias_x", sol.bias.x(), 1).field("bias_y", sol.bias.y(), 1)
+        .field("bias_z", sol.bias.z(), 1).field("stations", sol.stations).end();
+  } else {
+    w.null_field("in_force");
+  }
+  w.object("reference").field("total", v->reference().total, 1).field("dip", v->reference().dip_deg, 3).end();
   w.end();
   return w.finish_line();
 }

@@ -1,5 +1,6 @@
 // The display socket's protocol: newline-delimited JSON, one object per
-// line with a "class" (VERSION, SURVEY, FIT, SWEEP, STATUS, ERROR), after
+// line with a "class" (VERSION, SURVEY, FIT, VECTOR, SWEEP, STATUS, STATION,
+// ERROR), after
 // gpsd's model. docs/display-protocol.md is the reference.
 #pragma once
 
@@ -14,9 +15,9 @@
 namespace mwd::daemon {
 
 inline constexpr int kProtoMajor = 1;
-inline constexpr int kProtoMinor = 0;
+inline constexpr int kProtoMinor = 1;  // 1.1: vector model, QC, VECTOR and STATION lines
 
-enum class LineClass : std::uint8_t { version, survey, fit, sweep, status, error };
+enum class LineClass : std::uint8_t { version, survey, fit, sweep, status, error, vector, station };
 
 // One formatted line as it travels from the processing thread to the I/O loop.
 struct OutputLine {
@@ -60,6 +61,9 @@ std::size_t format_version(char* buf, std::size_t cap, std::string_view release)
 std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* buf, std::size_t cap) noexcept;
 std::size_t format_fit(const FrameProcessor& processor, FitEvent event, std::int64_t utc_ns, char* buf,
                        std::size_t cap) noexcept;
+// A vector model solve at the end of a sweep (installed, weak or failed).
+std::size_t format_vector(const FrameProcessor& processor, VectorEvent event, std::int64_t utc_ns, char* buf,
+                          std::size_t cap) noexcept;
 std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std::uint64_t samples, char* buf,
                          std::size_t cap) noexcept;
 std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noexcept;

@@ -141,8 +141,14 @@ bool DisplayServer::queue(Client& c, std::string_view bytes) noexcept {
     c.out_off = 0;
   }
   if (c.out.size() - c.out_off + bytes.size() > config_.client_buffer_bytes) {
-    drop(c.fd, true);
-    return false;
+    // Full: the client may have read since the last flush (a long drain of
+    // the output ring queues many lines before the loop sees EPOLLOUT), so
+    // try the socket once before calling it stuck.
+    if (!write_some(c)) return false;  // peer gone: already dropped
+    if (c.out.size() - c.out_off + bytes.size() > config_.client_buffer_bytes) {
+      drop(c.fd, true);
+      return false;
+    }
   }
   if (c.out_off > config_.client_buffer_bytes / 2) {
     c.out.erase(0, c.out_off);
@@ -208,7 +214,10 @@ void DisplayServer::flush() noexcept {
   for (auto it = clients_.begin(); it != clients_.end();) {
     Client& c = *it->second;
     ++it;
-    if (c.out_off < c.out.size() && !c.want_write) write_some(c);
+    // Clients waiting for EPOLLOUT too: during a burst the loop drains the
+    // output ring before it next looks at epoll, and their sockets may have
+    // room again by now (a send that finds none costs one EAGAIN).
+    if (c.out_off < c.out.size()) write_some(c);
   }
 }
 

@@ -50,7 +50,17 @@ std::string serialize_fit_state(const FitState& s) {
   fit["residual_before"] = {{"max_deg", f.residual_before_max_deg}, {"rms_deg", f.residual_before_rms_deg}};
   fit["residual_after"] = {{"max_deg", f.residual_after_max_deg}, {"rms_deg", f.residual_after_rms_deg}};
   fit["samples"] = f.samples;
+  fit["vector_id"] = f.vector_id;
   j["fit"] = fit;
+  if (s.vector && s.vector->valid) {
+    const VectorSolution& v = *s.vector;
+    j["vector"] = {{"id", v.id},
+                   {"bias", {v.bias.x(), v.bias.y(), v.bias.z()}},
+                   {"bias_sigma", {v.bias_sigma.x(), v.bias_sigma.y(), v.bias_sigma.z()}},
+                   {"stations", v.stations},
+                   {"residual_rms", v.residual_rms},
+                   {"utc_ns", v.utc_ns}};
+  }
   ordered_json sec = ordered_json::array();
   for (const SectorMean& m : s.sectors)
     sec.push_back({{"toolface_deg", m.toolface_deg},
@@ -109,8 +119,9 @@ FitStateLoad parse_fit_state(std::string_view bytes) noexcept {
       out.error = "not an mwdd fit state file";
       return out;
     }
-    if (!j.at("version").is_number_integer() || j.at("version").get<int>() != kFitStateVersion) {
-      out.error = "unsupported format version (this mwdd reads version " + std::to_string(kFitStateVersion) + ")";
+    const int version = j.at("version").is_number_integer() ? j.at("version").get<int>() : 0;
+    if (version < 1 || version > kFitStateVersion) {
+      out.error = "unsupported format version (this mwdd reads versions 1 to " + std::to_string(kFitStateVersion) + ")";
       return out;
     }
     FitState s;
@@ -141,6 +152,31 @@ FitStateLoad parse_fit_state(std::string_view bytes) noexcept {
     a.residual_after_max_deg = finite(f.at("residual_after"), "max_deg");
     a.residual_after_rms_deg = finite(f.at("residual_after"), "rms_deg");
     a.samples = f.at("samples").get<std::uint64_t>();
+    if (version >= 2) a.vector_id = f.at("vector_id").get<std::uint64_t>();
+    if (version >= 2 && j.contains("vector")) {
+      const auto& v = j.at("vector");
+      VectorSolution sol;
+      sol.valid = true;
+      sol.id = v.at("id").get<std::uint64_t>();
+      const auto vec3 = [](const nlohmann::json& a3) {
+        if (!a3.is_array() || a3.size() != 3) throw std::runtime_error("a vector needs 3 numbers");
+        Eigen::Vector3d out3;
+        for (std::size_t i = 0; i < 3; ++i) {
+          if (!a3[i].is_number() || !std::isfinite(a3[i].get<double>())) throw std::runtime_error("bad vector value");
+          out3[static_cast<Eigen::Index>(i)] = a3[i].get<double>();
+        }
+        return out3;
+      };
+      sol.bias = vec3(v.at("bias"));
+      sol.bias_sigma = vec3(v.at("bias_sigma"));
+      sol.stations = v.at("stations").get<int>();
+      sol.residual_rms = finite(v, "residual_rms");
+      sol.utc_ns = v.at("utc_ns").get<std::int64_t>();
+      if (sol.id == 0) throw std::runtime_error("vector solution id 0");
+      s.vector = sol;
+    }
+    if (a.vector_id != 0 && !(s.vector && s.vector->id == a.vector_id))
+      throw std::runtime_error("the fit was made on a vector solution the file does not hold");
     const auto& sec = j.at("sectors");
     if (!sec.is_array() || sec.size() > static_cast<std::size_t>(kMaxSectors))
       throw std::runtime_error("bad sector list");

@@ -10,14 +10,17 @@
 
 #include "core/compensator.hpp"
 #include "core/sweep_collector.hpp"
+#include "core/vector_tracker.hpp"
 
 namespace mwd::daemon {
 
-inline constexpr int kFitStateVersion = 1;
+// Version 2 adds the vector model's solution; version 1 files are still read.
+inline constexpr int kFitStateVersion = 2;
 
 struct FitState {
   ActiveFit fit;
   std::vector<SectorMean> sectors;
+  std::optional<VectorSolution> vector;  // the vector model in force, when there is one
 };
 
 std::string serialize_fit_state(const FitState& state);

@@ -1,7 +1,8 @@
 #include "daemon/pipeline.hpp"
 
-#include <poll.h>
+#include <linux/futex.h>
 #include <sys/eventfd.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <array>
@@ -21,11 +22,17 @@ void signal_eventfd(int fd) noexcept {
   (void)unused;
 }
 
-void drain_eventfd(int fd) noexcept {
-  std::uint64_t v;
-  ssize_t unused = ::read(fd, &v, sizeof v);
-  (void)unused;
+void futex_wait(std::atomic<std::uint32_t>& word, std::uint32_t expected, std::int64_t timeout_ns) noexcept {
+  const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
+  // Returns at once (EAGAIN) if word is no longer `expected`.
+  ::syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAIT_PRIVATE, expected, &ts, nullptr, 0);
 }
+
+void futex_wake(std::atomic<std::uint32_t>& word) noexcept {
+  ::syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAKE_PRIVATE, 1, nullptr, nullptr, 0);
+}
+
+static_assert(std::atomic<std::uint32_t>::is_always_lock_free && sizeof(std::atomic<std::uint32_t>) == 4);
 
 int make_eventfd() {
   const int fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
@@ -42,7 +49,8 @@ Pipeline::Pipeline(const PipelineConfig& config, std::unique_ptr<drivers::ToolLi
       frames_(config_.ring_frames),
       output_(config_.output_lines),
       calibrations_(16),
-      frames_efd_(make_eventfd()),
+      survey_requests_(64),
+      surveys_(64),
       output_efd_(make_eventfd()) {
   if (!link_) throw std::invalid_argument("pipeline needs a tool link");
   link_description_ = link_->describe();
@@ -50,11 +58,11 @@ Pipeline::Pipeline(const PipelineConfig& config, std::unique_ptr<drivers::ToolLi
 
 Pipeline::~Pipeline() {
   stop();
-  ::close(frames_efd_);
   ::close(output_efd_);
 }
 
 InstallResult Pipeline::restore(const FitState& state) {
+  if (state.vector) processor_.restore_vector(*state.vector);
   const InstallResult r = processor_.restore(state.fit);
   has_fit_ = processor_.compensator().has_fit();
   return r;
@@ -72,16 +80,33 @@ void Pipeline::start() {
 void Pipeline::stop() noexcept {
   if (!started_) return;
   stop_ = true;
-  signal_eventfd(frames_efd_);
+  wake_processing();
   if (acq_thread_.joinable()) acq_thread_.join();
   if (proc_thread_.joinable()) proc_thread_.join();
   link_->close();
   started_ = false;
 }
 
+bool Pipeline::request_survey(double md_m) noexcept {
+  if (!survey_requests_.push(md_m)) return false;
+  wake_processing();
+  return true;
+}
+
 void Pipeline::calibrate(double reference_azimuth_deg) noexcept {
   calibrations_.push(reference_azimuth_deg);
-  signal_eventfd(frames_efd_);
+  wake_processing();
+}
+
+// The producer half of the sleep handshake: the caller has published its
+// data (ring commit, a release store); the fence orders that before reading
+// the flag, pairing with the fence in processing_loop() between setting the
+// flag and re-checking the rings. Either the sleeper sees the data, or this
+// sees the flag. The exchange makes one waker per sleep.
+void Pipeline::wake_processing() noexcept {
+  std::atomic_thread_fence(std::memory_order_seq_cst);
+  if (proc_sleeping_.load(std::memory_order_relaxed) == 1 && proc_sleeping_.exchange(0) == 1)
+    futex_wake(proc_sleeping_);
 }
 
 std::optional<FitState> Pipeline::take_new_fit() {
@@ -120,7 +145,7 @@ void Pipeline::acquisition_loop() noexcept {
     std::size_t pushed = 0;
     for (std::size_t i = 0; i < n; ++i) pushed += frames_.push(batch[i]);
     if (pushed < n) ring_drops_.fetch_add(n - pushed, std::memory_order_relaxed);
-    if (pushed) signal_eventfd(frames_efd_);
+    if (pushed) wake_processing();
     // Link state for STATUS: copied a few times a second, not per frame.
     if ((++polls & 15) == 0 || n == 0) {
       const drivers::LinkCounters c = link_->counters();
@@ -147,6 +172,11 @@ struct SurveyCtx {
 struct FitCtx {
   const FrameProcessor* proc;
   FitEvent event;
+  std::int64_t utc_ns;
+};
+struct VectorCtx {
+  const FrameProcessor* proc;
+  VectorEvent event;
   std::int64_t utc_ns;
 };
 struct SweepCtx {
@@ -222,6 +252,7 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
         st.fit = processor_.compensator().fit();
         const auto sectors = processor_.last_sweep().sectors_view();
         st.sectors.assign(sectors.begin(), sectors.end());
+        if (const VectorTracker* v = processor_.vector(); v && v->solution().valid) st.vector = v->solution();
         std::lock_guard lock(fit_mutex_);
         new_fit_ = std::move(st);
       } catch (...) {
@@ -230,6 +261,23 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
     } else {
       fits_refused_.fetch_add(1, std::memory_order_relaxed);
     }
+  }
+  if (p.vector_event != VectorEvent::none) {
+    VectorCtx vctx{&processor_, p.vector_event, f.utc_ns};
+    emit(LineClass::vector, f.mono_ns,
+         [](void* c, char* b, std::size_t n) {
+           auto* s = static_cast<VectorCtx*>(c);
+           return format_vector(*s->proc, s->event, s->utc_ns, b, n);
+         },
+         &vctx);
+    fit_emitted_ = true;  // wake the I/O loop: rare and worth seeing at once
+  }
+  if (p.station_survey) {
+    // The I/O loop logs it (fsync) and then announces it: a survey is
+    // acknowledged only once it is on disk.
+    if (!surveys_.push(processor_.last_station_survey()))
+      log::limited(log::Level::error, "survey-queue", "station survey queue full: a survey was not logged");
+    fit_emitted_ = true;
   }
   publish_snapshot(p);
   has_fit_.store(p.correction.has_fit, std::memory_order_relaxed);
@@ -265,13 +313,20 @@ void Pipeline::publish_snapshot(const ProcessedFrame& p) noexcept {
   s.fit_residual_rms_deg = p.correction.has_fit ? processor_.compensator().fit().residual_after_rms_deg : 0.0;
   s.sectors_filled = p.sectors_filled;
   s.sectors = p.sectors;
+  s.has_vector = p.has_vector && p.vector_survey.ok();
+  s.azimuth_vector_deg = p.vector_survey.azimuth_deg;
+  s.azimuth_vector_true_deg = p.azimuth_vector_true_deg;
+  s.azimuth_vector_grid_deg = p.azimuth_vector_grid_deg;
+  s.qc_gravity_fail = p.qc.gravity.checked && !p.qc.gravity.pass;
+  s.qc_field_fail = p.qc.field.checked && !p.qc.field.pass;
+  s.qc_dip_fail = p.qc.dip.checked && !p.qc.dip.pass;
+  s.station_surveys = processor_.station_surveys();
   snapshot_.publish(s);
 }
 
 void Pipeline::processing_loop() noexcept {
   while (true) {
     proc_beat_.fetch_add(1, std::memory_order_relaxed);
-    drain_eventfd(frames_efd_);
     while (const double* az = calibrations_.begin_read()) {
       processor_.give_reference(*az);
       calibrations_.commit_read();
@@ -279,6 +334,13 @@ void Pipeline::processing_loop() noexcept {
     std::size_t n = 0;
     const bool wake = wake_every_frame_.load(std::memory_order_relaxed);
     while (const drivers::RawFrame* f = frames_.begin_read()) {
+      // One requested survey per frame: each request gets its own survey.
+      if (!processor_.survey_pending()) {
+        if (const double* md = survey_requests_.begin_read()) {
+          processor_.request_survey(*md);
+          survey_requests_.commit_read();
+        }
+      }
       process(*f);
       frames_.commit_read();
       if (++n == 512 && wake) {  // let the I/O loop start on a long burst
@@ -289,8 +351,13 @@ void Pipeline::processing_loop() noexcept {
     if ((n && wake) || fit_emitted_ || output_.size() > output_.capacity() / 2) signal_eventfd(output_efd_);
     fit_emitted_ = false;
     if (stop_.load(std::memory_order_relaxed) && frames_.size() == 0) break;
-    pollfd pfd{frames_efd_, POLLIN, 0};
-    ::poll(&pfd, 1, 100);
+    // Sleep until woken (or 100 ms, for the heartbeat). See wake_processing().
+    proc_sleeping_.store(1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    // Survey requests wait for frames, so they are no reason to stay awake.
+    if (frames_.size() == 0 && calibrations_.size() == 0 && !stop_.load(std::memory_order_relaxed))
+      futex_wait(proc_sleeping_, 1, 100'000'000);
+    proc_sleeping_.store(0, std::memory_order_relaxed);
   }
   signal_eventfd(output_efd_);
 }

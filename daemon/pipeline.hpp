@@ -6,7 +6,9 @@
 //                sweep, refit), and formats the output lines (SURVEY, SWEEP,
 //                FIT) into a second SPSC ring read by the I/O loop.
 // The I/O loop talks to the processing thread only through rings, an
-// eventfd and a mutex-guarded slot for a new fit (rare).
+// eventfd and a mutex-guarded slot for a new fit (rare). The acquisition
+// thread wakes the processing thread through a futex, and only when it is
+// actually asleep: a busy consumer costs the producer no system call.
 #pragma once
 
 #include <atomic>
@@ -51,6 +53,10 @@ class Pipeline {
   SpscRing<OutputLine>& output() noexcept { return output_; }
   int output_eventfd() const noexcept { return output_efd_; }
   void calibrate(double reference_azimuth_deg) noexcept;  // known azimuth for the next sweep
+  // A station survey on a coming frame (NaN: no depth); false when 64 are already waiting.
+  bool request_survey(double md_m) noexcept;
+  // Station surveys taken by the processing thread, for the I/O loop to log.
+  SpscRing<StationSurvey>& station_surveys() noexcept { return surveys_; }
   // With no display client the I/O loop need not wake for every frame: it
   // drains the output on its timer, and is woken at once only for a FIT.
   void set_output_wakeups(bool every_frame) noexcept { wake_every_frame_ = every_frame; }
@@ -70,6 +76,7 @@ class Pipeline {
   void processing_loop() noexcept;
   void process(const drivers::RawFrame& raw) noexcept;
   void publish_snapshot(const ProcessedFrame& p) noexcept;
+  void wake_processing() noexcept;  // any thread
   void emit(LineClass cls, std::int64_t mono_ns, std::size_t (*format)(void*, char*, std::size_t), void* ctx) noexcept;
 
   PipelineConfig config_;
@@ -78,7 +85,10 @@ class Pipeline {
   SpscRing<drivers::RawFrame> frames_;
   SpscRing<OutputLine> output_;
   SpscRing<double> calibrations_;
-  int frames_efd_ = -1;
+  SpscRing<double> survey_requests_;
+  SpscRing<StationSurvey> surveys_;
+  // 1 while the processing thread is (about to be) asleep in futex_wait.
+  alignas(64) std::atomic<std::uint32_t> proc_sleeping_{0};
   int output_efd_ = -1;
   std::atomic<bool> stop_{false};
   std::thread acq_thread_, proc_thread_;

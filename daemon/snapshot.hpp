@@ -39,6 +39,15 @@ struct Snapshot {
   double fit_residual_rms_deg = 0.0;
   int sectors_filled = 0;
   int sectors = 0;
+  // The vector model (azimuths of h - b) and the survey QC of this frame.
+  bool has_vector = false;
+  double azimuth_vector_deg = 0.0;       // magnetic
+  double azimuth_vector_true_deg = 0.0;
+  double azimuth_vector_grid_deg = 0.0;
+  bool qc_gravity_fail = false;
+  bool qc_field_fail = false;
+  bool qc_dip_fail = false;
+  std::uint64_t station_surveys = 0;     // station surveys taken since start
 };
 static_assert(std::is_trivially_copyable_v<Snapshot>);
 

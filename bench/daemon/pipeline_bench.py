@@ -7,10 +7,17 @@
               by a client, p50 / p99
   poll100     mwdd polling mwd-sim over Modbus-RTU on a pty at 100 Hz: CPU % of one core and RSS
 
-usage: pipeline_bench.py --mwdd BIN --mwd-sim BIN [--seconds S] [--rate HZ]
+  poll100c    the same with one display client reading every line (like `mwdctl watch`)
+
+The reading client is bench/daemon/display_reader (C++; --reader BIN): a Python
+client cannot read 150 MB/s of JSON and would itself be dropped.
+
+usage: pipeline_bench.py --mwdd BIN --mwd-sim BIN [--reader BIN] [--seconds S] [--rate HZ]
+                         [--ring N] [--out-lines N] [--client-buffer BYTES]
 """
 import argparse
 import datetime
+import json
 import os
 import socket
 import subprocess
@@ -63,65 +70,71 @@ def status_of(path):
     raise RuntimeError("no STATUS")
 
 
+def run_reader(args, sock, seconds, warmup, *extra):
+    out = subprocess.run([args.reader, sock, "--warmup", str(warmup), "--seconds", str(seconds), *extra],
+                         check=True, capture_output=True, text=True, timeout=seconds + warmup + 30).stdout
+    return json.loads(out)
+
+
 def throughput(args):
-    ring, out_lines, client_buffer = 65536, 65536, 16 << 20
+    ring, out_lines, client_buffer = args.ring, args.out_lines, args.client_buffer
     d = Daemon(args.mwdd, tempfile.mkdtemp(prefix="mwdd-bench-"),
                sim_config(args.rate, ring, out_lines, client_buffer)).start()
-    s = socket.socket(socket.AF_UNIX)
-    s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
-    s.connect(d.socket)
-    time.sleep(1.0)  # warm up
+    warmup = 1.0
+    reader = subprocess.Popen([args.reader, d.socket, "--warmup", str(warmup), "--seconds", str(args.seconds)],
+                              stdout=subprocess.PIPE, text=True)
+    time.sleep(warmup)
     before = status_of(d.socket)
     t0 = time.time()
-    nbytes = nlines = 0
-    buf = bytearray(1 << 20)
-    while time.time() - t0 < args.seconds:
-        n = s.recv_into(buf)
-        if n == 0:
-            break
-        nbytes += n
-        nlines += buf.count(b"\n", 0, n)
-    elapsed = time.time() - t0
+    time.sleep(args.seconds)
     after = status_of(d.socket)
-    s.close()
+    elapsed = time.time() - t0
+    r = json.loads(reader.communicate(timeout=30)[0])
+    threads = thread_cpu(d.proc.pid)
     d.stop()
     frames = after["frames"] - before["frames"]
     return {
-        "rate_hz": args.rate, "frames_per_s": frames / elapsed, "lines_read_per_s": nlines / elapsed,
-        "mb_per_s": nbytes / elapsed / 1e6, "ring_drops": after["ring_drops"] - before["ring_drops"],
+        "rate_hz": args.rate, "frames_per_s": frames / elapsed, "lines_read_per_s": r["lines_per_s"],
+        "mb_per_s": r["mb_per_s"], "ring_drops": after["ring_drops"] - before["ring_drops"],
         "output_drops": after["output_drops"] - before["output_drops"],
-        "clients_dropped": after["clients_dropped"], "ring": ring, "out_lines": out_lines,
-        "client_buffer": client_buffer,
+        "clients_dropped": after["clients_dropped"], "reader_eof": r["eof"], "seq_missing": r["seq_missing"],
+        "ring": ring, "out_lines": out_lines, "client_buffer": client_buffer, "threads": threads,
     }
 
 
+def thread_runtime_ns(pid):
+    """Time on a CPU per thread so far, in ns, from schedstat (exact, unlike the tick-sampled utime+stime)."""
+    out = {}
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            out[tid] = int(open(f"/proc/{pid}/task/{tid}/schedstat").read().split()[0])
+        except (OSError, ValueError, IndexError):
+            continue
+    return out
+
+
+def thread_cpu(pid):
+    """CPU seconds per thread so far (utime+stime), by thread name."""
+    out = {}
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            f = open(f"/proc/{pid}/task/{tid}/stat").read()
+        except OSError:
+            continue
+        name = f[f.index("(") + 1:f.rindex(")")]
+        rest = f.rsplit(")", 1)[1].split()
+        out[f"{name}:{tid}"] = (int(rest[11]) + int(rest[12])) / CLK_TCK
+    return out
+
+
 def latency(args):
-    d = Daemon(args.mwdd, tempfile.mkdtemp(prefix="mwdd-lat-"), sim_config(1000, 4096, 8192, 1 << 20)).start()
-    s = socket.socket(socket.AF_UNIX)
-    s.connect(d.socket)
-    lat = []
-    buf = b""
-    t0 = time.time()
-    while time.time() - t0 < args.seconds:
-        chunk = s.recv(65536)
-        now = time.time()
-        buf += chunk
-        *lines, buf = buf.split(b"\n")
-        for line in lines:
-            i = line.find(b'"time":"')
-            if not line.startswith(b'{"class":"SURVEY"') or i < 0:
-                continue
-            stamp = line[i + 8:i + 35].decode()
-            t = datetime.datetime.strptime(stamp, "%Y-%m-%dT%H:%M:%S.%fZ").replace(
-                tzinfo=datetime.timezone.utc).timestamp()
-            lat.append((now - t) * 1e3)
-    s.close()
+    d = Daemon(args.mwdd, tempfile.mkdtemp(prefix="mwdd-lat-"), sim_config(1000, 4096, 2048, 1 << 20)).start()
+    r = run_reader(args, d.socket, args.seconds, 1.0, "--latency")
     d.stop()
-    lat.sort()
-    return {"n": len(lat), "p50_ms": lat[len(lat) // 2], "p99_ms": lat[int(len(lat) * 0.99)], "max_ms": lat[-1]}
+    return {"n": r["latency_n"], "p50_ms": r["p50_ms"], "p99_ms": r["p99_ms"], "max_ms": r["max_ms"]}
 
 
-def poll100(args):
+def poll100(args, client=False):
     wd = tempfile.mkdtemp(prefix="mwdd-poll-")
     sim, pty = start_rtu_sim(args.mwd_sim, wd, "--baud", "115200", "--scenario", "demo")
     cfg = f"""
@@ -137,20 +150,31 @@ socket = "{{socket}}"
 directory = "{{state}}"
 """ + DEFAULT_SCALES
     d = Daemon(args.mwdd, wd, cfg).start()
+    reader = None
+    if client:
+        reader = subprocess.Popen([args.reader, d.socket, "--warmup", "0", "--seconds", str(args.seconds + 10)],
+                                  stdout=subprocess.PIPE, text=True)
     time.sleep(3.0)
 
     def cpu_ticks():
         f = open(f"/proc/{d.proc.pid}/stat").read().rsplit(")", 1)[1].split()
         return int(f[11]) + int(f[12])
-    c0, t0 = cpu_ticks(), time.time()
+    c0, t0, th0, r0 = cpu_ticks(), time.time(), thread_cpu(d.proc.pid), thread_runtime_ns(d.proc.pid)
     time.sleep(args.seconds)
-    c1, t1 = cpu_ticks(), time.time()
+    c1, t1, th1, r1 = cpu_ticks(), time.time(), thread_cpu(d.proc.pid), thread_runtime_ns(d.proc.pid)
     rss_kib = max(int(l.split()[1]) for l in open(f"/proc/{d.proc.pid}/status") if l.startswith("VmRSS"))
     hwm_kib = max(int(l.split()[1]) for l in open(f"/proc/{d.proc.pid}/status") if l.startswith("VmHWM"))
     st = status_of(d.socket)
+    if reader:
+        reader.kill()
+        reader.wait()
     d.stop()
     sim.terminate()
+    per_thread = {k: round((th1[k] - th0.get(k, 0.0)) / (t1 - t0) * 100.0, 2) for k in th1}
+    run_ns = sum(r1[k] - r0.get(k, 0) for k in r1)
     return {"cpu_percent": (c1 - c0) / CLK_TCK / (t1 - t0) * 100.0, "rss_mib": rss_kib / 1024,
+            "sched_percent": run_ns / 1e9 / (t1 - t0) * 100.0,
+            "threads": per_thread,
             "peak_rss_mib": hwm_kib / 1024, "frames": st["frames"], "timeouts": st["link"]["timeouts"]}
 
 
@@ -160,7 +184,12 @@ def main():
     ap.add_argument("--mwd-sim", required=True)
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--rate", type=float, default=500000.0)
-    ap.add_argument("--only", choices=["throughput", "latency", "poll100"])
+    ap.add_argument("--reader", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                                      "build", "release", "bench", "daemon", "display_reader"))
+    ap.add_argument("--ring", type=int, default=4096, help="pipeline.ring_frames for throughput")
+    ap.add_argument("--out-lines", type=int, default=2048, help="pipeline.output_lines for throughput")
+    ap.add_argument("--client-buffer", type=int, default=1 << 20, help="display.client_buffer_bytes for throughput")
+    ap.add_argument("--only", choices=["throughput", "latency", "poll100", "poll100c"])
     args = ap.parse_args()
     print(f"mwdd pipeline benchmark ({os.cpu_count()} cores, {args.seconds:.0f} s each)")
     if args.only in (None, "throughput"):
@@ -168,16 +197,21 @@ def main():
         print(f"throughput: source {r['rate_hz']:.0f} frames/s -> processed {r['frames_per_s']:.0f} frames/s, "
               f"client read {r['lines_read_per_s']:.0f} lines/s ({r['mb_per_s']:.1f} MB/s); ring drops "
               f"{r['ring_drops']}, output drops {r['output_drops']}, clients dropped {r['clients_dropped']} "
-              f"(ring {r['ring']} frames, output {r['out_lines']} lines, client buffer {r['client_buffer'] >> 20} MiB)")
+              f"(ring {r['ring']} frames, output {r['out_lines']} lines, client buffer {r['client_buffer'] / 2**20:g} MiB); "
+              f"reader: {r['seq_missing']} SURVEY seq missing, {'EOF (dropped)' if r['reader_eof'] else 'not dropped'}")
+        print(f"  thread CPU s: {r['threads']}")
     if args.only in (None, "latency"):
         r = latency(args)
         print(f"latency at 1 kHz: frame receive -> line read by a client: p50 {r['p50_ms']:.3f} ms, "
               f"p99 {r['p99_ms']:.3f} ms, max {r['max_ms']:.3f} ms over {r['n']} frames")
-    if args.only in (None, "poll100"):
-        r = poll100(args)
-        print(f"100 Hz Modbus-RTU polling of mwd-sim on a pty: CPU {r['cpu_percent']:.2f} % of one core, "
+    for mode in ("poll100", "poll100c"):
+        if args.only not in (None, mode):
+            continue
+        r = poll100(args, client=mode == "poll100c")
+        print(f"100 Hz Modbus-RTU polling of mwd-sim on a pty, {'one client' if mode == 'poll100c' else 'no client'}: "
+              f"CPU {r['cpu_percent']:.2f} % of one core (utime+stime; schedstat run time {r['sched_percent']:.2f} %), "
               f"RSS {r['rss_mib']:.1f} MiB (peak {r['peak_rss_mib']:.1f} MiB), {r['frames']} frames, "
-              f"{r['timeouts']} timeouts")
+              f"{r['timeouts']} timeouts; per thread %: {r['threads']}")
 
 
 if __name__ == "__main__":

@@ -65,6 +65,10 @@ void build_register_image(const ImageInputs& in, const PlcMapConfig& config, Reg
   if (survey && s.toolface_magnetic) st |= status_bit::toolface_magnetic;
   if (have_frame) st |= status_bit::frame_received;
   if (have_frame && !s.valid) st |= status_bit::frame_rejected;
+  if (survey && s.qc_gravity_fail) st |= status_bit::qc_gravity_fail;
+  if (survey && s.qc_field_fail) st |= status_bit::qc_field_fail;
+  if (survey && s.qc_dip_fail) st |= status_bit::qc_dip_fail;
+  if (s.has_vector) st |= status_bit::vector_model;
   r[reg::status] = st;
   r[reg::heartbeat] = low16(s.frames);
   r[reg::data_age_ms] = unsigned_scaled(age_ms, 1.0);
@@ -82,6 +86,9 @@ void build_register_image(const ImageInputs& in, const PlcMapConfig& config, Reg
                              when(azimuth, s.azimuth_raw_grid_deg)};
   const double azi[3] = {when(azimuth, s.azimuth_deg), when(azimuth, s.azimuth_true_deg),
                          when(azimuth, s.azimuth_grid_deg)};
+  const bool vector = azimuth && s.has_vector;
+  const double azi_vec[3] = {when(vector, s.azimuth_vector_deg), when(vector, s.azimuth_vector_true_deg),
+                             when(vector, s.azimuth_vector_grid_deg)};
   const double tf = when(survey, s.toolface_deg), gtf = when(survey, s.gravity_toolface_deg),
                mtf = when(survey, s.magnetic_toolface_deg);
   const double g = when(survey, s.total_gravity), b = when(survey, s.total_field), dip = when(survey, s.dip_deg);
@@ -104,6 +111,10 @@ void build_register_image(const ImageInputs& in, const PlcMapConfig& config, Reg
   r[reg::dip] = signed_scaled(dip, 100.0);
   r[reg::fit_residual_rms] = unsigned_scaled(rms, 1000.0);
   r[reg::correction] = signed_scaled(delta, 100.0);
+  r[reg::azimuth_vector_mag] = angle_x100(azi_vec[0]);
+  r[reg::azimuth_vector_true] = angle_x100(azi_vec[1]);
+  r[reg::azimuth_vector_grid] = angle_x100(azi_vec[2]);
+  r[reg::station_surveys] = low16(s.station_surveys);
 
   const PlcCounters& c = in.counters;
   r[reg::diag_clients] = low16(c.clients);
@@ -133,6 +144,9 @@ void build_register_image(const ImageInputs& in, const PlcMapConfig& config, Reg
   put_float(r, reg::f_sweep_coverage_pct, coverage, o);
   put_float(r, reg::f_correction, delta, o);
   put_float(r, reg::f_data_age_ms, age_ms, o);
+  put_float(r, reg::f_azimuth_vector_mag, norm360(azi_vec[0]), o);
+  put_float(r, reg::f_azimuth_vector_true, norm360(azi_vec[1]), o);
+  put_float(r, reg::f_azimuth_vector_grid, norm360(azi_vec[2]), o);
 }
 
 }  // namespace mwd::daemon::plc

@@ -40,6 +40,10 @@ inline constexpr std::uint16_t total_field = 22;    // uint16, nT / 10
 inline constexpr std::uint16_t dip = 23;            // int16, deg x100
 inline constexpr std::uint16_t fit_residual_rms = 24;  // uint16, deg x1000
 inline constexpr std::uint16_t correction = 25;     // int16, deg x100 (compensated - raw)
+inline constexpr std::uint16_t azimuth_vector_mag = 26;  // uint16, deg x100: vector model (h - b)
+inline constexpr std::uint16_t azimuth_vector_true = 27;
+inline constexpr std::uint16_t azimuth_vector_grid = 28;
+inline constexpr std::uint16_t station_surveys = 29;     // station surveys taken, mod 65536
 // Server diagnostics (uint16, mod 65536).
 inline constexpr std::uint16_t diag_clients = 30;
 inline constexpr std::uint16_t diag_refused = 31;
@@ -66,7 +70,10 @@ inline constexpr std::uint16_t f_fit_residual_rms = 126;
 inline constexpr std::uint16_t f_sweep_coverage_pct = 128;
 inline constexpr std::uint16_t f_correction = 130;
 inline constexpr std::uint16_t f_data_age_ms = 132;
-inline constexpr std::uint16_t count = 134;  // addresses 0..133; unlisted ones read 0
+inline constexpr std::uint16_t f_azimuth_vector_mag = 134;
+inline constexpr std::uint16_t f_azimuth_vector_true = 136;
+inline constexpr std::uint16_t f_azimuth_vector_grid = 138;
+inline constexpr std::uint16_t count = 140;  // addresses 0..139; unlisted ones read 0
 }  // namespace reg
 
 inline constexpr std::uint16_t kMapVersion = 1;
@@ -81,6 +88,10 @@ inline constexpr std::uint16_t azimuth_undefined = 1u << 4;
 inline constexpr std::uint16_t toolface_magnetic = 1u << 5;
 inline constexpr std::uint16_t frame_received = 1u << 6;  // at least one frame since start
 inline constexpr std::uint16_t frame_rejected = 1u << 7;  // the latest frame was rejected
+inline constexpr std::uint16_t qc_gravity_fail = 1u << 8;  // |g| off 1 g by more than the QC limit
+inline constexpr std::uint16_t qc_field_fail = 1u << 9;    // |B| off the reference field
+inline constexpr std::uint16_t qc_dip_fail = 1u << 10;     // dip off the reference dip
+inline constexpr std::uint16_t vector_model = 1u << 11;    // a vector model is in force (registers 26-28)
 }  // namespace status_bit
 
 inline constexpr std::uint16_t kSentinelU16 = 0xFFFF;  // unsigned value unavailable

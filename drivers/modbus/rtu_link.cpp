@@ -3,8 +3,9 @@
 
 #include <modbus/modbus-rtu.h>
 #include <modbus/modbus.h>
-#include <sys/select.h>
+#include <poll.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -16,6 +17,7 @@
 
 #include "drivers/modbus/rtu_error_class.hpp"
 #include "drivers/modbus/rtu_register_map.hpp"
+#include "drivers/modbus/rtu_timing.hpp"
 
 namespace mwd::drivers::rtu {
 
@@ -116,7 +118,6 @@ class RtuLink final : public ToolLink {
     // poll() returns by its deadline; 1 ms is the floor libmodbus is given.
     const std::int64_t budget = deadline - t0 - byte_ns;
     if (budget < kNsPerMs) return 0;
-    set_timeout(ctx_, modbus_set_response_timeout, std::min(budget, cfg_.response_timeout_ms * kNsPerMs));
     if (cfg_.poll_rate_hz > 0.0) {
       const auto period = static_cast<std::int64_t>(1e9 / cfg_.poll_rate_hz);
       next_poll_ns_ += period;
@@ -124,10 +125,8 @@ class RtuLink final : public ToolLink {
     }
 
     ++c_.polls;
-    const int rc = cfg_.function == ReadFunction::input_registers
-                       ? modbus_read_input_registers(ctx_, cfg_.register_address, cfg_.register_count, regs_.data())
-                       : modbus_read_registers(ctx_, cfg_.register_address, cfg_.register_count, regs_.data());
-    const int err = errno;
+    const int rc = transact(std::min(budget, cfg_.response_timeout_ms * kNsPerMs), byte_ns, deadline);
+    const int err = rc < 0 ? -rc : 0;
     if (rc == cfg_.register_count) {
       frame.mono_ns = monotonic_ns();
       frame.utc_ns = clock_ns(CLOCK_REALTIME);
@@ -153,6 +152,88 @@ class RtuLink final : public ToolLink {
     }
     handle_failure(classify_read_errno(err), err, deadline);
     return 0;
+  }
+
+  // One read transaction on the descriptor libmodbus opened, without
+  // libmodbus's receive: it waits with select() and reads each part of the
+  // reply (header, byte count, data) separately, about six system calls and
+  // as many wake-ups when the reply arrives in pieces. Here the request is
+  // one write() and the reply, whose length is known in advance, is
+  // normally one ppoll() and one read(). Returns the register count, or
+  // -errno with libmodbus's error numbers so the classification (and the
+  // messages) stay the same: ETIMEDOUT, EMBBADCRC, EMBBADSLAVE, EMBBADDATA,
+  // EMBBADEXC, MODBUS_ENOBASE + exception code, or a system errno.
+  int transact(std::int64_t first_byte_ns, std::int64_t byte_ns, std::int64_t deadline) noexcept {
+    const int fd = modbus_get_socket(ctx_);
+    const auto fc = static_cast<std::uint8_t>(cfg_.function == ReadFunction::input_registers ? 0x04 : 0x03);
+    std::array<std::uint8_t, 8> req{static_cast<std::uint8_t>(cfg_.slave_id), fc,
+                                    static_cast<std::uint8_t>(cfg_.register_address >> 8),
+                                    static_cast<std::uint8_t>(cfg_.register_address & 0xFF),
+                                    static_cast<std::uint8_t>(cfg_.register_count >> 8),
+                                    static_cast<std::uint8_t>(cfg_.register_count & 0xFF), 0, 0};
+    const std::uint16_t crc = crc16(std::span<const std::uint8_t>(req.data(), 6));
+    req[6] = static_cast<std::uint8_t>(crc & 0xFF);  // Modbus sends the CRC low byte first
+    req[7] = static_cast<std::uint8_t>(crc >> 8);
+    for (std::size_t sent = 0; sent < req.size();) {
+      const ssize_t n = ::write(fd, req.data() + sent, req.size() - sent);
+      if (n > 0) {
+        sent += static_cast<std::size_t>(n);
+      } else if (n < 0 && errno == EAGAIN) {
+        if (const int w = wait_fd(fd, POLLOUT, std::min(first_byte_ns, deadline - monotonic_ns())); w != 0) return w;
+      } else if (n < 0 && errno != EINTR) {
+        return -errno;
+      }
+    }
+
+    std::array<std::uint8_t, static_cast<std::size_t>(read_response_bytes(kMapRegisters))> rsp{};
+    std::size_t want = static_cast<std::size_t>(read_response_bytes(cfg_.register_count));
+    std::size_t have = 0;
+    const std::int64_t first_due = monotonic_ns() + first_byte_ns;
+    while (have < want) {
+      const std::int64_t now = monotonic_ns();
+      // The first byte within the response timeout, each later one within the
+      // byte timeout; never past the poll's deadline.
+      const std::int64_t wait = std::min(have == 0 ? first_due - now : byte_ns, deadline - now);
+      if (const int w = wait_fd(fd, POLLIN, wait); w != 0) return w;
+      const ssize_t n = ::read(fd, rsp.data() + have, want - have);
+      if (n == 0) return -ECONNRESET;  // as libmodbus reports a hung-up line
+      if (n < 0) {
+        if (errno == EAGAIN || errno == EINTR) continue;
+        return -errno;
+      }
+      have += static_cast<std::size_t>(n);
+      // An exception reply is five bytes: slave, function | 0x80, code, CRC.
+      if (have >= 2 && rsp[0] == req[0] && rsp[1] == (fc | 0x80)) want = 5;
+    }
+    // The checks in libmodbus's order: slave, CRC, exception, function, byte count.
+    if (rsp[0] != req[0]) return -EMBBADSLAVE;
+    const std::uint16_t got = static_cast<std::uint16_t>(rsp[want - 2] | (rsp[want - 1] << 8));
+    if (crc16(std::span<const std::uint8_t>(rsp.data(), want - 2)) != got) return -EMBBADCRC;
+    if (rsp[1] == (fc | 0x80)) return rsp[2] >= 1 && rsp[2] <= 11 ? -(MODBUS_ENOBASE + rsp[2]) : -EMBBADEXC;
+    if (rsp[1] != fc || rsp[2] != 2 * cfg_.register_count) return -EMBBADDATA;
+    for (int i = 0; i < cfg_.register_count; ++i) {
+      const auto k = static_cast<std::size_t>(3 + 2 * i);
+      regs_[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>((rsp[k] << 8) | rsp[k + 1]);
+    }
+    return cfg_.register_count;
+  }
+
+  // 0 when fd is ready for `events`, else -ETIMEDOUT or -errno (a hung-up or failed device).
+  static int wait_fd(int fd, short events, std::int64_t timeout_ns) noexcept {
+    while (true) {
+      if (timeout_ns <= 0) return -ETIMEDOUT;
+      const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
+      pollfd p{fd, events, 0};
+      const std::int64_t t0 = monotonic_ns();
+      const int r = ::ppoll(&p, 1, &ts, nullptr);
+      if (r > 0) {
+        if (p.revents & events) return 0;  // readable data first, even on a hang-up
+        return p.revents & POLLNVAL ? -EBADF : -EIO;
+      }
+      if (r == 0) return -ETIMEDOUT;
+      if (errno != EINTR) return -errno;
+      timeout_ns -= monotonic_ns() - t0;
+    }
   }
 
   void handle_failure(ReadFailure f, int err, std::int64_t deadline) noexcept {
@@ -217,12 +298,6 @@ class RtuLink final : public ToolLink {
       const int err = errno;
       modbus_free(ctx);
       return fail(error, "cannot open " + cfg_.device + ": ", err);
-    }
-    if (modbus_get_socket(ctx) >= FD_SETSIZE) {  // libmodbus waits with select()
-      modbus_close(ctx);
-      modbus_free(ctx);
-      error = "cannot use " + cfg_.device + ": its descriptor is beyond FD_SETSIZE";
-      return false;
     }
     // Serial mode only after connect: before it libmodbus has no descriptor.
     if (cfg_.rs485 && modbus_rtu_set_serial_mode(ctx, MODBUS_RTU_RS485) == -1) {

@@ -69,5 +69,79 @@ TEST(DaemonConfig, ErrorsNameFileLineKeyAndReason) {
             std::string::npos);
 }
 
+// [field]: the WMM2025 at the rig's position and date gives the reference
+// field and the declination; the vector mode becomes the default.
+TEST(DaemonConfig, FieldFromTheModelAtTheRig) {
+  const DaemonConfig c = load_config_string(R"(
+[field]
+latitude_deg = 80.0
+longitude_deg = 0.0
+date = "2025.0"
+utm_zone = "31N"
+)",
+                                            "field.toml");
+  const ProcessorConfig& p = c.pipeline.processor;
+  ASSERT_TRUE(c.field.configured);
+  EXPECT_TRUE(c.field.uses_model);
+  ASSERT_TRUE(p.reference_field);
+  // NOAA's published WMM2025 test value at 80 N, 0 E, 0 km, 2025.0.
+  EXPECT_NEAR(p.reference_field->total, 55178.5, 0.1);
+  EXPECT_NEAR(p.reference_field->dip_deg, 83.21, 0.01);
+  EXPECT_NEAR(p.north.declination_deg, 1.28, 0.01);
+  EXPECT_EQ(p.reference_mode, ReferenceMode::vector);
+  EXPECT_NEAR(p.north.declination_deg, c.field.reference.declination_deg, 1e-12);
+  EXPECT_NE(p.north.declination_deg, 0.0);
+  ASSERT_TRUE(c.field.grid_convergence_deg);
+  EXPECT_NEAR(p.north.grid_convergence_deg, *c.field.grid_convergence_deg, 1e-12);
+  EXPECT_NE(c.field.summary.find("WMM2025"), std::string::npos) << c.field.summary;
+}
+
+TEST(DaemonConfig, SiteValuesOverrideTheModelAndNorthOverridesBoth) {
+  const DaemonConfig c = load_config_string(R"(
+[field]
+latitude_deg = 57.0
+longitude_deg = 2.0
+total_nt = 50500.0
+declination_deg = 1.25
+[north]
+grid_convergence_deg = 0.5
+)",
+                                            "ifr.toml");
+  EXPECT_DOUBLE_EQ(c.pipeline.processor.reference_field->total, 50500.0);
+  EXPECT_EQ(c.field.reference.total_source, FieldValueSource::configured);
+  EXPECT_EQ(c.field.reference.dip_source, FieldValueSource::model);
+  EXPECT_DOUBLE_EQ(c.pipeline.processor.north.declination_deg, 1.25);
+  EXPECT_DOUBLE_EQ(c.pipeline.processor.north.grid_convergence_deg, 0.5);
+
+  const DaemonConfig manual = load_config_string("[field]\ntotal_nt = 49000.0\ndip_deg = 65.5\n[north]\ndeclination_deg = 3.0\n",
+                                                 "manual.toml");
+  EXPECT_TRUE(manual.field.configured);
+  EXPECT_FALSE(manual.field.uses_model);
+  EXPECT_DOUBLE_EQ(manual.pipeline.processor.reference_field->dip_deg, 65.5);
+  EXPECT_DOUBLE_EQ(manual.pipeline.processor.north.declination_deg, 3.0);
+  EXPECT_EQ(manual.pipeline.processor.reference_mode, ReferenceMode::vector);
+
+  // Without a reference field the seed's default stays, and so does [north].
+  const DaemonConfig none = load_config_string("[north]\ndeclination_deg = -2.0\n", "none.toml");
+  EXPECT_FALSE(none.pipeline.processor.reference_field);
+  EXPECT_EQ(none.pipeline.processor.reference_mode, ReferenceMode::fixed);
+  EXPECT_DOUBLE_EQ(none.pipeline.processor.north.declination_deg, -2.0);
+}
+
+TEST(DaemonConfig, FieldErrorsNameTheKey) {
+  EXPECT_NE(error_of("[field]\nlatitude_deg = 57.0\n").find("field.longitude_deg"), std::string::npos);
+  EXPECT_NE(error_of("[field]\ntotal_nt = 50000.0\n").find("field.dip_deg"), std::string::npos);
+  EXPECT_NE(error_of("[field]\nlatitude_deg = 57.0\nlongitude_deg = 2.0\ndate = \"2026-13-01\"\n").find("field.date"),
+            std::string::npos);
+  EXPECT_NE(error_of("[field]\nutm_zone = \"31N\"\n[reference]\nmode = \"fixed\"\n").find("field.utm_zone"),
+            std::string::npos);
+  EXPECT_NE(error_of("[reference]\nmode = \"vector\"\n").find("reference field"), std::string::npos);
+  EXPECT_NE(error_of("[field]\ntotal_nt = 50000.0\ndip_deg = 60.0\n[vector]\nenabled = false\n").find("vector.enabled"),
+            std::string::npos);
+  EXPECT_NE(error_of("[qc]\nfield_tolerance_nt = -1.0\n").find("qc.field_tolerance_nt"), std::string::npos);
+  EXPECT_NE(error_of("[station_survey]\nstill_time_s = 0.0\n").find("station_survey.still_time_s"), std::string::npos);
+  EXPECT_NE(error_of("[vector]\nmax_stations = 0\n").find("vector.max_stations"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mwd::daemon

@@ -65,6 +65,36 @@ TEST(FitState, EveryTruncationAndEveryFlippedByteIsRejected) {
   }
 }
 
+TEST(FitState, CarriesTheVectorSolutionTheFitWasMadeOn) {
+  FitState s = sample_state();
+  VectorSolution v;
+  v.valid = true;
+  v.id = 7;
+  v.bias = Eigen::Vector3d(4000.25, 6200.5, -2000.125);
+  v.bias_sigma = Eigen::Vector3d(3.5, 4.25, 6.0);
+  v.stations = 2;
+  v.residual_rms = 27.5;
+  v.utc_ns = 1'765'000'000'123'456'789;
+  s.vector = v;
+  s.fit.vector_id = 7;
+  const auto back = parse_fit_state(serialize_fit_state(s));
+  ASSERT_TRUE(back.state) << back.error;
+  ASSERT_TRUE(back.state->vector);
+  EXPECT_EQ(back.state->fit.vector_id, 7u);
+  EXPECT_EQ(back.state->vector->id, 7u);
+  EXPECT_EQ(back.state->vector->bias, v.bias);
+  EXPECT_EQ(back.state->vector->bias_sigma, v.bias_sigma);
+  EXPECT_EQ(back.state->vector->stations, 2);
+  EXPECT_EQ(back.state->vector->utc_ns, v.utc_ns);
+
+  // A fit made on a vector solution the file does not hold is refused.
+  FitState orphan = sample_state();
+  orphan.fit.vector_id = 9;
+  const auto bad = parse_fit_state(serialize_fit_state(orphan));
+  EXPECT_FALSE(bad.state);
+  EXPECT_NE(bad.error.find("vector"), std::string::npos) << bad.error;
+}
+
 TEST(FitState, RefusesOtherFormatsAndVersions) {
   std::string doc = serialize_fit_state(sample_state());
   auto recrc = [](std::string body) {
@@ -73,11 +103,19 @@ TEST(FitState, RefusesOtherFormatsAndVersions) {
     return body + line;
   };
   const std::string body = doc.substr(0, doc.rfind("#crc32="));
-  std::string v2 = body;
-  v2.replace(v2.find("\"version\": 1"), 12, "\"version\": 2");
-  const auto r = parse_fit_state(recrc(v2));
+  std::string v3 = body;
+  v3.replace(v3.find("\"version\": 2"), 12, "\"version\": 3");
+  const auto r = parse_fit_state(recrc(v3));
   EXPECT_FALSE(r.state);
   EXPECT_NE(r.error.find("version"), std::string::npos) << r.error;
+
+  // A version 1 file (before the vector model) is still read.
+  std::string v1 = body;
+  v1.replace(v1.find("\"version\": 2"), 12, "\"version\": 1");
+  const auto old = parse_fit_state(recrc(v1));
+  ASSERT_TRUE(old.state) << old.error;
+  EXPECT_EQ(old.state->fit.vector_id, 0u);
+  EXPECT_FALSE(old.state->vector);
   EXPECT_FALSE(parse_fit_state(recrc("{\"format\":\"other\"}\n")).state);
   EXPECT_FALSE(parse_fit_state(recrc("not json\n")).state);
 }

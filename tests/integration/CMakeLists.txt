@@ -26,3 +26,9 @@ if(NOT MWD_SANITIZE)  # ASan binaries do not start inside User-Mode Linux
     LABELS "integration;vcan" TIMEOUT 300 RUN_SERIAL TRUE
     ENVIRONMENT "MWD_SIM=$<TARGET_FILE:mwd-sim>;CAN_PROBE=$<TARGET_FILE:can_link_probe>;MWD_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/vcan_daemon;MWD_GUEST_ENV=${e2e_env};MWDD=$<TARGET_FILE:mwdd>;MWDCTL=$<TARGET_FILE:mwdctl>;MWD_E2E=${CMAKE_CURRENT_SOURCE_DIR}/daemon_e2e_test.py")
 endif()
+
+# Station surveys, the vector model and QC through the whole daemon (issue: beyond the seed).
+add_test(NAME integration.daemon_surveys
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_survey_test.py
+                 --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl> --mwd-sim $<TARGET_FILE:mwd-sim>)
+set_tests_properties(integration.daemon_surveys PROPERTIES LABELS integration TIMEOUT 240)

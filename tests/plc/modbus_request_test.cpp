@@ -42,7 +42,7 @@ TEST(PlcModbusRequest, OutsideTheMapIsIllegalAddress) {
   EXPECT_EQ(check(read_pdu(0x03, reg::count, 1)).exception, ModbusException::illegal_data_address);
   EXPECT_EQ(check(read_pdu(0x03, reg::count - 1, 2)).exception, ModbusException::illegal_data_address);
   EXPECT_EQ(check(read_pdu(0x04, 0xFFFF, 125)).exception, ModbusException::illegal_data_address);
-  EXPECT_EQ(check(read_pdu(0x03, 10, 125)).exception, ModbusException::illegal_data_address);  // 10..134
+  EXPECT_EQ(check(read_pdu(0x03, reg::count - 124, 125)).exception, ModbusException::illegal_data_address);  // one past the end
 }
 
 TEST(PlcModbusRequest, EncodesRepliesAndExceptions) {

@@ -59,8 +59,8 @@ try:
     r4 = m.read_input_registers(0, 10, slave=1)
     c.check("FC04 serves the same map", not r4.isError() and r4.registers[VERSION] == 1
             and r4.registers[STATUS] == r[STATUS])
-    tail = m.read_input_registers(100, 34, slave=1)
-    c.check("last block 100..133 readable", not tail.isError() and len(tail.registers) == 34)
+    tail = m.read_input_registers(100, MAP_SIZE - 100, slave=1)
+    c.check(f"last block 100..{MAP_SIZE - 1} readable", not tail.isError() and len(tail.registers) == MAP_SIZE - 100)
 
     # Exceptions through pymodbus
     w = m.write_register(10, 5, slave=1)
@@ -71,7 +71,7 @@ try:
     c.check("FC05 write refused: exception 01", w.isError() and getattr(w, "exception_code", None) == 1, str(w))
     e = m.read_holding_registers(MAP_SIZE, 1, slave=1)
     c.check("read past the map: exception 02", e.isError() and getattr(e, "exception_code", None) == 2, str(e))
-    e = m.read_holding_registers(120, 20, slave=1)
+    e = m.read_holding_registers(MAP_SIZE - 14, 20, slave=1)
     c.check("block reaching past the map: exception 02", e.isError() and getattr(e, "exception_code", None) == 2)
     m.close()
 

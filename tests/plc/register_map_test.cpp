@@ -182,5 +182,38 @@ TEST(PlcRegisterMap, AngleScaling) {
   EXPECT_EQ(signed_scaled(-1.234, 100.0), static_cast<std::uint16_t>(-123));
 }
 
+TEST(PlcRegisterMap, VectorModelAndQcBits) {
+  Snapshot s = survey_frame();
+  RegisterImage r = build(s, true);
+  EXPECT_EQ(r[reg::status] & (status_bit::qc_gravity_fail | status_bit::qc_field_fail | status_bit::qc_dip_fail |
+                              status_bit::vector_model),
+            0);
+  EXPECT_EQ(r[reg::azimuth_vector_mag], kSentinelU16);  // no vector model: unavailable
+  EXPECT_TRUE(std::isnan(float_at(r, reg::f_azimuth_vector_mag, WordOrder::big)));
+
+  s.has_vector = true;
+  s.azimuth_vector_deg = 31.25;
+  s.azimuth_vector_true_deg = 34.75;
+  s.azimuth_vector_grid_deg = -1.0;
+  s.qc_field_fail = true;
+  s.qc_dip_fail = true;
+  s.station_surveys = 65538;
+  r = build(s, true);
+  EXPECT_TRUE(r[reg::status] & status_bit::vector_model);
+  EXPECT_TRUE(r[reg::status] & status_bit::qc_field_fail);
+  EXPECT_TRUE(r[reg::status] & status_bit::qc_dip_fail);
+  EXPECT_FALSE(r[reg::status] & status_bit::qc_gravity_fail);
+  EXPECT_EQ(r[reg::azimuth_vector_mag], 3125);
+  EXPECT_EQ(r[reg::azimuth_vector_true], 3475);
+  EXPECT_EQ(r[reg::azimuth_vector_grid], 35900);
+  EXPECT_EQ(r[reg::station_surveys], 2);
+  EXPECT_FLOAT_EQ(float_at(r, reg::f_azimuth_vector_true, WordOrder::big), 34.75f);
+
+  // A rejected frame carries no QC verdict.
+  s.valid = false;
+  r = build(s, true);
+  EXPECT_FALSE(r[reg::status] & status_bit::qc_field_fail);
+}
+
 }  // namespace
 }  // namespace mwd::daemon::plc

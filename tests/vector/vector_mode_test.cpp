@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "core/angles.hpp"
@@ -263,6 +264,68 @@ TEST(VectorMode, RestoreNeedsTheVectorSolutionTheFitWasMadeOn) {
   const ProcessedFrame out = with.process(tool.frame(station(90.0, 30.0), 120.0, tool.now_ns() + 10'000'000));
   EXPECT_EQ(out.model, CorrectionModel::vector_polynomial);
   EXPECT_LT(std::abs(angle_diff(out.correction.azimuth_deg, 30.0)), 0.5);
+}
+
+// A still tool gives one station survey with every azimuth, its QC and the
+// model used; a survey command gives one at once, with its depth.
+TEST(StationSurveys, StillToolAndCommandGiveSurveysWithTheCorrectionInForce) {
+  SyntheticTool tool(31);
+  FrameProcessor p(vector_config());
+  const SyntheticStation st = station(90.0, 30.0);
+  feed(p, tool, st, 360, false);
+  ASSERT_TRUE(p.vector()->solution().valid);
+  int surveys = 0;
+  StationSurvey got;
+  for (int i = 0; i < 1500; ++i) {  // 15 s still at 100 Hz
+    const ProcessedFrame out = p.process(tool.frame(st, 123.0, tool.now_ns() + 10'000'000));
+    if (out.station_survey) {
+      ++surveys;
+      got = p.last_station_survey();
+      EXPECT_NEAR(i, 1000, 2);  // after the default 10 s still time
+    }
+  }
+  ASSERT_EQ(surveys, 1);
+  EXPECT_EQ(got.trigger, SurveyTrigger::still);
+  EXPECT_TRUE(std::isnan(got.md_m));
+  EXPECT_GE(got.frames, 990u);
+  EXPECT_NEAR(got.inclination_deg, 90.0, 0.02);
+  EXPECT_EQ(got.model, CorrectionModel::vector_polynomial);
+  EXPECT_LT(std::abs(angle_diff(got.azimuth_compensated_deg, 30.0)), 0.1);
+  EXPECT_LT(std::abs(angle_diff(got.azimuth_vector_deg, 30.0)), 0.1);
+  EXPECT_GT(std::abs(angle_diff(got.azimuth_raw_deg, 30.0)), 1.0);
+  EXPECT_TRUE(got.qc.pass());
+  EXPECT_TRUE(got.qc.field.checked);
+  EXPECT_NEAR(got.total_field, 50000.0, 30.0);
+  EXPECT_NEAR(got.dip_deg, 60.0, 0.05);
+  EXPECT_EQ(got.fit_id, p.compensator().fit().id);
+
+  p.request_survey(1234.5);
+  const ProcessedFrame out = p.process(tool.frame(st, 200.0, tool.now_ns() + 10'000'000));
+  ASSERT_TRUE(out.station_survey);
+  EXPECT_EQ(p.last_station_survey().trigger, SurveyTrigger::command);
+  EXPECT_DOUBLE_EQ(p.last_station_survey().md_m, 1234.5);
+  EXPECT_EQ(p.station_surveys(), 2u);
+}
+
+TEST(StationSurveys, QcOfASurveyFailsOnAWrongReference) {
+  SyntheticTool tool(32);
+  ProcessorConfig c = vector_config();
+  c.reference_mode = ReferenceMode::sweep_mean;
+  c.vector_enabled = false;
+  c.reference_field = EarthField{50000.0, 60.5};  // dip 0.5 deg off
+  FrameProcessor p(c);
+  const SyntheticStation st = station(45.0, 100.0, Eigen::Vector3d::Zero());
+  p.process(tool.frame(st, 10.0, tool.now_ns() + 10'000'000));
+  p.request_survey(std::numeric_limits<double>::quiet_NaN());
+  const ProcessedFrame out = p.process(tool.frame(st, 10.0, tool.now_ns() + 10'000'000));
+  ASSERT_TRUE(out.station_survey);
+  const StationSurvey& s = p.last_station_survey();
+  EXPECT_FALSE(s.qc.pass());
+  EXPECT_FALSE(s.qc.dip.pass);
+  EXPECT_NEAR(s.qc.dip.error(), -0.5, 0.1);
+  EXPECT_TRUE(s.qc.field.pass);
+  EXPECT_EQ(s.model, CorrectionModel::none);
+  EXPECT_TRUE(std::isnan(s.azimuth_vector_deg));
 }
 
 TEST(SweepFrameStore, KeepsFramesSpreadOverTheSectorAndRecomputesTheMeans) {

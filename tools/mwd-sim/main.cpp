@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,7 +24,8 @@ constexpr const char* kUsage =
     "usage: mwd-sim can --interface IF [--node N] [--fd] ...\n"
     "       mwd-sim rtu (--pty LINK | --device DEV) [--baud B] [--slave ID] ...\n"
     "tool model (all links):\n"
-    "  --scenario NAME        demo (default), paper-exp2, multi-station\n"
+    "  --scenario NAME        demo (default), paper-exp2, multi-station, well\n"
+    "                         (well: the multi-station stations, each rotated 20 s then still 15 s)\n"
     "  --inclination DEG      true inclination (single station; replaces the scenario's stations)\n"
     "  --azimuth DEG          true magnetic azimuth (single station)\n"
     "  --rpm R                rotation speed; 0 = stepped toolface\n"
@@ -34,6 +36,9 @@ constexpr const char* kUsage =
     "  --counts-per-g C --counts-per-nt C   integer scale of the counts sent\n"
     "  --seed N               noise seed\n"
     "  --station-seconds S    time at each station of a multi-station scenario\n"
+    "  --still-seconds S      the last S seconds at each station are still (no rotation,\n"
+    "                         toolface frozen, noise kept), as for a station survey; 0 = none.\n"
+    "                         A station held forever has no end, so no still period\n"
     "  --duration S           stop after S seconds (default: run until SIGINT/SIGTERM)\n"
     "  --truth-log FILE       write every sample sent, with its truth, as CSV\n";
 
@@ -75,6 +80,7 @@ int main(int argc, char** argv) {
     opt.model = scenario(scenario_name);
     bool single_station = false;
     double station_seconds = 0.0;
+    std::optional<double> still_seconds;
     SimStation station = opt.model.stations.front();
     mwd::tools::ArgCursor a(argc - 2, argv + 2);
     while (!a.done()) {
@@ -95,6 +101,7 @@ int main(int argc, char** argv) {
       else if (o == "--seed") opt.model.seed = static_cast<std::uint32_t>(a.integer(o, 0, 2147483647));
       else if (o == "--duration") opt.duration_s = a.number(o);
       else if (o == "--station-seconds") station_seconds = a.number(o);
+      else if (o == "--still-seconds") still_seconds = a.number(o);
       else if (o == "--truth-log") opt.truth_log = a.value(o);
       else link_args.emplace_back(o);  // the link runner parses the rest
     }
@@ -102,8 +109,27 @@ int main(int argc, char** argv) {
       station.duration_s = 0.0;
       opt.model.stations = {station};
     }
+    // Every station gets the time; the last one only if it has an end at all
+    // (multi-station holds its last station forever, well ends it and then stays still).
     if (station_seconds > 0.0)
-      for (std::size_t i = 0; i + 1 < opt.model.stations.size(); ++i) opt.model.stations[i].duration_s = station_seconds;
+      for (std::size_t i = 0; i < opt.model.stations.size(); ++i)
+        if (i + 1 < opt.model.stations.size() || opt.model.stations[i].duration_s > 0.0)
+          opt.model.stations[i].duration_s = station_seconds;
+    if (still_seconds) {
+      if (!(*still_seconds >= 0.0)) throw UsageError("--still-seconds must be >= 0");
+      bool any_ends = false;
+      for (SimStation& s : opt.model.stations) {
+        s.still_s = *still_seconds;
+        if (s.duration_s > 0.0) {
+          any_ends = true;
+          if (s.still_s > s.duration_s)
+            throw UsageError("--still-seconds must not exceed the time at each station");
+        }
+      }
+      if (*still_seconds > 0.0 && !any_ends)
+        throw UsageError("--still-seconds: no station has an end to be still at "
+                         "(use --station-seconds, or the multi-station or well scenario)");
+    }
     opt.model.validate();
     if (opt.duration_s < 0.0) throw UsageError("--duration must be >= 0");
   } catch (const std::exception& e) {

@@ -15,6 +15,8 @@ void ToolModelConfig::validate() const {
     if (!(s.inclination_deg >= 0.0 && s.inclination_deg <= 180.0)) fail("station inclination must be in [0, 180]");
     if (!std::isfinite(s.azimuth_deg)) fail("station azimuth must be a finite number");
     if (!(s.duration_s >= 0.0)) fail("station duration must be >= 0");
+    if (!(s.still_s >= 0.0)) fail("station still time must be >= 0");
+    if (s.duration_s > 0.0 && s.still_s > s.duration_s) fail("station still time must not exceed its duration");
   }
   if (!(rpm >= 0.0 && rpm <= 600.0)) fail("rpm must be in [0, 600]");
   if (rpm == 0.0 && !(step_deg > 0.0 && step_deg <= 360.0)) fail("step must be in (0, 360]");
@@ -49,20 +51,30 @@ ToolModelConfig scenario(std::string_view name) {
     c.interference.bias = {4000.0, 6200.0, 2000.0};
     c.stations = {{90.0, 30.0, 30.0}, {60.0, 75.0, 30.0},  {30.0, 200.0, 30.0},
                   {15.0, 300.0, 30.0}, {120.0, 150.0, 30.0}, {89.0, 250.0, 0.0}};
+  } else if (name == "well") {
+    // A well drilled stand by stand: at each of the multi-station stations the
+    // tool rotates for 20 s, then is still for 15 s (a survey at the default
+    // 10 s still time, with margin). The last station stays still when held.
+    c = scenario("multi-station");
+    for (SimStation& s : c.stations) {
+      s.duration_s = 35.0;
+      s.still_s = 15.0;
+    }
   } else {
-    throw std::invalid_argument("unknown scenario '" + std::string(name) +
-                                "' (known: demo, paper-exp2, multi-station)");
+    std::string known;
+    for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown scenario '" + std::string(name) + "' (known: " + known + ")");
   }
   return c;
 }
 
-std::vector<std::string> scenario_names() { return {"demo", "paper-exp2", "multi-station"}; }
+std::vector<std::string> scenario_names() { return {"demo", "paper-exp2", "multi-station", "well"}; }
 
 ToolModel::ToolModel(ToolModelConfig config) : config_(std::move(config)), rng_(config_.seed) {
   config_.validate();
 }
 
-Attitude ToolModel::truth_at(double t_s, std::size_t* station) const noexcept {
+Attitude ToolModel::truth_at(double t_s, std::size_t* station, bool* still) const noexcept {
   std::size_t i = 0;
   double t = t_s;
   while (i + 1 < config_.stations.size() && config_.stations[i].duration_s > 0.0 &&
@@ -72,6 +84,11 @@ Attitude ToolModel::truth_at(double t_s, std::size_t* station) const noexcept {
   }
   if (station) *station = i;
   const SimStation& s = config_.stations[i];
+  // Rotation stops still_s before the end of the station: from then on the
+  // toolface is the one it had at that moment.
+  const bool is_still = s.duration_s > 0.0 && s.still_s > 0.0 && t >= s.duration_s - s.still_s;
+  if (is_still) t = s.duration_s - s.still_s;
+  if (still) *still = is_still;
   double tf;
   if (config_.rpm > 0.0) tf = config_.start_toolface_deg + 6.0 * config_.rpm * t;  // 6 deg/s per rpm
   else tf = config_.start_toolface_deg + config_.step_deg * std::floor(t / config_.step_dwell_s);
@@ -93,7 +110,7 @@ std::int16_t to_counts(double v, bool& saturated) noexcept {
 
 SimSample ToolModel::sample(double t_s) noexcept {
   SimSample s;
-  s.truth = truth_at(t_s, &s.station);
+  s.truth = truth_at(t_s, &s.station, &s.still);
   const SensorReadings r = ideal_readings(s.truth, config_.field, config_.interference, config_.gravity);
   for (int i = 0; i < 3; ++i) {
     const double g = r.g[i] + config_.gravity_noise_g * unit_(rng_);

@@ -20,6 +20,12 @@ struct SimStation {
   double inclination_deg = 90.0;
   double azimuth_deg = 30.0;  // true (magnetic) azimuth
   double duration_s = 0.0;    // time at this station; 0 = stay forever
+  // Seconds at the end of duration_s during which the tool does not rotate
+  // (a station survey: pumps off, pipe still): toolface is frozen at its
+  // value when rotation stopped, the sensors keep their noise. The last
+  // station, held past its duration, stays still. A station held forever
+  // (duration 0) has no end, so no still period; must be <= duration_s.
+  double still_s = 0.0;
 };
 
 struct ToolModelConfig {
@@ -43,14 +49,17 @@ struct ToolModelConfig {
 // Named scenarios: "demo" (paper-like interference at the default scale),
 // "paper-exp2" (the paper's experiment 2: I 90, A 30, its scale and an
 // interference of the same size, stepped at 30 deg), "multi-station"
-// (several stations of varied inclination and azimuth). Throws
-// std::invalid_argument for an unknown name.
+// (several stations of varied inclination and azimuth), "well" (the
+// multi-station stations, each rotated for 20 s then still for 15 s, as for
+// a station survey; the last is held still). Throws std::invalid_argument
+// for an unknown name.
 ToolModelConfig scenario(std::string_view name);
 std::vector<std::string> scenario_names();
 
 struct SimSample {
   Attitude truth;                    // true inclination, azimuth, toolface
   std::size_t station = 0;           // index into stations
+  bool still = false;                // in the station's still period (not rotating)
   std::array<std::int16_t, 3> g{};   // counts
   std::array<std::int16_t, 3> h{};   // counts
   bool saturated = false;            // a value was clipped to the int16 range
@@ -60,7 +69,7 @@ class ToolModel {
  public:
   explicit ToolModel(ToolModelConfig config);  // validates
 
-  Attitude truth_at(double t_s, std::size_t* station = nullptr) const noexcept;
+  Attitude truth_at(double t_s, std::size_t* station = nullptr, bool* still = nullptr) const noexcept;
   SimSample sample(double t_s) noexcept;  // draws noise
   const ToolModelConfig& config() const noexcept { return config_; }
 

@@ -37,6 +37,45 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// "QC ok", "QC FAIL: B -803 nT, dip -0.49 deg", or "QC: G only (no reference field)".
+std::string qc_text(const json& survey) {
+  const auto q = survey.find("qc");
+  if (q == survey.end() || !q->is_object()) return "";
+  const json flags = survey.value("flags", json::object());
+  const auto err = [&](const char* key) { return num(*q, key); };
+  std::string failed;
+  const auto add = [&failed](const std::string& t) { failed += (failed.empty() ? "" : ", ") + t; };
+  if (flag(flags, "qc_gravity")) add("G " + fmt("%+.4f g", err("g_err")));
+  if (flag(flags, "qc_field")) add("B " + fmt("%+.0f nT", err("b_err")));
+  if (flag(flags, "qc_dip")) add("dip " + fmt("%+.2f deg", err("dip_err")));
+  if (!failed.empty()) return "QC FAIL: " + failed;
+  const auto b = q->find("b_err");
+  return b != q->end() && b->is_number() ? "QC ok" : "QC ok (G only: no reference field)";
+}
+
+std::string vector_event_text(const json& v) {
+  const json solve = v.value("solve", json::object());
+  const std::string bias = "(" + fmt("%.0f", num(solve, "bias_x")) + ", " + fmt("%.0f", num(solve, "bias_y")) + ", " +
+                           fmt("%.0f", num(solve, "bias_z")) + ") nT";
+  if (!flag(v, "accepted"))
+    return "*** vector model NOT used: " + str(v, "reason") + " ***";
+  return "*** VECTOR model: bias " + bias + " +-(" + fmt("%.0f", num(solve, "sigma_x")) + ", " +
+         fmt("%.0f", num(solve, "sigma_y")) + ", " + fmt("%.0f", num(solve, "sigma_z")) + "), " +
+         std::to_string(solve.value("stations", 0ULL)) + " station(s), this station's azimuth " +
+         fmt("%.2f", num(solve, "azi")) + " +- " + fmt("%.2f", num(solve, "azi_sigma")) + " deg ***";
+}
+
+std::string station_event_text(const json& st) {
+  const json s = st.value("survey", json::object());
+  const std::string id = std::to_string(s.value("id", 0ULL));
+  if (!flag(st, "logged")) return "*** SURVEY NOT LOGGED: " + str(st, "error") + " ***";
+  std::string depth = s.contains("md_m") && s["md_m"].is_number() ? ", MD " + fmt("%.2f m", num(s, "md_m")) : "";
+  const json qc = s.value("qc", json::object());
+  return "*** SURVEY #" + id + " logged (" + str(s, "trigger") + depth + "): Inc " + fmt("%.2f", num(s, "inclination_deg")) +
+         "  Azi " + fmt("%.2f", num(s, "azimuth_true_deg")) + " true (" + str(s, "model") + ")  QC " +
+         (flag(qc, "pass") ? "ok" : "FAILED") + " ***";
+}
+
 std::string progress_bar(int filled, int sectors) {
   std::string bar = "[";
   for (int i = 0; i < sectors; ++i) bar += i < filled ? '#' : '.';
@@ -64,6 +103,10 @@ struct View {
   std::string correction_line() const {
     if (survey.is_null()) return "Correction: waiting for data";
     const json flags = survey.value("flags", json::object());
+    if (str(survey, "model") == "vector")
+      return "Correction: VECTOR model only (the polynomial is " +
+             std::string(flag(flags, "no_fit") ? "not fitted yet" : "stale here") +
+             "); rotate through a full turn to add it at this station";
     if (flag(flags, "no_fit")) return "Correction: NONE yet - rotate the tool through a full turn at this station";
     std::string ref;
     if (!fit.is_null()) {
@@ -94,8 +137,14 @@ struct View {
                                  ", grid " + fmt("%.2f", num(cmp, "grid")) + ")";
       l.push_back("Inc " + fmt("%6.2f", num(survey, "inc")) + "   " + az + "   Toolface " +
                   fmt("%6.1f", num(survey, "toolface")) + " " + str(survey, "toolface_kind"));
+      const auto vec = survey.find("azi_vec");
+      if (vec != survey.end() && vec->is_object() && !flag(flags, "azimuth_undefined"))
+        l.push_back("Vector-corrected azimuth " + fmt("%7.2f", num(*vec, "mag")) + " (true " +
+                    fmt("%.2f", num(*vec, "true")) + ")   B " + fmt("%.6g", num(survey, "b_vec")) + "   Dip " +
+                    fmt("%.2f", num(survey, "dip_vec")) + "   correction: " + str(survey, "model"));
       l.push_back("G " + fmt("%.5g", num(survey, "g")) + "   B " + fmt("%.6g", num(survey, "b")) + "   Dip " +
-                  fmt("%.2f", num(survey, "dip")) + "   seq " + std::to_string(survey.value("seq", 0ULL)));
+                  fmt("%.2f", num(survey, "dip")) + "   " + qc_text(survey) + "   seq " +
+                  std::to_string(survey.value("seq", 0ULL)));
     } else if (!survey.is_null()) {
       l.push_back("Frame rejected: " + str(survey, "reason"));
       l.push_back("");
@@ -194,7 +243,9 @@ int watch_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       else if (cls == "FIT") {
         if (flag(*msg, "accepted")) v.fit = *msg;
         v.event(out, fit_event_text(*msg));
-      } else if (cls == "ERROR") v.event(out, "mwdd error: " + str(*msg, "message") + " " + str(*msg, "detail"));
+      } else if (cls == "VECTOR") v.event(out, vector_event_text(*msg));
+      else if (cls == "STATION") v.event(out, station_event_text(*msg));
+      else if (cls == "ERROR") v.event(out, "mwdd error: " + str(*msg, "message") + " " + str(*msg, "detail"));
       if (std::chrono::steady_clock::now() - last_draw >= draw_gap) {
         v.draw(out);
         last_draw = std::chrono::steady_clock::now();

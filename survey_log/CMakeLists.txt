@@ -1,0 +1,11 @@
+# survey_log: the durable, append-only log of station surveys (surveys.jsonl
+# in the state directory), its reader, and the record format shared with mwdctl.
+add_library(mwd_survey_log STATIC
+  crc32.cpp
+  survey_record.cpp
+  survey_log_reader.cpp
+  survey_log.cpp
+)
+add_library(mwd::survey_log ALIAS mwd_survey_log)
+target_include_directories(mwd_survey_log PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mwd_survey_log PUBLIC mwd::core PRIVATE nlohmann_json::nlohmann_json)

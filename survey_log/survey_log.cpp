@@ -1,0 +1,265 @@
+#include "survey_log/survey_log.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <ctime>
+#include <cstring>
+#include <stdexcept>
+#include <utility>
+
+#include "survey_log/survey_record.hpp"
+
+namespace mwd::survey_log {
+
+namespace {
+
+std::string errno_text(const std::string& what, const std::string& path, int err) {
+  return what + " " + path + ": " + std::strerror(err);
+}
+
+[[noreturn]] void throw_errno(const std::string& what, const std::string& path) {
+  throw std::runtime_error(errno_text(what, path, errno));
+}
+
+std::string join(const std::string& dir, std::string_view name) {
+  std::string p = dir.empty() ? std::string(".") : dir;
+  if (p.back() != '/') p += '/';
+  p += name;
+  return p;
+}
+
+// Writes all of bytes; false with errno set on failure (0 bytes written
+// counts as ENOSPC).
+bool write_all(int fd, std::string_view bytes) noexcept {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return false;
+    if (n == 0) {
+      errno = ENOSPC;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+std::string read_all(int fd, const std::string& path, std::size_t size_hint) {
+  std::string bytes;
+  bytes.reserve(size_hint);
+  char buf[65536];
+  off_t at = 0;
+  for (;;) {
+    const ssize_t n = ::pread(fd, buf, sizeof buf, at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw_errno("cannot read survey log", path);
+    if (n == 0) return bytes;
+    bytes.append(buf, static_cast<std::size_t>(n));
+    at += n;
+  }
+}
+
+// A new directory entry (the log, a torn copy) survives a power cut only
+// once the directory itself is synced.
+void sync_directory(const std::string& dir) {
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) throw_errno("cannot open directory", dir);
+  if (::fsync(dfd) != 0) {
+    const int e = errno;
+    ::close(dfd);
+    throw std::runtime_error(errno_text("cannot fsync directory", dir, e));
+  }
+  ::close(dfd);
+}
+
+std::string utc_stamp_now() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  tm t{};
+  ::gmtime_r(&ts.tv_sec, &t);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &t);
+  return buf;
+}
+
+// Copies the torn bytes to PATH.torn-<UTC>[-N], synced, and returns its name.
+std::string save_torn_tail(const std::string& directory, const std::string& path, std::string_view tail) {
+  const std::string base = path + ".torn-" + utc_stamp_now();
+  std::string copy;
+  int cfd = -1;
+  for (int n = 1; cfd < 0; ++n) {
+    copy = n == 1 ? base : base + "-" + std::to_string(n);
+    cfd = ::open(copy.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0640);
+    if (cfd < 0 && (errno != EEXIST || n >= 1000)) throw_errno("cannot create", copy);
+  }
+  if (!write_all(cfd, tail) || ::fsync(cfd) != 0) {
+    const int e = errno;
+    ::close(cfd);
+    ::unlink(copy.c_str());
+    throw std::runtime_error(errno_text("cannot write the torn tail to", copy, e));
+  }
+  ::close(cfd);
+  sync_directory(directory);
+  return copy;
+}
+
+}  // namespace
+
+SurveyLog::SurveyLog(const std::string& directory)
+    : directory_(directory.empty() ? std::string(".") : directory), path_(join(directory, kSurveyLogFileName)) {
+  struct stat st {};
+  if (::stat(directory_.c_str(), &st) != 0) throw_errno("survey log directory", directory_);
+  if (!S_ISDIR(st.st_mode)) throw std::runtime_error("survey log directory " + directory_ + " is not a directory");
+
+  bool created = false;
+  fd_ = ::open(path_.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0 && errno == ENOENT) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | O_CREAT | O_EXCL, 0640);
+    if (fd_ >= 0) created = true;
+    else if (errno == EEXIST) fd_ = ::open(path_.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
+  }
+  if (fd_ < 0) throw_errno("cannot open survey log", path_);
+  try {
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (errno == EWOULDBLOCK)
+        throw std::runtime_error("survey log " + path_ +
+                                 " is in use by another process (another mwdd on this state directory?)");
+      throw_errno("cannot lock survey log", path_);
+    }
+    if (::fstat(fd_, &st) != 0) throw_errno("cannot stat survey log", path_);
+    if (!S_ISREG(st.st_mode)) throw std::runtime_error("survey log " + path_ + " is not a regular file");
+    if (created) sync_directory(directory_);
+
+    const std::string bytes = read_all(fd_, path_, static_cast<std::size_t>(st.st_size));
+    SurveyLogContents contents = read_survey_log(bytes);
+    report_ = std::move(contents.report);
+    surveys_ = std::move(contents.surveys);
+    for (std::string& w : report_.warnings) w = path_ + ": " + w;
+
+    if (report_.torn_tail_bytes > 0) {
+      // Keep the torn bytes for whoever investigates, then cut them off so the
+      // next line starts on a line of its own. Only the tail is touched.
+      torn_copy_ = save_torn_tail(directory_, path_, std::string_view(bytes).substr(report_.complete_bytes));
+      if (::ftruncate(fd_, static_cast<off_t>(report_.complete_bytes)) != 0)
+        throw_errno("cannot cut the torn last record off", path_);
+      if (::fsync(fd_) != 0) throw_errno("cannot fsync survey log", path_);
+      report_.warnings.push_back(path_ + ": the last record was torn (" + std::to_string(report_.torn_tail_bytes) +
+                                 " bytes of an interrupted write); copied to " + torn_copy_ + " and cut off");
+    }
+    size_ = report_.complete_bytes;
+    next_id_ = report_.max_id + 1;
+    line_.reserve(1024);
+  } catch (...) {
+    close_fd();
+    throw;
+  }
+}
+
+SurveyLog::~SurveyLog() { close_fd(); }
+
+SurveyLog::SurveyLog(SurveyLog&& o) noexcept
+    : directory_(std::move(o.directory_)),
+      path_(std::move(o.path_)),
+      fd_(std::exchange(o.fd_, -1)),
+      size_(o.size_),
+      dirty_tail_(o.dirty_tail_),
+      next_id_(o.next_id_),
+      report_(std::move(o.report_)),
+      surveys_(std::move(o.surveys_)),
+      torn_copy_(std::move(o.torn_copy_)),
+      line_(std::move(o.line_)) {}
+
+SurveyLog& SurveyLog::operator=(SurveyLog&& o) noexcept {
+  if (this != &o) {
+    close_fd();
+    directory_ = std::move(o.directory_);
+    path_ = std::move(o.path_);
+    fd_ = std::exchange(o.fd_, -1);
+    size_ = o.size_;
+    dirty_tail_ = o.dirty_tail_;
+    next_id_ = o.next_id_;
+    report_ = std::move(o.report_);
+    surveys_ = std::move(o.surveys_);
+    torn_copy_ = std::move(o.torn_copy_);
+    line_ = std::move(o.line_);
+  }
+  return *this;
+}
+
+void SurveyLog::close_fd() noexcept {
+  if (fd_ >= 0) ::close(fd_);  // also releases the flock
+  fd_ = -1;
+}
+
+bool SurveyLog::roll_back(std::uint64_t to, std::string& error) noexcept {
+  if (::ftruncate(fd_, static_cast<off_t>(to)) == 0) return true;
+  const int e = errno;
+  dirty_tail_ = true;
+  try {
+    error += std::string("; could not take back the partial line (") + std::strerror(e) + ")";
+  } catch (...) {
+  }
+  return false;
+}
+
+bool SurveyLog::append(const StationSurvey& s, std::string& error) noexcept {
+  try {
+    if (fd_ < 0) {
+      error = "survey log " + path_ + " is not open";
+      return false;
+    }
+    line_.clear();
+    std::uint64_t base = size_;  // where this append's bytes begin
+    if (dirty_tail_) {
+      // An earlier failed append left bytes behind that ftruncate could not
+      // remove: try again, and failing that end the fragment with '\n' so it
+      // becomes one corrupt line of its own rather than spoiling this record.
+      struct stat st {};
+      if (::ftruncate(fd_, static_cast<off_t>(size_)) == 0) {
+        dirty_tail_ = false;
+      } else if (::fstat(fd_, &st) == 0) {
+        if (static_cast<std::uint64_t>(st.st_size) == size_) {
+          dirty_tail_ = false;
+        } else {
+          line_ += '\n';
+          base = static_cast<std::uint64_t>(st.st_size);
+        }
+      } else {
+        error = errno_text("cannot stat survey log", path_, errno);
+        return false;
+      }
+    }
+    append_survey_json_line(s, line_);
+    // O_APPEND and one write(): the line goes to the end in one piece unless
+    // the disk fills or a fatal signal cuts it short; a short write goes on
+    // from where it stopped.
+    if (!write_all(fd_, line_)) {
+      error = errno_text("cannot write survey " + std::to_string(s.id) + " to", path_, errno);
+      roll_back(base, error);
+      return false;
+    }
+    if (::fdatasync(fd_) != 0) {
+      error = errno_text("cannot sync survey " + std::to_string(s.id) + " to", path_, errno);
+      roll_back(base, error);  // not acknowledged, so not kept either
+      return false;
+    }
+    size_ = base + line_.size();
+    dirty_tail_ = false;
+    if (s.id >= next_id_) next_id_ = s.id + 1;
+    return true;
+  } catch (...) {  // only std::bad_alloc can get here
+    try {
+      error = "out of memory writing the survey log";
+    } catch (...) {
+    }
+    return false;
+  }
+}
+
+}  // namespace mwd::survey_log

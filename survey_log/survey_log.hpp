@@ -1,0 +1,71 @@
+// The durable survey log: DIR/surveys.jsonl, one line per station survey
+// (survey_record.hpp), only ever appended to. A survey counts as stored when
+// append() has returned true: the line was written with one write() and
+// fdatasync'd. Opening repairs only a torn last line (an append that was cut
+// short): it is copied to surveys.jsonl.torn-<UTC> and cut off; nothing
+// before it is ever rewritten, and corrupt lines in the middle stay as they are.
+//
+// One process appends at a time (an exclusive flock on the file); readers
+// such as `mwdctl surveys` read the file directly with read_survey_log().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/station_survey.hpp"
+#include "survey_log/survey_log_reader.hpp"
+
+namespace mwd::survey_log {
+
+inline constexpr std::string_view kSurveyLogFileName = "surveys.jsonl";
+
+class SurveyLog {
+ public:
+  // Opens (creating if needed) DIR/surveys.jsonl; the directory must exist.
+  // Throws std::runtime_error naming the path on any failure: the directory
+  // is missing, the file cannot be opened, read or locked (another mwdd), or
+  // a torn tail cannot be moved aside.
+  explicit SurveyLog(const std::string& directory);
+  ~SurveyLog();
+  SurveyLog(SurveyLog&& other) noexcept;
+  SurveyLog& operator=(SurveyLog&& other) noexcept;
+  SurveyLog(const SurveyLog&) = delete;
+  SurveyLog& operator=(const SurveyLog&) = delete;
+
+  const std::string& path() const noexcept { return path_; }
+  // What open found: counts, torn tail, warnings (also the repair's).
+  const SurveyLogReport& open_report() const noexcept { return report_; }
+  // The surveys in the file at open, in file order.
+  const std::vector<StationSurvey>& surveys_at_open() const noexcept { return surveys_; }
+  // Where the torn tail was copied to; empty when there was none.
+  const std::string& torn_copy_path() const noexcept { return torn_copy_; }
+
+  // The id for the next survey: one more than the highest id stored (1 for
+  // an empty log). Advances with every successful append.
+  std::uint64_t next_id() const noexcept { return next_id_; }
+
+  // Writes the survey as one line and syncs it to disk. The caller sets
+  // s.id (normally to next_id()). On failure (disk full, I/O error) returns
+  // false with a message naming the file, and takes back any part of the
+  // line that reached the file, so the next append starts on a clean line.
+  bool append(const StationSurvey& s, std::string& error) noexcept;
+
+ private:
+  void close_fd() noexcept;
+  bool roll_back(std::uint64_t to, std::string& error) noexcept;
+
+  std::string directory_;
+  std::string path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;     // bytes of complete, acknowledged lines
+  bool dirty_tail_ = false;    // a failed append left bytes we could not take back
+  std::uint64_t next_id_ = 1;
+  SurveyLogReport report_;
+  std::vector<StationSurvey> surveys_;
+  std::string torn_copy_;
+  std::string line_;           // reused line buffer: no allocation per append once warm
+};
+
+}  // namespace mwd::survey_log

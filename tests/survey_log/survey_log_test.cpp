@@ -1,0 +1,255 @@
+// SurveyLog: open, append, torn tails moved aside, corruption left alone,
+// ids across restarts, and appends that fail.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <stdexcept>
+
+#include "survey_log/survey_log.hpp"
+#include "tests/survey_log/log_test_util.hpp"
+
+namespace mwd::survey_log {
+namespace {
+
+using testing::read_bytes;
+using testing::sample_log;
+using testing::sample_survey;
+using testing::ScratchDir;
+using testing::write_bytes;
+
+std::vector<std::uint64_t> ids_of(const std::vector<StationSurvey>& v) {
+  std::vector<std::uint64_t> ids;
+  for (const auto& s : v) ids.push_back(s.id);
+  return ids;
+}
+
+TEST(SurveyLog, NewLogAppendAndReopen) {
+  ScratchDir dir;
+  {
+    SurveyLog log(dir.str());
+    EXPECT_EQ(log.path(), dir.log().string());
+    EXPECT_TRUE(std::filesystem::exists(dir.log()));
+    EXPECT_TRUE(log.surveys_at_open().empty());
+    EXPECT_EQ(log.next_id(), 1u);
+    EXPECT_TRUE(log.open_report().warnings.empty());
+    for (int i = 0; i < 3; ++i) {
+      std::string error;
+      ASSERT_TRUE(log.append(sample_survey(log.next_id()), error)) << error;
+      EXPECT_TRUE(error.empty());
+    }
+    EXPECT_EQ(log.next_id(), 4u);
+  }
+  EXPECT_EQ(read_bytes(dir.log()), sample_log(3).bytes);
+  SurveyLog again(dir.str());
+  EXPECT_EQ(ids_of(again.surveys_at_open()), (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_EQ(again.next_id(), 4u);
+  EXPECT_EQ(again.open_report().records, 3u);
+  EXPECT_TRUE(again.torn_copy_path().empty());
+}
+
+TEST(SurveyLog, NextIdIsOneMoreThanTheHighestStored) {
+  ScratchDir dir;
+  write_bytes(dir.log(), sample_log(1, 5).bytes + sample_log(1, 9).bytes);
+  SurveyLog log(dir.str());
+  EXPECT_EQ(log.next_id(), 10u);
+  std::string error;
+  ASSERT_TRUE(log.append(sample_survey(20), error)) << error;
+  EXPECT_EQ(log.next_id(), 21u);
+}
+
+TEST(SurveyLog, OpeningErrorsNameThePath) {
+  ScratchDir dir;
+  const std::string missing = dir.str() + "/no-such-dir";
+  try {
+    SurveyLog log(missing);
+    FAIL() << "opened a log in a missing directory";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+  }
+  write_bytes(dir.path() / "file", "x");
+  EXPECT_THROW(SurveyLog((dir.path() / "file").string()), std::runtime_error);
+  std::filesystem::create_directory(dir.log());  // surveys.jsonl is a directory
+  try {
+    SurveyLog log(dir.str());
+    FAIL() << "opened a directory as the log";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir.log().string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(SurveyLog, OneWriterAtATime) {
+  ScratchDir dir;
+  SurveyLog first(dir.str());
+  try {
+    SurveyLog second(dir.str());
+    FAIL() << "two writers on one log";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("in use"), std::string::npos) << e.what();
+  }
+  SurveyLog moved = std::move(first);
+  std::string error;
+  EXPECT_TRUE(moved.append(sample_survey(1), error)) << error;
+  EXPECT_FALSE(first.append(sample_survey(2), error));  // NOLINT(bugprone-use-after-move): moved-from
+  EXPECT_FALSE(error.empty());
+}
+
+// Every possible cut of a 5-record log, as a crash mid-append could leave it.
+TEST(SurveyLog, TornAtEveryByteRepairsOnlyTheTail) {
+  const auto full = sample_log(5);
+  for (std::size_t cut = 0; cut <= full.bytes.size(); ++cut) {
+    SCOPED_TRACE("cut at " + std::to_string(cut));
+    std::size_t complete = 0, boundary = 0;
+    while (complete < full.line_ends.size() && full.line_ends[complete] <= cut)
+      boundary = full.line_ends[complete++];
+    ScratchDir dir;
+    write_bytes(dir.log(), full.bytes.substr(0, cut));
+    {
+      SurveyLog log(dir.str());
+      ASSERT_EQ(log.surveys_at_open().size(), complete);
+      ASSERT_EQ(log.open_report().torn_tail_bytes, cut - boundary);
+      ASSERT_EQ(log.open_report().corrupt_records, 0u);
+      ASSERT_EQ(log.next_id(), complete + 1);
+      const auto copies = dir.torn_copies();
+      if (cut == boundary) {
+        ASSERT_TRUE(copies.empty());
+        ASSERT_TRUE(log.torn_copy_path().empty());
+        ASSERT_TRUE(log.open_report().warnings.empty());
+      } else {
+        ASSERT_EQ(copies.size(), 1u);
+        ASSERT_EQ(log.torn_copy_path(), copies[0].string());
+        ASSERT_EQ(read_bytes(copies[0]), full.bytes.substr(boundary, cut - boundary));
+        ASSERT_FALSE(log.open_report().warnings.empty());
+        ASSERT_NE(log.open_report().warnings.back().find(copies[0].string()), std::string::npos);
+      }
+      // The complete lines are untouched, the torn bytes gone.
+      ASSERT_EQ(read_bytes(dir.log()), full.bytes.substr(0, boundary));
+      std::string error;
+      ASSERT_TRUE(log.append(sample_survey(log.next_id()), error)) << error;
+    }
+    SurveyLog reopened(dir.str());
+    ASSERT_EQ(reopened.surveys_at_open().size(), complete + 1);
+    for (std::size_t i = 0; i <= complete; ++i) ASSERT_EQ(reopened.surveys_at_open()[i].id, i + 1);
+    ASSERT_EQ(reopened.open_report().torn_tail_bytes, 0u);
+    ASSERT_EQ(reopened.open_report().corrupt_records, 0u);
+    ASSERT_EQ(reopened.next_id(), complete + 2);
+    ASSERT_EQ(read_bytes(dir.log()), sample_log(complete + 1).bytes);
+  }
+}
+
+TEST(SurveyLog, CorruptRecordInTheMiddleIsSkippedAndTheFileLeftAlone) {
+  ScratchDir dir;
+  auto log5 = sample_log(5);
+  log5.bytes[log5.line_ends[1] + 100] ^= 0x10;  // line 3
+  write_bytes(dir.log(), log5.bytes);
+  struct stat before {};
+  ASSERT_EQ(::stat(dir.log().c_str(), &before), 0);
+  {
+    SurveyLog log(dir.str());
+    EXPECT_EQ(ids_of(log.surveys_at_open()), (std::vector<std::uint64_t>{1, 2, 4, 5}));
+    EXPECT_EQ(log.open_report().corrupt_records, 1u);
+    EXPECT_EQ(log.open_report().torn_tail_bytes, 0u);
+    ASSERT_EQ(log.open_report().warnings.size(), 1u);
+    EXPECT_NE(log.open_report().warnings[0].find("line 3"), std::string::npos);
+    EXPECT_EQ(log.next_id(), 6u);
+  }
+  struct stat after {};
+  ASSERT_EQ(::stat(dir.log().c_str(), &after), 0);
+  EXPECT_EQ(read_bytes(dir.log()), log5.bytes);
+  EXPECT_EQ(after.st_mtim.tv_sec, before.st_mtim.tv_sec);
+  EXPECT_EQ(after.st_mtim.tv_nsec, before.st_mtim.tv_nsec);
+  EXPECT_TRUE(dir.torn_copies().empty());
+  {
+    SurveyLog log(dir.str());
+    std::string error;
+    ASSERT_TRUE(log.append(sample_survey(6), error)) << error;
+  }
+  EXPECT_EQ(read_bytes(dir.log()), log5.bytes + sample_log(1, 6).bytes);
+  SurveyLog log(dir.str());
+  EXPECT_EQ(ids_of(log.surveys_at_open()), (std::vector<std::uint64_t>{1, 2, 4, 5, 6}));
+  EXPECT_EQ(log.open_report().corrupt_records, 1u);
+}
+
+TEST(SurveyLog, SecondTornTailOnTheSameSecondGetsItsOwnCopy) {
+  ScratchDir dir;
+  const auto log2 = sample_log(2);
+  for (int round = 0; round < 2; ++round) {
+    write_bytes(dir.log(), log2.bytes + "{\"format\"" + std::to_string(round));
+    SurveyLog log(dir.str());
+    EXPECT_EQ(log.surveys_at_open().size(), 2u);
+  }
+  EXPECT_EQ(dir.torn_copies().size(), 2u);
+}
+
+// A child process, because RLIMIT_FSIZE and SIGXFSZ are process-wide: the
+// limit makes write() stop short (EFBIG) as a full disk would.
+int append_against_file_size_limit(const std::string& dir, off_t allowed_extra) {
+  std::signal(SIGXFSZ, SIG_IGN);
+  SurveyLog log(dir);
+  struct stat st {};
+  if (::stat(log.path().c_str(), &st) != 0) return 10;
+  const off_t size = st.st_size;
+  rlimit old{};
+  ::getrlimit(RLIMIT_FSIZE, &old);
+  rlimit lim = old;
+  lim.rlim_cur = static_cast<rlim_t>(size + allowed_extra);
+  if (::setrlimit(RLIMIT_FSIZE, &lim) != 0) return 11;
+  std::string error;
+  bool ok = true;
+  try {
+    ok = log.append(sample_survey(log.next_id()), error);
+  } catch (...) {
+    return 12;  // append must not throw
+  }
+  if (ok) return 13;
+  if (error.find(log.path()) == std::string::npos || error.find("File too large") == std::string::npos) {
+    std::fprintf(stderr, "error message: %s\n", error.c_str());
+    return 14;
+  }
+  if (log.next_id() != 3) return 15;  // the id was not used up
+  if (::stat(log.path().c_str(), &st) != 0 || st.st_size != size) return 16;  // partial line taken back
+  if (::setrlimit(RLIMIT_FSIZE, &old) != 0) return 17;
+  error.clear();
+  if (!log.append(sample_survey(log.next_id()), error)) {
+    std::fprintf(stderr, "second append: %s\n", error.c_str());
+    return 18;
+  }
+  return 0;
+}
+
+TEST(SurveyLog, FailedAppendReturnsFalseWithAMessageAndLeavesNoFragment) {
+  for (const off_t extra : {off_t{0}, off_t{100}, off_t{600}}) {
+    SCOPED_TRACE("room for " + std::to_string(extra) + " bytes");
+    ScratchDir dir;
+    write_bytes(dir.log(), sample_log(2).bytes);
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      int code = 20;
+      try {
+        code = append_against_file_size_limit(dir.str(), extra);
+      } catch (...) {
+      }
+      ::_exit(code);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "child died, status " << status;
+    ASSERT_EQ(WEXITSTATUS(status), 0) << "see append_against_file_size_limit for the code";
+    SurveyLog log(dir.str());
+    EXPECT_EQ(ids_of(log.surveys_at_open()), (std::vector<std::uint64_t>{1, 2, 3}));
+    EXPECT_EQ(log.open_report().corrupt_records, 0u);
+    EXPECT_EQ(log.open_report().torn_tail_bytes, 0u);
+    EXPECT_EQ(read_bytes(dir.log()), sample_log(3).bytes);
+  }
+}
+
+}  // namespace
+}  // namespace mwd::survey_log

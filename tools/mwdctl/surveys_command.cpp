@@ -1,0 +1,223 @@
+#include "tools/mwdctl/surveys_command.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <ostream>
+
+#include "survey_log/survey_log.hpp"
+#include "survey_log/survey_log_reader.hpp"
+#include "survey_log/survey_record.hpp"
+#include "tools/mwdctl/cli_args.hpp"
+
+namespace mwd::tools {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: mwdctl surveys [--state-dir DIR] [--file PATH] [--csv]\n"
+    "  lists the station surveys mwdd has logged, oldest first. The log is\n"
+    "  DIR/surveys.jsonl (DIR default /var/lib/mwdd, the [state] directory of\n"
+    "  mwdd.toml), or PATH. Read only: a torn last record or corrupt lines are\n"
+    "  reported on stderr and the rest are listed.\n"
+    "  Table: survey id, UTC time, MD, inclination, the azimuths (raw, vector-\n"
+    "  corrected, compensated: magnetic; then true and grid), toolface with its\n"
+    "  kind (G gravity, M magnetic), |g|, |B|, dip, QC (ok, '-' when nothing\n"
+    "  could be checked, or the failing checks with their error) and the model.\n"
+    "  --csv: a header line, then one row per survey; angles in degrees, fields\n"
+    "  in nT, gravity in g; an empty cell is unknown (NaN) or not checked:\n"
+    "    id,utc (ISO-8601 ms),utc_ns,trigger (still|command),md_m,frames,\n"
+    "    gx_g,gy_g,gz_g,hx_nt,hy_nt,hz_nt,inclination_deg,azimuth_defined (1|0),\n"
+    "    azimuth_raw_deg,azimuth_vector_deg,azimuth_compensated_deg,\n"
+    "    azimuth_true_deg,azimuth_grid_deg,toolface_deg,toolface_kind (gravity|magnetic),\n"
+    "    total_gravity_g,total_field_nt,dip_deg,qc_pass (1|0),qc_gravity_error_g,\n"
+    "    qc_field_error_nt,qc_dip_error_deg,qc_failed (failing checks: gravity field dip,\n"
+    "    space-separated),model (none|polynomial|vector|vector+polynomial),fit_id\n"
+    "  Exit 0 listed (also an empty or missing log), 2 usage, 3 the log cannot be read.\n";
+
+struct Options {
+  std::string path;
+  bool csv = false;
+};
+
+// Fixed decimals, locale-independent; empty for NaN/inf.
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return {};
+  char buf[400];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  if (r.ec != std::errc{}) return {};
+  std::string s(buf, r.ptr);
+  if (s.front() == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
+  return s;
+}
+
+std::string cell(double v, int decimals) {
+  std::string s = fixed(v, decimals);
+  return s.empty() ? "-" : s;
+}
+
+std::string signed_error(double v, int decimals, const char* unit) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%+.*f%s", decimals, v, unit);
+  return buf;
+}
+
+enum class ReadStatus { ok, missing, failed };
+
+ReadStatus read_log_file(const std::string& path, std::string& bytes, std::string& error) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return ReadStatus::missing;
+    error = "cannot open " + path + ": " + std::strerror(errno);
+    return ReadStatus::failed;
+  }
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      error = "cannot read " + path + ": " + std::strerror(errno);
+      ::close(fd);
+      return ReadStatus::failed;
+    }
+    if (n == 0) break;
+    bytes.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return ReadStatus::ok;
+}
+
+}  // namespace
+
+std::string survey_qc_text(const StationSurvey& s) {
+  const SurveyQc& qc = s.qc;
+  if (!qc.gravity.checked && !qc.field.checked && !qc.dip.checked) return "-";
+  if (qc.pass()) return "ok";
+  std::string text;
+  auto add = [&](const QcCheck& c, const char* name, int decimals, const char* unit) {
+    if (!c.checked || c.pass) return;
+    if (!text.empty()) text += ' ';
+    text += name;
+    text += ' ';
+    text += signed_error(c.error(), decimals, unit);
+  };
+  add(qc.gravity, "G", 4, "g");
+  add(qc.field, "B", 0, "nT");
+  add(qc.dip, "Dip", 2, "deg");
+  return text;
+}
+
+void print_surveys_table(std::ostream& out, const std::vector<StationSurvey>& surveys) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%6s  %-19s  %8s  %6s  %7s  %7s  %8s  %8s  %8s  %6s  %7s  %7s  %6s  %-20s  %s\n",
+                "#", "UTC time", "MD (m)", "Inc", "Azi raw", "Azi vec", "Azi comp", "Azi true", "Azi grid", "TF",
+                "G (g)", "B (nT)", "Dip", "QC", "model");
+  out << line;
+  for (const StationSurvey& s : surveys) {
+    std::string utc = survey_log::format_utc_iso8601_ms(s.utc_ns).substr(0, 19);
+    utc[10] = ' ';
+    // Below the inclination where azimuth is defined the azimuths mean nothing.
+    auto azi = [&](double v) { return s.azimuth_defined ? cell(v, 2) : std::string("-"); };
+    std::string tf = cell(s.toolface_deg, 1);
+    if (tf != "-") tf += s.toolface_kind == ToolfaceKind::gravity ? 'G' : 'M';
+    std::string model = to_string(s.model);
+    if (s.fit_id != 0) model += " (fit " + std::to_string(s.fit_id) + ")";
+    std::snprintf(line, sizeof line,
+                  "%6llu  %-19s  %8s  %6s  %7s  %7s  %8s  %8s  %8s  %6s  %7s  %7s  %6s  %-20s  %s\n",
+                  static_cast<unsigned long long>(s.id), utc.c_str(), cell(s.md_m, 2).c_str(),
+                  cell(s.inclination_deg, 2).c_str(), azi(s.azimuth_raw_deg).c_str(),
+                  azi(s.azimuth_vector_deg).c_str(), azi(s.azimuth_compensated_deg).c_str(),
+                  azi(s.azimuth_true_deg).c_str(), azi(s.azimuth_grid_deg).c_str(), tf.c_str(),
+                  cell(s.total_gravity, 4).c_str(), cell(s.total_field, 0).c_str(), cell(s.dip_deg, 2).c_str(),
+                  survey_qc_text(s).c_str(), model.c_str());
+    out << line;
+  }
+}
+
+void print_surveys_csv(std::ostream& out, const std::vector<StationSurvey>& surveys) {
+  out << "id,utc,utc_ns,trigger,md_m,frames,gx_g,gy_g,gz_g,hx_nt,hy_nt,hz_nt,inclination_deg,azimuth_defined,"
+         "azimuth_raw_deg,azimuth_vector_deg,azimuth_compensated_deg,azimuth_true_deg,azimuth_grid_deg,"
+         "toolface_deg,toolface_kind,total_gravity_g,total_field_nt,dip_deg,qc_pass,qc_gravity_error_g,"
+         "qc_field_error_nt,qc_dip_error_deg,qc_failed,model,fit_id\n";
+  for (const StationSurvey& s : surveys) {
+    auto err_cell = [](const QcCheck& c, int decimals) { return c.checked ? fixed(c.error(), decimals) : std::string(); };
+    std::string failed;
+    auto add_failed = [&](const QcCheck& c, const char* name) {
+      if (c.checked && !c.pass) failed += (failed.empty() ? "" : " ") + std::string(name);
+    };
+    add_failed(s.qc.gravity, "gravity");
+    add_failed(s.qc.field, "field");
+    add_failed(s.qc.dip, "dip");
+    out << s.id << ',' << survey_log::format_utc_iso8601_ms(s.utc_ns) << ',' << s.utc_ns << ','
+        << to_string(s.trigger) << ',' << fixed(s.md_m, 3) << ',' << s.frames << ',' << fixed(s.g.x(), 6) << ','
+        << fixed(s.g.y(), 6) << ',' << fixed(s.g.z(), 6) << ',' << fixed(s.h.x(), 2) << ',' << fixed(s.h.y(), 2)
+        << ',' << fixed(s.h.z(), 2) << ',' << fixed(s.inclination_deg, 4) << ',' << (s.azimuth_defined ? 1 : 0)
+        << ',' << fixed(s.azimuth_raw_deg, 4) << ',' << fixed(s.azimuth_vector_deg, 4) << ','
+        << fixed(s.azimuth_compensated_deg, 4) << ',' << fixed(s.azimuth_true_deg, 4) << ','
+        << fixed(s.azimuth_grid_deg, 4) << ',' << fixed(s.toolface_deg, 4) << ',' << to_string(s.toolface_kind)
+        << ',' << fixed(s.total_gravity, 6) << ',' << fixed(s.total_field, 2) << ',' << fixed(s.dip_deg, 4)
+        << ',' << (s.qc.pass() ? 1 : 0) << ',' << err_cell(s.qc.gravity, 6) << ',' << err_cell(s.qc.field, 2)
+        << ',' << err_cell(s.qc.dip, 4) << ',' << failed << ',' << to_string(s.model) << ',' << s.fit_id
+        << '\n';
+  }
+}
+
+int surveys_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  Options opt;
+  try {
+    ArgCursor args(argc, argv);
+    std::optional<std::string> dir, file;
+    while (!args.done()) {
+      const std::string_view a = args.next();
+      if (a == "--state-dir") dir = std::string(args.value(a));
+      else if (a == "--file") file = std::string(args.value(a));
+      else if (a == "--csv") opt.csv = true;
+      else if (a == "-h" || a == "--help") {
+        out << kUsage;
+        return 0;
+      } else throw UsageError("unknown argument '" + std::string(a) + "'");
+    }
+    if (dir && file) throw UsageError("give either --state-dir or --file, not both");
+    if (file && file->empty()) throw UsageError("--file needs a path");
+    if (file) {
+      opt.path = *file;
+    } else {
+      std::string d = dir.value_or(kDefaultStateDirectory);
+      if (d.empty()) throw UsageError("--state-dir needs a directory");
+      if (d.back() != '/') d += '/';
+      opt.path = d + std::string(survey_log::kSurveyLogFileName);
+    }
+  } catch (const UsageError& e) {
+    err << "mwdctl surveys: " << e.what() << '\n' << kUsage;
+    return 2;
+  }
+
+  std::string bytes, error;
+  const ReadStatus status = read_log_file(opt.path, bytes, error);
+  if (status == ReadStatus::failed) {
+    err << "mwdctl surveys: " << error << '\n';
+    return 3;
+  }
+  const survey_log::SurveyLogContents log = survey_log::read_survey_log(bytes);
+  for (const std::string& w : log.report.warnings) err << "mwdctl surveys: warning: " << opt.path << ": " << w << '\n';
+  if (log.report.corrupt_records > 0)
+    err << "mwdctl surveys: warning: " << log.report.corrupt_records
+        << " corrupt record(s) skipped; the file is left as it is\n";
+  if (log.report.torn_tail_bytes > 0)
+    err << "mwdctl surveys: warning: the last record is torn (" << log.report.torn_tail_bytes
+        << " bytes, an interrupted write); left as it is, mwdd moves it aside when it next opens the log\n";
+  if (status == ReadStatus::missing) err << "mwdctl surveys: no surveys (" << opt.path << " does not exist)\n";
+  else if (log.surveys.empty()) err << "mwdctl surveys: no surveys in " << opt.path << '\n';
+
+  if (opt.csv) print_surveys_csv(out, log.surveys);
+  else if (!log.surveys.empty()) print_surveys_table(out, log.surveys);
+  return 0;
+}
+
+}  // namespace mwd::tools
