@@ -1,5 +1,6 @@
 #include "daemon/display_server.hpp"
 #include "daemon/send_pending.hpp"
+#include "drivers/clock.hpp"
 
 #include <fcntl.h>
 #include <grp.h>
@@ -106,6 +107,7 @@ void DisplayServer::accept_clients() noexcept {
     try {
       auto c = std::make_unique<Client>();
       c->fd = fd;
+      c->connected_mono_ns = monotonic_ns();
       c->out.reserve(4096);
       Client& ref = *c;
       clients_.emplace(fd, std::move(c));
@@ -193,6 +195,7 @@ void DisplayServer::broadcast(const OutputLine& line) noexcept {
   for (auto it = clients_.begin(); it != clients_.end();) {
     Client& c = *it->second;
     ++it;
+    if ((line.cls == LineClass::survey || line.cls == LineClass::sweep) && line.mono_ns < c.connected_mono_ns) continue;
     if (line.cls == LineClass::survey && c.rate_hz > 0.0) {
       const auto min_gap = static_cast<std::int64_t>(1e9 / c.rate_hz);
       if (c.last_survey_ns != 0 && line.mono_ns - c.last_survey_ns < min_gap) continue;

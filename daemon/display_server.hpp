@@ -65,6 +65,10 @@ class DisplayServer {
     bool read_closed = false;  // the client shut down its sending side
     double rate_hz = 0.0;
     std::int64_t last_survey_ns = 0;
+    // Frames received before the client connected are not sent to it: a new
+    // client starts with the live stream, not with the backlog the I/O loop
+    // had not drained yet (FIT, VECTOR and STATION lines are sent whatever their age).
+    std::int64_t connected_mono_ns = 0;
   };
   void accept_clients() noexcept;
   void on_client(int fd, std::uint32_t events) noexcept;

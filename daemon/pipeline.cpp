@@ -5,6 +5,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -54,6 +55,7 @@ Pipeline::Pipeline(const PipelineConfig& config, std::unique_ptr<drivers::ToolLi
       output_efd_(make_eventfd()) {
   if (!link_) throw std::invalid_argument("pipeline needs a tool link");
   link_description_ = link_->describe();
+  batch_wake_frames_ = std::max<std::size_t>(1, std::min<std::size_t>(256, frames_.capacity() / 4));
 }
 
 Pipeline::~Pipeline() {
@@ -145,7 +147,12 @@ void Pipeline::acquisition_loop() noexcept {
     std::size_t pushed = 0;
     for (std::size_t i = 0; i < n; ++i) pushed += frames_.push(batch[i]);
     if (pushed < n) ring_drops_.fetch_add(n - pushed, std::memory_order_relaxed);
-    if (pushed) wake_processing();
+    // With a display client every frame is handed over at once (latency).
+    // Without one nobody waits on single frames: the processing thread takes
+    // them in batches (its timeout, or a quarter ring), one wake-up instead
+    // of one per frame; PLC and WITS values are then up to kIdleBatchNs older.
+    if (pushed && (wake_every_frame_.load(std::memory_order_relaxed) || frames_.size() >= batch_wake_frames_))
+      wake_processing();
     // Link state for STATUS: copied a few times a second, not per frame.
     if ((++polls & 15) == 0 || n == 0) {
       const drivers::LinkCounters c = link_->counters();
@@ -356,7 +363,7 @@ void Pipeline::processing_loop() noexcept {
     std::atomic_thread_fence(std::memory_order_seq_cst);
     // Survey requests wait for frames, so they are no reason to stay awake.
     if (frames_.size() == 0 && calibrations_.size() == 0 && !stop_.load(std::memory_order_relaxed))
-      futex_wait(proc_sleeping_, 1, 100'000'000);
+      futex_wait(proc_sleeping_, 1, wake ? 100'000'000 : kIdleBatchNs);
     proc_sleeping_.store(0, std::memory_order_relaxed);
   }
   signal_eventfd(output_efd_);

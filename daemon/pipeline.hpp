@@ -59,6 +59,8 @@ class Pipeline {
   SpscRing<StationSurvey>& station_surveys() noexcept { return surveys_; }
   // With no display client the I/O loop need not wake for every frame: it
   // drains the output on its timer, and is woken at once only for a FIT.
+  // Nor does the processing thread: it then takes frames in batches of up
+  // to 50 ms (see acquisition_loop()).
   void set_output_wakeups(bool every_frame) noexcept { wake_every_frame_ = every_frame; }
   std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
   Snapshot snapshot() const noexcept { return snapshot_.read(); }  // the latest frame, consistent
@@ -100,6 +102,8 @@ class Pipeline {
   std::atomic<std::uint64_t> fits_installed_{0}, fits_refused_{0};
   std::atomic<bool> has_fit_{false}, fit_stale_{false};
   std::atomic<bool> wake_every_frame_{true};
+  static constexpr std::int64_t kIdleBatchNs = 50'000'000;  // frame batching with no display client
+  std::size_t batch_wake_frames_ = 256;                    // or at most this many frames waiting
   bool fit_emitted_ = false;  // processing thread only
   std::atomic<int> sectors_filled_{0};
   mutable std::mutex link_mutex_;  // guards the copies of link state below

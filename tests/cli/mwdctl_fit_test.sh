@@ -1,19 +1,7 @@
 #!/usr/bin/env bash
 # mwdctl fit as a user runs it: output, JSON document and exit codes.
 # Needs MWDCTL (the binary) and DATA (the project's data folder).
-set -u
-fail=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-check() { # name, condition result
-  if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi
-}
-expect_exit() { # name, expected code, command...
-  local name=$1 want=$2; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  [ "$got" -eq "$want" ]; check "$name (exit $got, want $want)" $?
-  [ "$want" -eq 0 ] || { [ -s "$tmp/err" ]; check "$name prints a reason" $?; }
-}
+source "$(dirname "$0")/../support/cli_checks.sh"
 T1="$DATA/paper/paper_table1.csv"
 
 expect_exit "paper, limb and column" 0 "$MWDCTL" fit "$T1" --angle limb --azimuth column

@@ -2,19 +2,7 @@
 # mwdctl field as a user runs it: one of NOAA's published WMM2025 test values
 # through --json, the validity warning, and exit codes for bad arguments.
 # Needs MWDCTL (the binary) and DATA (the project's data folder).
-set -u
-fail=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-check() { # name, condition result
-  if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi
-}
-expect_exit() { # name, expected code, command...
-  local name=$1 want=$2; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  [ "$got" -eq "$want" ]; check "$name (exit $got, want $want)" $?
-  [ "$want" -eq 0 ] || { [ -s "$tmp/err" ]; check "$name prints a reason" $?; }
-}
+source "$(dirname "$0")/../support/cli_checks.sh"
 
 # Published row: 2027.5, 100 km, lat -80, lon 240.
 expect_exit "published value, JSON" 0 "$MWDCTL" field --lat -80 --lon 240 --height-km 100 --date 2027.5 --json

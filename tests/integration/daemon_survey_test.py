@@ -15,20 +15,12 @@ import socket
 import subprocess
 import time
 
-from mwdd_harness import Checks, Client, Daemon, DEFAULT_SCALES, angle_diff, start_rtu_sim, workdir
+from mwdd_harness import Checks, Client, Daemon, DEFAULT_SCALES, angle_diff, free_port, start_rtu_sim, workdir
 
 # mwd-sim's multi-station (and well) stations: inclination, azimuth.
 STATIONS = [(90.0, 30.0), (60.0, 75.0), (30.0, 200.0), (15.0, 300.0), (120.0, 150.0), (89.0, 250.0)]
 TRUE_BIAS = (4000.0, 6200.0, 2000.0)
 STATION_S, STILL_S = 7.0, 3.0  # rotate 4 s (two turns at 30 rpm), then still 3 s
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def config(pty, wits_port, total_nt=50000.0):

@@ -7,7 +7,7 @@ import re
 import socket
 import time
 
-from mwdd_harness import Checks, Client, Daemon, DEFAULT_SCALES, angle_diff, workdir
+from mwdd_harness import Checks, Client, Daemon, DEFAULT_SCALES, angle_diff, free_port, workdir
 
 CONFIG = """
 [link]
@@ -54,14 +54,6 @@ def parse_records(data):
                 continue
             current.append((int(m.group(1)), int(m.group(2)), float(m.group(3))))
     return records, errors
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 def main():

@@ -132,6 +132,15 @@ class Client:
         self.s.close()
 
 
+def free_port():
+    """A TCP port free on the loopback now (tests run side by side)."""
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
 def workdir(prefix):
     return tempfile.mkdtemp(prefix=prefix)
 

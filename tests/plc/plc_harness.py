@@ -11,7 +11,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
-from mwdd_harness import Checks, Client, Daemon, angle_diff, workdir  # noqa: E402,F401
+from mwdd_harness import Checks, Client, Daemon, angle_diff, free_port, workdir  # noqa: E402,F401
 
 # Register addresses (docs/plc-registers.md).
 STATUS, HEARTBEAT, AGE, VERSION = 0, 1, 2, 3
@@ -134,14 +134,6 @@ def crc16(data):
         for _ in range(8):
             crc = (crc >> 1) ^ 0xA001 if crc & 1 else crc >> 1
     return struct.pack("<H", crc)
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 def is_nan(x):

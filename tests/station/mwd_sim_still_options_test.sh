@@ -2,19 +2,7 @@
 # mwd-sim's still-period options as a user gives them: help text, the "well"
 # scenario, --still-seconds, and the reasons for refusing bad values.
 # Needs MWD_SIM (the binary).
-set -u
-fail=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-check() { # name, condition result
-  if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi
-}
-expect_exit() { # name, expected code, command...
-  local name=$1 want=$2; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  [ "$got" -eq "$want" ]; check "$name (exit $got, want $want)" $?
-  [ "$want" -eq 0 ] || { [ -s "$tmp/err" ]; check "$name prints a reason" $?; }
-}
+source "$(dirname "$0")/../support/cli_checks.sh"
 
 expect_exit "help" 0 "$MWD_SIM" --help
 grep -q -- "--still-seconds S" "$tmp/out"; check "help names --still-seconds" $?

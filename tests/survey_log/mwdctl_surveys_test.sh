@@ -2,19 +2,7 @@
 # mwdctl surveys as a user runs it: table, CSV, missing/empty/torn/corrupt
 # logs (read only, never repaired) and exit codes.
 # Needs MWDCTL (the binary) and SAMPLE (survey_log_sample: writes sample lines).
-set -u
-fail=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-check() { # name, condition result
-  if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi
-}
-expect_exit() { # name, expected code, command...
-  local name=$1 want=$2; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  [ "$got" -eq "$want" ]; check "$name (exit $got, want $want)" $?
-  [ "$want" -ne 2 ] || { grep -q "^usage: mwdctl surveys" "$tmp/err"; check "$name shows the usage" $?; }
-}
+source "$(dirname "$0")/../support/cli_checks.sh"
 
 mkdir -p "$tmp/state"
 "$SAMPLE" 6 >"$tmp/state/surveys.jsonl"; check "sample log written" $?

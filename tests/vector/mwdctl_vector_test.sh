@@ -1,19 +1,7 @@
 #!/usr/bin/env bash
 # mwdctl vector as a user runs it: JSON document, weak solutions and exit codes.
 # Needs MWDCTL (the binary) and DATA (the project's data folder).
-set -u
-fail=0
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-check() { # name, condition result
-  if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi
-}
-expect_exit() { # name, expected code, command...
-  local name=$1 want=$2; shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
-  [ "$got" -eq "$want" ]; check "$name (exit $got, want $want)" $?
-  [ "$want" -eq 0 ] || { [ -s "$tmp/err" ]; check "$name prints a reason" $?; }
-}
+source "$(dirname "$0")/../support/cli_checks.sh"
 
 # Synthetic sweeps with known truth: R = Rz(A) Ry(I) Rz(phi), field 50000 nT dip 60,
 # bias (4000, 6200, 2000) nT, 0.5 mg and 20 nT of seeded noise, 360 frames per sweep.
