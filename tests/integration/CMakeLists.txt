@@ -23,7 +23,7 @@ if(NOT MWD_SANITIZE)  # ASan binaries do not start inside User-Mode Linux
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/drivers/can/vcan_run.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/daemon_vcan_check.sh 290)
   set_tests_properties(vcan.daemon_e2e PROPERTIES
-    LABELS "integration;vcan" TIMEOUT 300 RUN_SERIAL TRUE
+    LABELS "integration;vcan" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
     ENVIRONMENT "MWD_SIM=$<TARGET_FILE:mwd-sim>;CAN_PROBE=$<TARGET_FILE:can_link_probe>;MWD_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/vcan_daemon;MWD_GUEST_ENV=${e2e_env};MWDD=$<TARGET_FILE:mwdd>;MWDCTL=$<TARGET_FILE:mwdctl>;MWD_E2E=${CMAKE_CURRENT_SOURCE_DIR}/daemon_e2e_test.py")
 endif()
 

@@ -35,6 +35,7 @@ if(NOT MWD_SANITIZE)
       LABELS "integration;vcan"
       TIMEOUT ${timeout}
       RUN_SERIAL TRUE
+      SKIP_RETURN_CODE 77  # no vcan can be made on this host at all (vcan_run.sh says why)
       ENVIRONMENT "MWD_SIM=$<TARGET_FILE:mwd-sim>;CAN_PROBE=$<TARGET_FILE:can_link_probe>;MWD_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/vcan_${check}")
   endforeach()
 endif()

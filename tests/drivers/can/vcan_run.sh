@@ -2,7 +2,10 @@
 # Runs one vcan check script (argument 1) on a real vcan interface: natively
 # when this kernel can create one, otherwise inside User-Mode Linux booted
 # on the host's root filesystem. The check's exit status is the test's; if
-# neither way to get a vcan works, the test fails and says why.
+# neither way to get a vcan works, the test fails and says why. One case is
+# reported as skipped (exit 77) instead: a host CPU whose register state
+# Debian 12's User-Mode Linux (6.1) cannot handle (AVX-512/AMX hosts: the
+# guest dies with "ptrace set fp regs failed" before its first process runs).
 #
 # Needs MWD_SIM, CAN_PROBE (binaries) and MWD_TEST_TMP (a scratch directory).
 # MWD_GUEST_ENV ("NAME=value ...", no spaces in values) is exported in the guest too.
@@ -47,6 +50,7 @@ init=$MWD_TEST_TMP/guest_init.sh
 cat > "$init" <<GUEST
 #!/bin/sh
 # PID 1 of the guest: load CAN, create vcan0, run the check, report, halt.
+: > "$MWD_TEST_TMP/guest_started"
 export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 mount -t proc proc /proc
 mount -t sysfs sys /sys
@@ -74,6 +78,13 @@ timeout "$guest_timeout" "$uml" mem=384M rootfstype=hostfs rootflags=/ rw init="
   > "$MWD_TEST_TMP/uml_console.log" 2>&1
 uml_rc=$?
 [ -f "$guest_log" ] && cat "$guest_log"
+if [ ! -f "$MWD_TEST_TMP/guest_started" ] && grep -q "ptrace set fp regs failed" "$MWD_TEST_TMP/uml_console.log"; then
+  echo "SKIPPED: User-Mode Linux cannot start a process on this host CPU (its kernel 6.1 fails"
+  echo "         'ptrace set fp regs' on hosts with a large AVX-512/AMX register state), and this"
+  echo "         kernel has no CAN: no vcan can be made here. The check did not run."
+  grep -m1 "ptrace set fp regs failed" "$MWD_TEST_TMP/uml_console.log"
+  exit 77
+fi
 if [ ! -f "$result" ]; then
   echo "FAIL: the UML guest did not report a result (linux.uml exit $uml_rc); console:"
   tail -n 30 "$MWD_TEST_TMP/uml_console.log"
