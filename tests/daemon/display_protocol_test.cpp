@@ -39,6 +39,62 @@ TEST(DisplayProtocol, SurveyLineIsOneJsonObjectWithTheDocumentedFields) {
   EXPECT_EQ(j["time"].get<std::string>().size(), kUtcTextLength);
 }
 
+// With a reference field and a vector solution: the vector azimuth, the
+// model, the QC errors, the VECTOR line; all within the line buffer.
+TEST(DisplayProtocol, VectorModelQcAndVectorLines) {
+  ProcessorConfig cfg;
+  cfg.reference_mode = ReferenceMode::vector;
+  cfg.reference_field = EarthField{50000.0, 60.0};
+  cfg.station.window_frames = 360;
+  FrameProcessor proc(cfg);
+  test::SyntheticTool tool(3);
+  test::SyntheticStation st;
+  st.field = {50000.0, 60.0};
+  st.interference.bias = Eigen::Vector3d(4000.0, 6200.0, 2000.0);
+  st.gravity_noise = 0.0005;
+  st.field_noise = 20.0;
+  char buf[OutputLine::kCapacity];
+  bool vector_seen = false;
+  for (const Frame& f : tool.rotation(st, 360, 0.37)) {
+    const ProcessedFrame p = proc.process(f);
+    if (p.vector_event == VectorEvent::none) continue;
+    const std::size_t n = format_vector(proc, p.vector_event, f.utc_ns, buf, sizeof buf);
+    ASSERT_GT(n, 0u);
+    const json v = json::parse(std::string_view(buf, n));
+    EXPECT_EQ(v["class"], "VECTOR");
+    EXPECT_EQ(v["event"], "installed");
+    EXPECT_EQ(v["accepted"], true);
+    EXPECT_NEAR(v["solve"]["bias_x"].get<double>(), 4000.0, 50.0);
+    EXPECT_NEAR(v["in_force"]["bias_y"].get<double>(), 6200.0, 50.0);
+    EXPECT_EQ(v["solve"]["weak"], false);
+    EXPECT_NEAR(v["reference"]["total"].get<double>(), 50000.0, 1e-6);
+    vector_seen = true;
+  }
+  ASSERT_TRUE(vector_seen);
+  const ProcessedFrame p = proc.process(tool.frame(st, 45.0, tool.now_ns() + 10'000'000));
+  const std::size_t n = format_survey(p, proc.compensator().fit().id, buf, sizeof buf);
+  ASSERT_GT(n, 0u);
+  const json j = json::parse(std::string_view(buf, n));
+  EXPECT_EQ(j["model"], "vector+polynomial");
+  EXPECT_NEAR(j["azi_vec"]["mag"].get<double>(), 30.0, 0.5);
+  EXPECT_NEAR(j["b_vec"].get<double>(), 50000.0, 150.0);
+  EXPECT_EQ(j["qc"]["pass"], true);
+  EXPECT_LT(std::abs(j["qc"]["b_err"].get<double>()), 300.0);
+  EXPECT_EQ(j["flags"]["qc_field"], false);
+  RecordProperty("survey_line_bytes", static_cast<int>(n));
+  EXPECT_LT(n, OutputLine::kCapacity * 3 / 4);  // room to grow
+
+  // Without a reference field the field checks are null, not a pass.
+  FrameProcessor plain{ProcessorConfig{}};
+  const ProcessedFrame q = plain.process(tool.frame(st, 45.0, tool.now_ns() + 10'000'000));
+  const json k = json::parse(std::string_view(buf, format_survey(q, 0, buf, sizeof buf)));
+  EXPECT_TRUE(k["azi_vec"].is_null());
+  EXPECT_TRUE(k["qc"]["b_err"].is_null());
+  EXPECT_TRUE(k["qc"]["dip_err"].is_null());
+  EXPECT_FALSE(k["qc"]["g_err"].is_null());
+  EXPECT_EQ(k["model"], "none");
+}
+
 TEST(DisplayProtocol, InvalidFrameSaysWhy) {
   FrameProcessor proc(ProcessorConfig{});
   Frame f;
