@@ -103,6 +103,8 @@ class FrameProcessor {
   // Its id is 0: the survey log numbers it.
   const StationSurvey& last_station_survey() const noexcept { return station_; }
   bool survey_pending() const noexcept { return detector_ && detector_->command_pending(); }
+  // How long the tool has been still (rotation stopped, G steady), in seconds.
+  double still_seconds() const noexcept { return detector_ ? detector_->still_seconds() : 0.0; }
   std::uint64_t station_surveys() const noexcept { return station_surveys_; }
   // Restores a fit saved before a restart; it is treated as any installed fit.
   // A fit made on top of a vector solution needs that solution restored first.

@@ -173,6 +173,12 @@ class Daemon {
       case DisplayCommand::Kind::survey:
         if (!config_.pipeline.processor.station_surveys)
           return format_error_line("station surveys are off ([station_survey] enabled = false)");
+        // A survey of a moving tool averages the motion (G and B read low, the
+        // azimuth is wrong): refused unless the engineer insists.
+        if (!c.force && pipeline_.snapshot().still_s < config_.pipeline.processor.still.command_window_s)
+          return format_error_line(
+              "survey refused: the tool is moving (rotating, or G not steady) - stop rotation and wait a few "
+              "seconds, or send \"force\":true to survey anyway (QC will flag it)");
         if (!pipeline_.request_survey(c.md_m))
           return format_error_line("survey refused: 64 survey requests are already waiting for frames");
         return reply_line("SURVEY_REQUEST", "md_m", c.md_m, "the survey follows as a STATION line once logged");

@@ -54,6 +54,11 @@ ParsedCommand parse_display_command(std::string_view line) noexcept {
           return refuse("survey: \"md_m\" must be a measured depth between 0 and 50000 m");
         p.command.md_m = v;
       }
+      const auto f = j.find("force");
+      if (f != j.end()) {
+        if (!f->is_boolean()) return refuse("survey: \"force\" must be true or false");
+        p.command.force = f->get<bool>();
+      }
     } else {
       return refuse("unknown command \"" + name.substr(0, 64) + "\"");
     }

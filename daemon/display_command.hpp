@@ -2,7 +2,8 @@
 //   {"cmd":"status"}
 //   {"cmd":"watch","rate_hz":N}        N > 0 throttles SURVEY to N per second; 0 = every frame
 //   {"cmd":"calibrate","reference_azimuth_deg":30.0}
-//   {"cmd":"survey","md_m":1234.5}     a station survey now; md_m (measured depth) is optional
+//   {"cmd":"survey","md_m":1234.5}     a station survey now; md_m (measured depth) is optional;
+//                                      refused while the tool moves unless "force":true
 // Unknown keys are ignored (forward compatibility); anything else is an error.
 #pragma once
 
@@ -19,6 +20,7 @@ struct DisplayCommand {
   double rate_hz = 0.0;
   double reference_azimuth_deg = 0.0;
   double md_m = std::numeric_limits<double>::quiet_NaN();  // survey: NaN when no depth was given
+  bool force = false;  // survey: take it even though the tool is moving
 };
 
 struct ParsedCommand {

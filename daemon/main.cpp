@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
     const mwd::daemon::DaemonConfig config = mwd::daemon::load_config_file(path);
     if (check_only) {
       std::cout << path << ": configuration is valid\n";
+      if (!config.field.summary.empty()) std::cout << "  " << config.field.summary << '\n';
+      if (!config.field.warning.empty()) std::cout << "  warning: reference field: " << config.field.warning << '\n';
       return 0;
     }
     return mwd::daemon::run_daemon(path, config);

@@ -328,6 +328,7 @@ void Pipeline::publish_snapshot(const ProcessedFrame& p) noexcept {
   s.qc_field_fail = p.qc.field.checked && !p.qc.field.pass;
   s.qc_dip_fail = p.qc.dip.checked && !p.qc.dip.pass;
   s.station_surveys = processor_.station_surveys();
+  s.still_s = processor_.still_seconds();
   snapshot_.publish(s);
 }
 

@@ -48,6 +48,7 @@ struct Snapshot {
   bool qc_field_fail = false;
   bool qc_dip_fail = false;
   std::uint64_t station_surveys = 0;     // station surveys taken since start
+  double still_s = 0.0;                  // how long the tool has been still (0: moving, or surveys off)
 };
 static_assert(std::is_trivially_copyable_v<Snapshot>);
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace mwd::daemon {
 namespace {
 
@@ -17,6 +19,27 @@ TEST(DisplayCommand, ParsesTheThreeCommands) {
   ASSERT_TRUE(c.ok);
   EXPECT_EQ(c.command.kind, DisplayCommand::Kind::calibrate);
   EXPECT_DOUBLE_EQ(c.command.reference_azimuth_deg, 30.0);
+}
+
+TEST(DisplayCommand, ParsesTheSurveyCommand) {
+  auto a = parse_display_command(R"({"cmd":"survey","md_m":1234.5})");
+  ASSERT_TRUE(a.ok) << a.error;
+  EXPECT_EQ(a.command.kind, DisplayCommand::Kind::survey);
+  EXPECT_DOUBLE_EQ(a.command.md_m, 1234.5);
+  EXPECT_FALSE(a.command.force);
+  auto b = parse_display_command(R"({"cmd":"survey","force":true})");
+  ASSERT_TRUE(b.ok) << b.error;
+  EXPECT_TRUE(std::isnan(b.command.md_m));
+  EXPECT_TRUE(b.command.force);
+  auto n = parse_display_command(R"({"cmd":"survey","md_m":null})");
+  ASSERT_TRUE(n.ok) << n.error;
+  EXPECT_TRUE(std::isnan(n.command.md_m));
+  for (const char* bad : {R"({"cmd":"survey","md_m":"deep"})", R"({"cmd":"survey","md_m":-1})",
+                          R"({"cmd":"survey","md_m":60000})", R"({"cmd":"survey","force":"yes"})"}) {
+    const auto p = parse_display_command(bad);
+    EXPECT_FALSE(p.ok) << bad;
+    EXPECT_NE(p.error.find("survey"), std::string::npos) << p.error;
+  }
 }
 
 TEST(DisplayCommand, IgnoresUnknownKeys) {

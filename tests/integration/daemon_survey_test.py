@@ -8,6 +8,7 @@ acknowledged. A second run with a wrong reference field trips the field QC."""
 import argparse
 import csv
 import io
+import json
 import os
 import re
 import signal
@@ -142,6 +143,18 @@ def main():
             repr(data[-300:]))
     wits.close()
 
+    # The same through mwdctl, as the MWD engineer does it.
+    out = subprocess.run([args.mwdctl, "survey", "--socket", d.socket, "--md", "1250", "--json"],
+                         capture_output=True, text=True, timeout=30)
+    got = None
+    try:
+        got = json.loads(out.stdout)
+    except ValueError:
+        pass
+    t.check("mwdctl survey --md logs a survey and prints it",
+            out.returncode == 0 and got is not None and got["survey"]["md_m"] == 1250.0 and got["logged"],
+            out.stdout[-300:] + out.stderr)
+
     # kill -9 during a burst of surveys: every acknowledged one is in the log.
     for _ in range(30):
         c.send('{"cmd":"survey"}\n')
@@ -177,7 +190,7 @@ def main():
         f.write(text.replace(pty, pty2))
     d.start()
     c = Client(d.socket)
-    c.send('{"cmd":"survey","md_m":1300}\n')
+    c.send('{"cmd":"survey","md_m":1300,"force":true}\n')  # the fresh tool is rotating
     st = c.first("STATION", 5.0)
     t.check("after the restart survey ids carry on", st is not None and st["survey"]["id"] == max(ids) + 1,
             f"{st and st['survey']['id']} after {max(ids) if ids else None}")
@@ -193,7 +206,16 @@ def main():
     d = Daemon(args.mwdd, wd, config(pty, free_port(), total_nt=51000.0)).start()
     c = Client(d.socket)
     lines = list(c.lines(3.0))
+    # The tool is rotating: a survey now would average the turn, so it is refused ...
     c.send('{"cmd":"survey"}\n')
+    refused = c.first("ERROR", 5.0)
+    t.check("a survey of a rotating tool is refused, saying why",
+            refused is not None and "moving" in refused.get("message", ""), str(refused))
+    out = subprocess.run([args.mwdctl, "survey", "--socket", d.socket], capture_output=True, text=True, timeout=30)
+    t.check("mwdctl survey says the tool is moving (exit 1)", out.returncode == 1 and "moving" in out.stderr,
+            f"{out.returncode} {out.stderr}")
+    # ... unless forced, and then QC says what is wrong with it.
+    c.send('{"cmd":"survey","force":true}\n')
     st = c.first("STATION", 5.0)
     c.close()
     d.stop()

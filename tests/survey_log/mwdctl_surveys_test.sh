@@ -70,9 +70,12 @@ expect_exit "--file" 0 "$MWDCTL" surveys --file "$tmp/good.jsonl"
 [ "$(wc -l <"$tmp/out")" -eq 7 ]; check "--file lists the same 6 surveys" $?
 
 # Missing and empty logs are not errors.
+mkdir -p "$tmp/nowhere"
 expect_exit "missing log" 0 "$MWDCTL" surveys --state-dir "$tmp/nowhere"
 grep -q "no surveys" "$tmp/err"; check "missing log: 'no surveys' on stderr" $?
 [ ! -s "$tmp/out" ]; check "missing log: nothing on stdout" $?
+expect_exit "missing state directory" 3 "$MWDCTL" surveys --state-dir "$tmp/no-such-dir"
+grep -q "is not a directory" "$tmp/err"; check "missing state directory: says so" $?
 mkdir -p "$tmp/empty" && : >"$tmp/empty/surveys.jsonl"
 expect_exit "empty log" 0 "$MWDCTL" surveys --state-dir "$tmp/empty"
 grep -q "no surveys" "$tmp/err"; check "empty log: 'no surveys' on stderr" $?

@@ -1,6 +1,7 @@
 #include "tools/mwdctl/surveys_command.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -39,7 +40,7 @@ constexpr const char* kUsage =
     "    total_gravity_g,total_field_nt,dip_deg,qc_pass (1|0),qc_gravity_error_g,\n"
     "    qc_field_error_nt,qc_dip_error_deg,qc_failed (failing checks: gravity field dip,\n"
     "    space-separated),model (none|polynomial|vector|vector+polynomial),fit_id\n"
-    "  Exit 0 listed (also an empty or missing log), 2 usage, 3 the log cannot be read.\n";
+    "  Exit 0 listed (also an empty or missing log), 2 usage, 3 the log cannot be read or the state directory does not exist.\n";
 
 struct Options {
   std::string path;
@@ -190,6 +191,13 @@ int surveys_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     } else {
       std::string d = dir.value_or(kDefaultStateDirectory);
       if (d.empty()) throw UsageError("--state-dir needs a directory");
+      // A missing log is an empty one; a missing directory is a typo or the wrong machine.
+      struct stat st {};
+      if (::stat(d.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+        err << "mwdctl surveys: " << d << " is not a directory (mwdd's [state] directory, default "
+            << kDefaultStateDirectory << ")\n";
+        return 3;
+      }
       if (d.back() != '/') d += '/';
       opt.path = d + std::string(survey_log::kSurveyLogFileName);
     }

@@ -23,7 +23,8 @@ void print_surveys_table(std::ostream& out, const std::vector<StationSurvey>& su
 void print_surveys_csv(std::ostream& out, const std::vector<StationSurvey>& surveys);
 
 // Parses argv after "surveys"; returns the exit code: 0 listed (also an
-// empty or missing log), 2 usage, 3 the file exists but cannot be read.
+// empty or missing log), 2 usage, 3 the file exists but cannot be read, or
+// the state directory does not exist.
 int surveys_main(int argc, char** argv, std::ostream& out, std::ostream& err);
 
 }  // namespace mwd::tools

@@ -141,9 +141,11 @@ struct View {
       if (vec != survey.end() && vec->is_object() && !flag(flags, "azimuth_undefined"))
         l.push_back("Vector-corrected azimuth " + fmt("%7.2f", num(*vec, "mag")) + " (true " +
                     fmt("%.2f", num(*vec, "true")) + ")   B " + fmt("%.6g", num(survey, "b_vec")) + "   Dip " +
-                    fmt("%.2f", num(survey, "dip_vec")) + "   correction: " + str(survey, "model"));
-      l.push_back("G " + fmt("%.5g", num(survey, "g")) + "   B " + fmt("%.6g", num(survey, "b")) + "   Dip " +
-                  fmt("%.2f", num(survey, "dip")) + "   " + qc_text(survey) + "   seq " +
+                    fmt("%.2f", num(survey, "dip_vec")) + "   " + qc_text(survey) + "   correction: " +
+                    str(survey, "model"));
+      const bool vector_shown = vec != survey.end() && vec->is_object();
+      l.push_back("G " + fmt("%.5f", num(survey, "g")) + "   B raw " + fmt("%.1f", num(survey, "b")) + "   Dip raw " +
+                  fmt("%.2f", num(survey, "dip")) + (vector_shown ? "" : "   " + qc_text(survey)) + "   seq " +
                   std::to_string(survey.value("seq", 0ULL)));
     } else if (!survey.is_null()) {
       l.push_back("Frame rejected: " + str(survey, "reason"));
@@ -185,7 +187,10 @@ std::string fit_event_text(const json& f) {
   const json before = f.value("residual_before", json::object());
   const json after = f.value("residual_after", json::object());
   const json r = f.value("reference", json::object());
-  return "*** REFIT #" + std::to_string(f.value("fit_id", 0ULL)) + ": error max " + fmt("%.2f", num(before, "max")) +
+  // In vector mode the polynomial is fitted on top of the vector-corrected azimuth: its "before" is what
+  // the vector model left, not the raw error.
+  const std::string of = str(r, "mode") == "vector" ? " left by the vector model" : "";
+  return "*** REFIT #" + std::to_string(f.value("fit_id", 0ULL)) + ": error" + of + " max " + fmt("%.2f", num(before, "max")) +
          " -> " + fmt("%.2f", num(after, "max")) + " deg (rms " + fmt("%.3f", num(after, "rms")) +
          "), reference " + str(r, "mode") + " " + fmt("%.2f", num(r, "azimuth")) + " deg, station I " +
          fmt("%.1f", num(f.value("station", json::object()), "inc")) + " A " +
