@@ -10,7 +10,7 @@
 
 namespace mwd::daemon {
 
-inline constexpr const char* kRelease = "0.1.0";
+inline constexpr const char* kRelease = MWD_RELEASE;  // the CMake project version
 
 // Runs until SIGTERM/SIGINT. Returns the process exit code; throws
 // std::runtime_error (or ConfigError) for start-up failures.

@@ -8,4 +8,5 @@ target_link_libraries(mwdctl_lib PUBLIC mwd_survey_log)
 
 add_executable(mwdctl main.cpp)
 target_link_libraries(mwdctl PRIVATE mwdctl_lib)
+target_compile_definitions(mwdctl PRIVATE MWD_RELEASE="${PROJECT_VERSION}")  # the same release as mwdd's
 install(TARGETS mwdctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,7 +11,7 @@
 
 namespace {
 constexpr const char* kUsage =
-    "usage: mwdctl COMMAND [ARGS]\n"
+    "usage: mwdctl COMMAND [ARGS]   (mwdctl COMMAND --help for its options; mwdctl --version)\n"
     "commands:\n"
     "  fit FILE.csv   fit the error polynomial to a rotation sweep (mwdctl fit --help)\n"
     "  watch          live view of mwdd: surveys, sweep progress, refits, staleness\n"
@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   const std::string_view command = argv[1];
+  if (command == "--version") {
+    std::cout << "mwdctl " << MWD_RELEASE << '\n';
+    return 0;
+  }
   if (command == "fit") return mwd::tools::fit_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "watch") return mwd::tools::watch_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "vector") return mwd::tools::vector_main(argc - 2, argv + 2, std::cout, std::cerr);
