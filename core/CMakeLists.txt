@@ -16,6 +16,7 @@ add_library(mwd_core STATIC
   sweep_frames.cpp
   vector_tracker.cpp
   survey_qc.cpp
+  crc32.cpp
 )
 add_library(mwd::core ALIAS mwd_core)
 target_include_directories(mwd_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/compensator.hpp"
+#include "core/crc32.hpp"
 #include "core/sweep_collector.hpp"
 #include "core/vector_tracker.hpp"
 
@@ -36,7 +37,5 @@ FitStateLoad parse_fit_state(std::string_view bytes) noexcept;
 // refits to the same coefficients: limb_deg (the sector's circular-mean
 // toolface), alpha_raw_deg, alpha_deg (the reference).
 std::string sectors_csv(const FitState& state);
-
-std::uint32_t crc32(std::string_view bytes) noexcept;
 
 }  // namespace mwd::daemon

@@ -250,7 +250,7 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
            return format_fit(*s->proc, s->event, s->utc_ns, b, n);
          },
          &fc);
-    fit_emitted_ = true;
+    wake_output_now_ = true;
     if (p.fit_event == FitEvent::installed) {
       fits_installed_.fetch_add(1, std::memory_order_relaxed);
       // Rare (once a sweep): the allocation here is off the per-frame path.
@@ -277,14 +277,14 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
            return format_vector(*s->proc, s->event, s->utc_ns, b, n);
          },
          &vctx);
-    fit_emitted_ = true;  // wake the I/O loop: rare and worth seeing at once
+    wake_output_now_ = true;  // rare and worth seeing at once
   }
   if (p.station_survey) {
     // The I/O loop logs it (fsync) and then announces it: a survey is
     // acknowledged only once it is on disk.
     if (!surveys_.push(processor_.last_station_survey()))
       log::limited(log::Level::error, "survey-queue", "station survey queue full: a survey was not logged");
-    fit_emitted_ = true;
+    wake_output_now_ = true;
   }
   publish_snapshot(p);
   has_fit_.store(p.correction.has_fit, std::memory_order_relaxed);
@@ -356,8 +356,8 @@ void Pipeline::processing_loop() noexcept {
         n = 0;
       }
     }
-    if ((n && wake) || fit_emitted_ || output_.size() > output_.capacity() / 2) signal_eventfd(output_efd_);
-    fit_emitted_ = false;
+    if ((n && wake) || wake_output_now_ || output_.size() > output_.capacity() / 2) signal_eventfd(output_efd_);
+    wake_output_now_ = false;
     if (stop_.load(std::memory_order_relaxed) && frames_.size() == 0) break;
     // Sleep until woken (or 100 ms, for the heartbeat). See wake_processing().
     proc_sleeping_.store(1, std::memory_order_relaxed);

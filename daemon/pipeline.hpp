@@ -104,7 +104,9 @@ class Pipeline {
   std::atomic<bool> wake_every_frame_{true};
   static constexpr std::int64_t kIdleBatchNs = 50'000'000;  // frame batching with no display client
   std::size_t batch_wake_frames_ = 256;                    // or at most this many frames waiting
-  bool fit_emitted_ = false;  // processing thread only
+  // A FIT, VECTOR or station survey was queued: wake the I/O loop even when
+  // it is not woken per frame (processing thread only).
+  bool wake_output_now_ = false;
   std::atomic<int> sectors_filled_{0};
   mutable std::mutex link_mutex_;  // guards the copies of link state below
   drivers::LinkCounters link_counters_{};

@@ -1,7 +1,6 @@
 # survey_log: the durable, append-only log of station surveys (surveys.jsonl
 # in the state directory), its reader, and the record format shared with mwdctl.
 add_library(mwd_survey_log STATIC
-  crc32.cpp
   survey_record.cpp
   survey_log_reader.cpp
   survey_log.cpp

@@ -7,7 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "survey_log/crc32.hpp"
+#include "core/crc32.hpp"
 
 namespace mwd::survey_log {
 

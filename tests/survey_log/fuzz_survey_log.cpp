@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "survey_log/crc32.hpp"
+#include "core/crc32.hpp"
 #include "survey_log/survey_log_reader.hpp"
 #include "survey_log/survey_record.hpp"
 
@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   if (data[0] & 1) {
     char tail[32];
-    std::snprintf(tail, sizeof tail, "\"crc32\":\"%08x\"}", mwd::survey_log::crc32(text));
+    std::snprintf(tail, sizeof tail, "\"crc32\":\"%08x\"}", mwd::crc32(text));
     text += tail;
   }
   const auto line = mwd::survey_log::parse_survey_line(text);

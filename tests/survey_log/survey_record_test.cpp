@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "survey_log/crc32.hpp"
+#include "core/crc32.hpp"
 #include "survey_log/survey_record.hpp"
 #include "tests/survey_log/sample_surveys.hpp"
 

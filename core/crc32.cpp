@@ -1,8 +1,8 @@
-#include "survey_log/crc32.hpp"
+#include "core/crc32.hpp"
 
 #include <array>
 
-namespace mwd::survey_log {
+namespace mwd {
 
 namespace {
 
@@ -26,4 +26,4 @@ std::uint32_t crc32(std::string_view bytes) noexcept {
   return ~c;
 }
 
-}  // namespace mwd::survey_log
+}  // namespace mwd
