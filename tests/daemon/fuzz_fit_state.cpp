@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string doc(reinterpret_cast<const char*>(data) + 1, size - 1);
   if (data[0] & 1) {
     char line[32];
-    std::snprintf(line, sizeof line, "#crc32=%08x\n", mwd::daemon::crc32(doc));
+    std::snprintf(line, sizeof line, "#crc32=%08x\n", mwd::crc32(doc));
     doc += line;
   }
   const auto r = mwd::daemon::parse_fit_state(doc);
