@@ -102,8 +102,13 @@ class Daemon {
     if (sigfd_ < 0) throw std::runtime_error(std::string("signalfd: ") + std::strerror(errno));
     loop_.add(sigfd_, EPOLLIN, [this](std::uint32_t) { on_signal(); });
 
-    display_.on_client_count([this](std::size_t n) { pipeline_.set_output_wakeups(n > 0); });
-    pipeline_.set_output_wakeups(false);
+    display_.on_demand([this](std::size_t clients, double max_rate_hz) {
+      using W = Pipeline::OutputWakeups;
+      pipeline_.set_output_wakeups(max_rate_hz > Pipeline::kBatchedClientMaxHz ? W::per_frame
+                                   : clients > 0                               ? W::per_batch
+                                                                               : W::none);
+    });
+    pipeline_.set_output_wakeups(Pipeline::OutputWakeups::none);
     display_.open();
     wits_.open();
     plc_.open();

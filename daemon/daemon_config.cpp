@@ -68,6 +68,7 @@ void read_rtu(ConfigReader& r, drivers::rtu::RtuLinkConfig& c) {
   c.poll_rate_hz = r.number("rtu", "poll_rate_hz", c.poll_rate_hz, 0.0, 10000.0);
   c.response_timeout_ms = static_cast<int>(r.integer("rtu", "response_timeout_ms", c.response_timeout_ms, 1, 10000));
   c.byte_timeout_ms = static_cast<int>(r.integer("rtu", "byte_timeout_ms", c.byte_timeout_ms, 1, 10000));
+  c.pipeline = r.boolean("rtu", "pipeline", c.pipeline);
   c.rs485 = r.boolean("rtu", "rs485", c.rs485);
   c.offline_after_timeouts =
       static_cast<int>(r.integer("rtu", "offline_after_timeouts", c.offline_after_timeouts, 1, 1000));

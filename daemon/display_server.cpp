@@ -10,8 +10,10 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "daemon/log.hpp"
@@ -113,7 +115,7 @@ void DisplayServer::accept_clients() noexcept {
       clients_.emplace(fd, std::move(c));
       loop_.add(fd, EPOLLIN | EPOLLRDHUP, [this, fd](std::uint32_t ev) { on_client(fd, ev); });
       ++accepted_;
-      if (count_listener_) count_listener_(clients_.size());
+      report_demand();
       if (queue(ref, greeting_())) write_some(ref);
     } catch (...) {
       clients_.erase(fd);
@@ -122,13 +124,21 @@ void DisplayServer::accept_clients() noexcept {
   }
 }
 
+void DisplayServer::report_demand() noexcept {
+  if (!demand_listener_) return;
+  double max_rate = 0.0;
+  for (const auto& [fd, c] : clients_)
+    max_rate = std::max(max_rate, c->rate_hz > 0.0 ? c->rate_hz : std::numeric_limits<double>::infinity());
+  demand_listener_(clients_.size(), max_rate);
+}
+
 void DisplayServer::drop(int fd, bool overflow) noexcept {
   const auto it = clients_.find(fd);
   if (it == clients_.end()) return;
   loop_.remove(fd);
   ::close(fd);
   clients_.erase(it);
-  if (count_listener_) count_listener_(clients_.size());
+  report_demand();
   if (overflow) {
     ++dropped_;
     log::limited(log::Level::warning, "client-dropped",
@@ -238,6 +248,7 @@ void DisplayServer::handle_line(Client& c, std::string_view line) noexcept {
   if (p.command.kind == DisplayCommand::Kind::watch) {
     c.rate_hz = p.command.rate_hz;
     c.last_survey_ns = 0;
+    report_demand();
   }
   try {
     const std::string reply = on_command_(p.command);

@@ -48,8 +48,11 @@ class DisplayServer {
   void flush() noexcept;
 
   std::uint64_t clients() const noexcept { return clients_.size(); }
-  // Called with the new count whenever a client connects or goes.
-  void on_client_count(std::function<void(std::size_t)> listener) { count_listener_ = std::move(listener); }
+  // Called whenever a client connects, goes or changes its watch rate, with
+  // the number of clients and the highest SURVEY rate any of them takes
+  // (infinity when one is not throttled): how promptly lines must go out.
+  using DemandListener = std::function<void(std::size_t clients, double max_rate_hz)>;
+  void on_demand(DemandListener listener) { demand_listener_ = std::move(listener); }
   std::uint64_t clients_dropped() const noexcept { return dropped_; }
   std::uint64_t bad_commands() const noexcept { return bad_commands_; }
   std::uint64_t clients_accepted() const noexcept { return accepted_; }
@@ -76,12 +79,13 @@ class DisplayServer {
   bool write_some(Client& c) noexcept;                     // false: dropped
   void handle_line(Client& c, std::string_view line) noexcept;
   void drop(int fd, bool overflow) noexcept;
+  void report_demand() noexcept;
 
   EventLoop& loop_;
   DisplayConfig config_;
   CommandHandler on_command_;
   GreetingProvider greeting_;
-  std::function<void(std::size_t)> count_listener_;
+  DemandListener demand_listener_;
   int listen_fd_ = -1;
   std::map<int, std::unique_ptr<Client>> clients_;
   std::uint64_t dropped_ = 0, bad_commands_ = 0, accepted_ = 0;

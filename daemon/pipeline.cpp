@@ -81,9 +81,10 @@ void Pipeline::start() {
 
 void Pipeline::stop() noexcept {
   if (!started_) return;
+  stop_acquisition_ = true;
+  if (acq_thread_.joinable()) acq_thread_.join();
   stop_ = true;
   wake_processing();
-  if (acq_thread_.joinable()) acq_thread_.join();
   if (proc_thread_.joinable()) proc_thread_.join();
   link_->close();
   started_ = false;
@@ -141,20 +142,25 @@ void Pipeline::fill_status(StatusReport& r) const {
 void Pipeline::acquisition_loop() noexcept {
   std::array<drivers::RawFrame, 256> batch;
   std::uint64_t polls = 0;
-  while (!stop_.load(std::memory_order_relaxed)) {
+  while (true) {
     acq_beat_.fetch_add(1, std::memory_order_relaxed);
-    const std::size_t n = link_->poll(batch, config_.link_max_wait_ms);
+    const bool last = stop_acquisition_.load(std::memory_order_relaxed);
+    // At the stop, the sample still on its way (a pipelined reply) is taken too.
+    const std::size_t n = last ? link_->finish_in_flight(batch, config_.link_max_wait_ms)
+                               : link_->poll(batch, config_.link_max_wait_ms);
     std::size_t pushed = 0;
     for (std::size_t i = 0; i < n; ++i) pushed += frames_.push(batch[i]);
     if (pushed < n) ring_drops_.fetch_add(n - pushed, std::memory_order_relaxed);
-    // With a display client every frame is handed over at once (latency).
-    // Without one nobody waits on single frames: the processing thread takes
-    // them in batches (its timeout, or a quarter ring), one wake-up instead
-    // of one per frame; PLC and WITS values are then up to kIdleBatchNs older.
-    if (pushed && (wake_every_frame_.load(std::memory_order_relaxed) || frames_.size() >= batch_wake_frames_))
+    // With a display client taking every frame, each is handed over at once
+    // (latency). Otherwise nobody waits on single frames: the processing
+    // thread takes them in batches (its timeout, or a quarter ring), one
+    // wake-up instead of one per frame; PLC and WITS values are then up to
+    // kBatchNs older.
+    if (pushed && (output_wakeups_.load(std::memory_order_relaxed) == OutputWakeups::per_frame ||
+                   frames_.size() >= batch_wake_frames_))
       wake_processing();
     // Link state for STATUS: copied a few times a second, not per frame.
-    if ((++polls & 15) == 0 || n == 0) {
+    if ((++polls & 15) == 0 || n == 0 || last) {
       const drivers::LinkCounters c = link_->counters();
       const drivers::LinkState s = link_->state();
       std::string e = link_->last_error();
@@ -168,6 +174,7 @@ void Pipeline::acquisition_loop() noexcept {
       link_state_ = s;
       link_error_ = std::move(e);
     }
+    if (last) break;
   }
 }
 
@@ -340,7 +347,8 @@ void Pipeline::processing_loop() noexcept {
       calibrations_.commit_read();
     }
     std::size_t n = 0;
-    const bool wake = wake_every_frame_.load(std::memory_order_relaxed);
+    const OutputWakeups wakeups = output_wakeups_.load(std::memory_order_relaxed);
+    const bool wake = wakeups == OutputWakeups::per_frame;
     while (const drivers::RawFrame* f = frames_.begin_read()) {
       // One requested survey per frame: each request gets its own survey.
       if (!processor_.survey_pending()) {
@@ -356,7 +364,8 @@ void Pipeline::processing_loop() noexcept {
         n = 0;
       }
     }
-    if ((n && wake) || wake_output_now_ || output_.size() > output_.capacity() / 2) signal_eventfd(output_efd_);
+    if ((n && wakeups != OutputWakeups::none) || wake_output_now_ || output_.size() > output_.capacity() / 2)
+      signal_eventfd(output_efd_);
     wake_output_now_ = false;
     if (stop_.load(std::memory_order_relaxed) && frames_.size() == 0) break;
     // Sleep until woken (or 100 ms, for the heartbeat). See wake_processing().
@@ -364,7 +373,7 @@ void Pipeline::processing_loop() noexcept {
     std::atomic_thread_fence(std::memory_order_seq_cst);
     // Survey requests wait for frames, so they are no reason to stay awake.
     if (frames_.size() == 0 && calibrations_.size() == 0 && !stop_.load(std::memory_order_relaxed))
-      futex_wait(proc_sleeping_, 1, wake ? 100'000'000 : kIdleBatchNs);
+      futex_wait(proc_sleeping_, 1, wake ? 100'000'000 : kBatchNs);
     proc_sleeping_.store(0, std::memory_order_relaxed);
   }
   signal_eventfd(output_efd_);

@@ -57,11 +57,18 @@ class Pipeline {
   bool request_survey(double md_m) noexcept;
   // Station surveys taken by the processing thread, for the I/O loop to log.
   SpscRing<StationSurvey>& station_surveys() noexcept { return surveys_; }
-  // With no display client the I/O loop need not wake for every frame: it
-  // drains the output on its timer, and is woken at once only for a FIT.
-  // Nor does the processing thread: it then takes frames in batches of up
-  // to 50 ms (see acquisition_loop()).
-  void set_output_wakeups(bool every_frame) noexcept { wake_every_frame_ = every_frame; }
+  // How promptly output must reach the I/O loop. per_frame: a client takes
+  // every frame (latency matters), both threads are woken for each. With
+  // only throttled clients (mwdctl watch, 5 Hz) or none, the processing
+  // thread takes frames in batches of up to kBatchNs (see
+  // acquisition_loop()) and wakes the I/O loop once per batch (per_batch)
+  // or not at all (none: it drains the output on its timer, and is woken
+  // at once only for a FIT, VECTOR or station survey).
+  enum class OutputWakeups : std::uint8_t { none, per_batch, per_frame };
+  // Clients throttled to this rate or less are served per batch: a batch
+  // delays their lines by at most half their period.
+  static constexpr double kBatchedClientMaxHz = 10.0;
+  void set_output_wakeups(OutputWakeups w) noexcept { output_wakeups_ = w; }
   std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
   Snapshot snapshot() const noexcept { return snapshot_.read(); }  // the latest frame, consistent
   bool link_up() const {
@@ -92,7 +99,8 @@ class Pipeline {
   // 1 while the processing thread is (about to be) asleep in futex_wait.
   alignas(64) std::atomic<std::uint32_t> proc_sleeping_{0};
   int output_efd_ = -1;
-  std::atomic<bool> stop_{false};
+  std::atomic<bool> stop_acquisition_{false};
+  std::atomic<bool> stop_{false};  // processing: set once acquisition has ended, so no frame is left behind
   std::thread acq_thread_, proc_thread_;
   bool started_ = false;
 
@@ -101,8 +109,8 @@ class Pipeline {
   std::atomic<std::uint64_t> ring_drops_{0}, output_drops_{0}, processed_{0}, bad_surveys_{0};
   std::atomic<std::uint64_t> fits_installed_{0}, fits_refused_{0};
   std::atomic<bool> has_fit_{false}, fit_stale_{false};
-  std::atomic<bool> wake_every_frame_{true};
-  static constexpr std::int64_t kIdleBatchNs = 50'000'000;  // frame batching with no display client
+  std::atomic<OutputWakeups> output_wakeups_{OutputWakeups::per_frame};
+  static constexpr std::int64_t kBatchNs = 50'000'000;  // frame batching when no client takes every frame
   std::size_t batch_wake_frames_ = 256;                    // or at most this many frames waiting
   // A FIT, VECTOR or station survey was queued: wake the I/O loop even when
   // it is not woken per frame (processing thread only).

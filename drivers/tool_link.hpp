@@ -15,8 +15,10 @@ namespace mwd::drivers {
 // One complete six-axis sample in raw sensor counts, sensor axes (the
 // daemon applies calibration and the axis map).
 struct RawFrame {
-  std::int64_t mono_ns = 0;  // CLOCK_MONOTONIC receive time
-  std::int64_t utc_ns = 0;   // CLOCK_REALTIME receive time
+  // The sample's time: when it was received, or, on a polled link, when
+  // the request reached the tool (which samples on it).
+  std::int64_t mono_ns = 0;  // CLOCK_MONOTONIC
+  std::int64_t utc_ns = 0;   // CLOCK_REALTIME
   std::uint64_t seq = 0;     // assigned by the link, increments per frame delivered
   std::array<std::int16_t, 3> g{};  // Gx, Gy, Gz counts
   std::array<std::int16_t, 3> h{};  // Hx, Hy, Hz counts
@@ -64,6 +66,11 @@ class ToolLink {
   // complete frames into out, returning how many. Never blocks longer than
   // max_wait_ms. noexcept: every failure is a counter and a state.
   virtual std::size_t poll(std::span<RawFrame> out, int max_wait_ms) noexcept = 0;
+
+  // At a stop, before close(): waits (at most max_wait_ms) for what is
+  // still on its way, such as the reply to a pipelined request, and writes
+  // it into out, so that the last sample is not lost. Starts nothing new.
+  virtual std::size_t finish_in_flight(std::span<RawFrame> /*out*/, int /*max_wait_ms*/) noexcept { return 0; }
 
   virtual void close() noexcept = 0;
 

@@ -7,12 +7,13 @@
               by a client, p50 / p99
   poll100     mwdd polling mwd-sim over Modbus-RTU on a pty at 100 Hz: CPU % of one core and RSS
 
-  poll100c    the same with one display client reading every line (like `mwdctl watch`)
+  poll100c    the same with one display client reading every line
+  poll100w    the same with `mwdctl watch` (throttled to its default 5 Hz), the rig display
 
 The reading client is bench/daemon/display_reader (C++; --reader BIN): a Python
 client cannot read 150 MB/s of JSON and would itself be dropped.
 
-usage: pipeline_bench.py --mwdd BIN --mwd-sim BIN [--reader BIN] [--seconds S] [--rate HZ]
+usage: pipeline_bench.py --mwdd BIN --mwd-sim BIN [--reader BIN] [--mwdctl BIN] [--seconds S] [--rate HZ]
                          [--ring N] [--out-lines N] [--client-buffer BYTES]
 """
 import argparse
@@ -134,7 +135,7 @@ def latency(args):
     return {"n": r["latency_n"], "p50_ms": r["p50_ms"], "p99_ms": r["p99_ms"], "max_ms": r["max_ms"]}
 
 
-def poll100(args, client=False):
+def poll100(args, client=None):
     wd = tempfile.mkdtemp(prefix="mwdd-poll-")
     sim, pty = start_rtu_sim(args.mwd_sim, wd, "--baud", "115200", "--scenario", "demo")
     cfg = f"""
@@ -151,9 +152,11 @@ directory = "{{state}}"
 """ + DEFAULT_SCALES
     d = Daemon(args.mwdd, wd, cfg).start()
     reader = None
-    if client:
+    if client == "all":
         reader = subprocess.Popen([args.reader, d.socket, "--warmup", "0", "--seconds", str(args.seconds + 10)],
                                   stdout=subprocess.PIPE, text=True)
+    elif client == "watch":
+        reader = subprocess.Popen([args.mwdctl, "watch", "--plain", "--socket", d.socket], stdout=subprocess.DEVNULL)
     time.sleep(3.0)
 
     def cpu_ticks():
@@ -186,11 +189,14 @@ def main():
     ap.add_argument("--rate", type=float, default=500000.0)
     ap.add_argument("--reader", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                                       "build", "release", "bench", "daemon", "display_reader"))
+    ap.add_argument("--mwdctl", help="for poll100w; default: beside --mwdd in the build tree")
     ap.add_argument("--ring", type=int, default=4096, help="pipeline.ring_frames for throughput")
     ap.add_argument("--out-lines", type=int, default=2048, help="pipeline.output_lines for throughput")
     ap.add_argument("--client-buffer", type=int, default=1 << 20, help="display.client_buffer_bytes for throughput")
-    ap.add_argument("--only", choices=["throughput", "latency", "poll100", "poll100c"])
+    ap.add_argument("--only", choices=["throughput", "latency", "poll100", "poll100c", "poll100w"])
     args = ap.parse_args()
+    if args.mwdctl is None:
+        args.mwdctl = os.path.join(os.path.dirname(os.path.abspath(args.mwdd)), "..", "tools", "mwdctl", "mwdctl")
     print(f"mwdd pipeline benchmark ({os.cpu_count()} cores, {args.seconds:.0f} s each)")
     if args.only in (None, "throughput"):
         r = throughput(args)
@@ -204,11 +210,14 @@ def main():
         r = latency(args)
         print(f"latency at 1 kHz: frame receive -> line read by a client: p50 {r['p50_ms']:.3f} ms, "
               f"p99 {r['p99_ms']:.3f} ms, max {r['max_ms']:.3f} ms over {r['n']} frames")
-    for mode in ("poll100", "poll100c"):
+    clients = {"poll100": (None, "no client"), "poll100w": ("watch", "mwdctl watch at 5 Hz"),
+               "poll100c": ("all", "one client reading every line")}
+    for mode in ("poll100", "poll100w", "poll100c"):
         if args.only not in (None, mode):
             continue
-        r = poll100(args, client=mode == "poll100c")
-        print(f"100 Hz Modbus-RTU polling of mwd-sim on a pty, {'one client' if mode == 'poll100c' else 'no client'}: "
+        client, what = clients[mode]
+        r = poll100(args, client=client)
+        print(f"100 Hz Modbus-RTU polling of mwd-sim on a pty, {what}: "
               f"CPU {r['cpu_percent']:.2f} % of one core (utime+stime; schedstat run time {r['sched_percent']:.2f} %), "
               f"RSS {r['rss_mib']:.1f} MiB (peak {r['peak_rss_mib']:.1f} MiB), {r['frames']} frames, "
               f"{r['timeouts']} timeouts; per thread %: {r['threads']}")

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <string>
 
@@ -24,6 +25,11 @@ namespace mwd::drivers::rtu {
 namespace {
 
 constexpr std::int64_t kNsPerMs = 1'000'000;
+// receive(): the caller's deadline came before the reply's own timeouts.
+constexpr int kNotYet = std::numeric_limits<int>::min();
+// Pipelined polling from this rate up: at 20 Hz a frame is handed on at most
+// 50 ms after its sample, and below it the wake-ups saved do not matter.
+constexpr double kPipelineMinRateHz = 20.0;
 
 
 void sleep_until_mono(std::int64_t t_ns) noexcept {
@@ -39,7 +45,10 @@ void set_timeout(modbus_t* ctx, int (*setter)(modbus_t*, std::uint32_t, std::uin
 
 class RtuLink final : public ToolLink {
  public:
-  explicit RtuLink(const RtuLinkConfig& config) : cfg_(config), backoff_ms_(config.reconnect_min_ms) {}
+  explicit RtuLink(const RtuLinkConfig& config)
+      : cfg_(config),
+        request_wire_ns_(static_cast<std::int64_t>(kReadRequestBytes * character_time_s(config.serial) * 1e9)),
+        backoff_ms_(config.reconnect_min_ms) {}
   ~RtuLink() override { close(); }
   RtuLink(const RtuLink&) = delete;
   RtuLink& operator=(const RtuLink&) = delete;
@@ -69,6 +78,15 @@ class RtuLink final : public ToolLink {
     return n;
   }
 
+  std::size_t finish_in_flight(std::span<RawFrame> out, int max_wait_ms) noexcept override {
+    if (out.empty() || !in_flight_ || ctx_ == nullptr) return 0;
+    const int rc = receive(monotonic_ns() + std::max(max_wait_ms, 0) * kNsPerMs);
+    in_flight_ = false;
+    const std::size_t n = rc == kNotYet ? 0 : finish(rc, out[0], monotonic_ns());
+    publish();
+    return n;
+  }
+
   void close() noexcept override {
     disconnect();
     state_ = LinkState::closed;
@@ -94,6 +112,13 @@ class RtuLink final : public ToolLink {
     return monotonic_ns() >= due;
   }
 
+  // Pipelined polling applies to steady polling at 20 Hz and above; a slower
+  // poll, the first polls after (re)connecting and the probes of a silent
+  // tool wait for their reply, so that state changes are not a period late.
+  bool pipelining() const noexcept {
+    return cfg_.pipeline && state_ == LinkState::up && cfg_.poll_rate_hz >= kPipelineMinRateHz;
+  }
+
   std::size_t poll_once(RawFrame& frame, std::int64_t deadline) noexcept {
     if (ctx_ == nullptr) {  // down: reopen the device, with backoff
       if (!wait_for(next_retry_ns_, deadline)) return 0;
@@ -109,15 +134,29 @@ class RtuLink final : public ToolLink {
       next_poll_ns_ = monotonic_ns();
     }
     // Pacing: the configured rate, or the backoff between probes of a silent tool.
-    const std::int64_t due = state_ == LinkState::tool_offline ? next_probe_ns_ : next_poll_ns_;
-    if (!wait_for(due, deadline)) return 0;
+    if (!wait_for(next_due(), deadline)) return 0;
+
+    std::size_t n = 0;
+    if (in_flight_) {
+      // The reply to the request sent at the previous tick: normally complete
+      // by now, so reading it costs no wake-up of its own.
+      const int rc = receive(deadline);
+      if (rc == kNotYet) return 0;  // this call's time is up; the next one goes on
+      in_flight_ = false;
+      n = finish(rc, frame, deadline);
+      // Gone, or now tool-offline (the next request is a probe, later).
+      if (ctx_ == nullptr || monotonic_ns() < next_due()) return n;
+    }
 
     const std::int64_t t0 = monotonic_ns();
+    const bool pipelined = pipelining();
+    if (n > 0 && !pipelined) return n;  // waiting for another reply needs a second slot: next call
     const std::int64_t byte_ns = cfg_.byte_timeout_ms * kNsPerMs;
-    // The reply must start within the budget left, less one byte gap, so that
-    // poll() returns by its deadline; 1 ms is the floor libmodbus is given.
+    // Waiting here, the reply must start within the budget left, less one
+    // byte gap, so that poll() returns by its deadline; 1 ms is the floor
+    // libmodbus is given.
     const std::int64_t budget = deadline - t0 - byte_ns;
-    if (budget < kNsPerMs) return 0;
+    if (!pipelined && budget < kNsPerMs) return n;
     if (cfg_.poll_rate_hz > 0.0) {
       const auto period = static_cast<std::int64_t>(1e9 / cfg_.poll_rate_hz);
       next_poll_ns_ += period;
@@ -125,11 +164,28 @@ class RtuLink final : public ToolLink {
     }
 
     ++c_.polls;
-    const int rc = transact(std::min(budget, cfg_.response_timeout_ms * kNsPerMs), byte_ns, deadline);
-    const int err = rc < 0 ? -rc : 0;
+    if (const int err = send_request(deadline); err != 0) {
+      handle_failure(classify_read_errno(-err), -err, deadline);
+      return n;
+    }
+    if (pipelined) {
+      in_flight_ = true;
+      return n;
+    }
+    reply_.first_due = std::min(reply_.first_due, monotonic_ns() + budget);
+    const int rc = receive(deadline);
+    return finish(rc == kNotYet ? -ETIMEDOUT : rc, frame, deadline);
+  }
+
+  std::int64_t next_due() const noexcept {
+    return state_ == LinkState::tool_offline ? next_probe_ns_ : next_poll_ns_;
+  }
+
+  // What a transaction's outcome does: a frame (returns 1), or a counted failure.
+  std::size_t finish(int rc, RawFrame& frame, std::int64_t deadline) noexcept {
     if (rc == cfg_.register_count) {
-      frame.mono_ns = monotonic_ns();
-      frame.utc_ns = clock_ns(CLOCK_REALTIME);
+      frame.mono_ns = sample_mono_ns_;
+      frame.utc_ns = sample_utc_ns_;
       if (decode_registers(std::span(regs_.data(), static_cast<std::size_t>(rc)), frame) != DecodeStatus::ok) {
         ++c_.bad_frames;  // cannot happen with a validated count; counted all the same
         return 0;
@@ -145,75 +201,111 @@ class RtuLink final : public ToolLink {
       }
       return 1;
     }
-    if (rc >= 0) {  // libmodbus checks the quantity; this is belt and braces
+    if (rc >= 0) {  // a count other than asked for; belt and braces after the byte-count check
       ++c_.bad_frames;
       resync(deadline);
       return 0;
     }
-    handle_failure(classify_read_errno(err), err, deadline);
+    handle_failure(classify_read_errno(-rc), -rc, deadline);
     return 0;
   }
 
-  // One read transaction on the descriptor libmodbus opened, without
-  // libmodbus's receive: it waits with select() and reads each part of the
-  // reply (header, byte count, data) separately, about six system calls and
-  // as many wake-ups when the reply arrives in pieces. Here the request is
-  // one write() and the reply, whose length is known in advance, is
-  // normally one ppoll() and one read(). Returns the register count, or
-  // -errno with libmodbus's error numbers so the classification (and the
-  // messages) stay the same: ETIMEDOUT, EMBBADCRC, EMBBADSLAVE, EMBBADDATA,
-  // EMBBADEXC, MODBUS_ENOBASE + exception code, or a system errno.
-  int transact(std::int64_t first_byte_ns, std::int64_t byte_ns, std::int64_t deadline) noexcept {
+  // One read request, as one write() on the descriptor libmodbus opened.
+  // Returns 0 or -errno. The frame's time is taken here: the moment the
+  // request has crossed the line is when the tool samples, whether its
+  // reply is read at once or at the next tick.
+  int send_request(std::int64_t deadline) noexcept {
     const int fd = modbus_get_socket(ctx_);
     const auto fc = static_cast<std::uint8_t>(cfg_.function == ReadFunction::input_registers ? 0x04 : 0x03);
-    std::array<std::uint8_t, 8> req{static_cast<std::uint8_t>(cfg_.slave_id), fc,
-                                    static_cast<std::uint8_t>(cfg_.register_address >> 8),
-                                    static_cast<std::uint8_t>(cfg_.register_address & 0xFF),
-                                    static_cast<std::uint8_t>(cfg_.register_count >> 8),
-                                    static_cast<std::uint8_t>(cfg_.register_count & 0xFF), 0, 0};
+    std::array<std::uint8_t, kReadRequestBytes> req{static_cast<std::uint8_t>(cfg_.slave_id), fc,
+                                                    static_cast<std::uint8_t>(cfg_.register_address >> 8),
+                                                    static_cast<std::uint8_t>(cfg_.register_address & 0xFF),
+                                                    static_cast<std::uint8_t>(cfg_.register_count >> 8),
+                                                    static_cast<std::uint8_t>(cfg_.register_count & 0xFF), 0, 0};
     const std::uint16_t crc = crc16(std::span<const std::uint8_t>(req.data(), 6));
     req[6] = static_cast<std::uint8_t>(crc & 0xFF);  // Modbus sends the CRC low byte first
     req[7] = static_cast<std::uint8_t>(crc >> 8);
+    const std::int64_t response_ns = cfg_.response_timeout_ms * kNsPerMs;
     for (std::size_t sent = 0; sent < req.size();) {
       const ssize_t n = ::write(fd, req.data() + sent, req.size() - sent);
       if (n > 0) {
         sent += static_cast<std::size_t>(n);
       } else if (n < 0 && errno == EAGAIN) {
-        if (const int w = wait_fd(fd, POLLOUT, std::min(first_byte_ns, deadline - monotonic_ns())); w != 0) return w;
+        if (const int w = wait_fd(fd, POLLOUT, std::min(response_ns, deadline - monotonic_ns())); w != 0) return w;
       } else if (n < 0 && errno != EINTR) {
         return -errno;
       }
     }
+    const std::int64_t sent_mono = monotonic_ns();
+    sample_mono_ns_ = sent_mono + request_wire_ns_;
+    sample_utc_ns_ = clock_ns(CLOCK_REALTIME) + request_wire_ns_;
+    reply_.slave = req[0];
+    reply_.function = fc;
+    reply_.have = 0;
+    reply_.want = static_cast<std::size_t>(read_response_bytes(cfg_.register_count));
+    reply_.first_due = sent_mono + response_ns;
+    return 0;
+  }
 
-    std::array<std::uint8_t, static_cast<std::size_t>(read_response_bytes(kMapRegisters))> rsp{};
-    std::size_t want = static_cast<std::size_t>(read_response_bytes(cfg_.register_count));
-    std::size_t have = 0;
-    const std::int64_t first_due = monotonic_ns() + first_byte_ns;
-    while (have < want) {
-      const std::int64_t now = monotonic_ns();
-      // The first byte within the response timeout, each later one within the
-      // byte timeout; never past the poll's deadline.
-      const std::int64_t wait = std::min(have == 0 ? first_due - now : byte_ns, deadline - now);
-      if (const int w = wait_fd(fd, POLLIN, wait); w != 0) return w;
-      const ssize_t n = ::read(fd, rsp.data() + have, want - have);
+  // Receives the reply to the request in flight, without libmodbus's
+  // receive: that waits with select() and reads each part of the reply
+  // (header, byte count, data) separately, about six system calls and as
+  // many wake-ups when the reply arrives in pieces. The reply's length is
+  // known in advance, so this is normally one read() (pipelined, the reply
+  // is already there) or one ppoll() and one read(). Resumable: bytes read
+  // so far stay in reply_. Returns the register count, kNotYet when the
+  // caller's deadline comes before the reply's own timeouts, or -errno with
+  // libmodbus's error numbers so the classification (and the messages) stay
+  // the same: ETIMEDOUT, EMBBADCRC, EMBBADSLAVE, EMBBADDATA, EMBBADEXC,
+  // MODBUS_ENOBASE + exception code, or a system errno.
+  int receive(std::int64_t deadline) noexcept {
+    const int fd = modbus_get_socket(ctx_);
+    const std::int64_t byte_ns = cfg_.byte_timeout_ms * kNsPerMs;
+    Reply& r = reply_;
+    bool first = true;  // first look without waiting: bytes that came before now count, however late
+    while (r.have < r.want) {
+      std::int64_t wait = 0, due = 0;
+      if (!first) {
+        const std::int64_t now = monotonic_ns();
+        // The first byte within the response timeout, each later one within
+        // the byte timeout; never past the caller's deadline.
+        due = r.have == 0 ? r.first_due : now + byte_ns;
+        if (due <= now) return -ETIMEDOUT;
+        if (deadline <= now) return kNotYet;
+        wait = std::min(due, deadline) - now;
+      }
+      // Always ppoll() before read(): with VMIN = VTIME = 0 (libmodbus's
+      // termios) a read() of an empty line returns 0, as on a hang-up.
+      if (const int w = wait_fd(fd, POLLIN, wait); w != 0) {
+        if (w != -ETIMEDOUT) return w;
+        if (first) {
+          first = false;
+          continue;
+        }
+        return monotonic_ns() >= due ? -ETIMEDOUT : kNotYet;
+      }
+      first = false;
+      const ssize_t n = ::read(fd, r.bytes.data() + r.have, r.want - r.have);
       if (n == 0) return -ECONNRESET;  // as libmodbus reports a hung-up line
       if (n < 0) {
         if (errno == EAGAIN || errno == EINTR) continue;
         return -errno;
       }
-      have += static_cast<std::size_t>(n);
+      r.have += static_cast<std::size_t>(n);
       // An exception reply is five bytes: slave, function | 0x80, code, CRC.
-      if (have >= 2 && rsp[0] == req[0] && rsp[1] == (fc | 0x80)) want = 5;
+      if (r.have >= 2 && r.bytes[0] == r.slave && r.bytes[1] == (r.function | 0x80)) r.want = 5;
     }
+    const auto& b = r.bytes;
+    const std::size_t want = r.want;
     // The checks in libmodbus's order: slave, CRC, exception, function, byte count.
-    if (rsp[0] != req[0]) return -EMBBADSLAVE;
-    const std::uint16_t got = static_cast<std::uint16_t>(rsp[want - 2] | (rsp[want - 1] << 8));
-    if (crc16(std::span<const std::uint8_t>(rsp.data(), want - 2)) != got) return -EMBBADCRC;
-    if (rsp[1] == (fc | 0x80)) return rsp[2] >= 1 && rsp[2] <= 11 ? -(MODBUS_ENOBASE + rsp[2]) : -EMBBADEXC;
-    if (rsp[1] != fc || rsp[2] != 2 * cfg_.register_count) return -EMBBADDATA;
+    if (b[0] != r.slave) return -EMBBADSLAVE;
+    const std::uint16_t got = static_cast<std::uint16_t>(b[want - 2] | (b[want - 1] << 8));
+    if (crc16(std::span<const std::uint8_t>(b.data(), want - 2)) != got) return -EMBBADCRC;
+    if (b[1] == (r.function | 0x80)) return b[2] >= 1 && b[2] <= 11 ? -(MODBUS_ENOBASE + b[2]) : -EMBBADEXC;
+    if (b[1] != r.function || b[2] != 2 * cfg_.register_count) return -EMBBADDATA;
     for (int i = 0; i < cfg_.register_count; ++i) {
       const auto k = static_cast<std::size_t>(3 + 2 * i);
-      regs_[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>((rsp[k] << 8) | rsp[k + 1]);
+      regs_[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>((b[k] << 8) | b[k + 1]);
     }
     return cfg_.register_count;
   }
@@ -221,7 +313,7 @@ class RtuLink final : public ToolLink {
   // 0 when fd is ready for `events`, else -ETIMEDOUT or -errno (a hung-up or failed device).
   static int wait_fd(int fd, short events, std::int64_t timeout_ns) noexcept {
     while (true) {
-      if (timeout_ns <= 0) return -ETIMEDOUT;
+      if (timeout_ns < 0) return -ETIMEDOUT;  // 0: look once without waiting
       const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
       pollfd p{fd, events, 0};
       const std::int64_t t0 = monotonic_ns();
@@ -320,6 +412,7 @@ class RtuLink final : public ToolLink {
   }
 
   void disconnect() noexcept {
+    in_flight_ = false;  // its reply, if any, goes with the descriptor
     if (ctx_ == nullptr) return;
     modbus_close(ctx_);
     modbus_free(ctx_);
@@ -359,6 +452,17 @@ class RtuLink final : public ToolLink {
   std::atomic<LinkState> state_{LinkState::closed};
   LinkCounters c_;  // the poll thread's own; published_ is the readers' copy
   std::array<std::uint16_t, kMapRegisters> regs_{};
+  // The reply being received; when pipelined it is read at the next tick.
+  struct Reply {
+    std::array<std::uint8_t, static_cast<std::size_t>(read_response_bytes(kMapRegisters))> bytes{};
+    std::size_t have = 0, want = 0;
+    std::int64_t first_due = 0;  // its first byte is late after this (CLOCK_MONOTONIC)
+    std::uint8_t slave = 0, function = 0;
+  } reply_;
+  bool in_flight_ = false;  // a pipelined request whose reply has not been read
+  const std::int64_t request_wire_ns_;  // the request's time on the line
+  std::int64_t sample_mono_ns_ = 0;     // when the tool received the request
+  std::int64_t sample_utc_ns_ = 0;
   std::uint64_t seq_ = 0;
   bool had_link_ = false;  // a frame has arrived since open(): later recoveries count as reconnects
   int backoff_ms_;

@@ -22,6 +22,7 @@ struct RtuLinkConfig {
   double poll_rate_hz = 10.0;         // rtu.poll_rate_hz; 0 = back to back, as fast as the tool answers
   int response_timeout_ms = 100;      // rtu.response_timeout_ms: wait for a reply to start
   int byte_timeout_ms = 20;           // rtu.byte_timeout_ms: longest gap inside a reply
+  bool pipeline = true;               // rtu.pipeline: read each reply when the next request goes out (>= 20 Hz)
   bool rs485 = false;                 // rtu.rs485: kernel RS-485 mode (TIOCSRS485) after connect
   int offline_after_timeouts = 3;     // rtu.offline_after_timeouts: consecutive timeouts to tool-offline
   int reconnect_min_ms = 100;         // rtu.reconnect_min_ms: first backoff

@@ -1,6 +1,7 @@
 # The daemon's pieces, unit by unit.
 add_executable(daemon_unit_tests
   display_command_test.cpp
+  display_server_test.cpp
   display_protocol_test.cpp
   fit_state_test.cpp
   spsc_ring_test.cpp

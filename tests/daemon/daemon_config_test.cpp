@@ -34,6 +34,7 @@ device = "/dev/ttyUSB0"
 baud = 115200
 parity = "N"
 poll_rate_hz = 50
+pipeline = false
 [calibration]
 accelerometer_scale = [6.103515625e-05, 6.103515625e-05, 6.103515625e-05]
 magnetometer_scale = [2.5, 2.5, 2.5]
@@ -47,6 +48,9 @@ declination_deg = 7.5
   EXPECT_EQ(c.link, LinkKind::rtu);
   EXPECT_EQ(c.rtu.serial.baud, 115200);
   EXPECT_EQ(c.rtu.serial.parity, 'N');
+  EXPECT_FALSE(c.rtu.pipeline);
+  EXPECT_TRUE(load_config_string("[link]\nkind = \"rtu\"\n[rtu]\ndevice = \"/dev/ttyS0\"\n", "d.toml").rtu.pipeline)
+      << "pipelined polling is the default";
   EXPECT_EQ(c.pipeline.processor.reference_mode, ReferenceMode::sweep_mean);
   EXPECT_DOUBLE_EQ(c.pipeline.calibration.magnetometer.scale.x(), 2.5);
   EXPECT_EQ(c.pipeline.calibration.axes.to_string(), "[+y, -x, +z]");

@@ -28,7 +28,7 @@ if(NOT MWD_RTU_PYTHON)
 endif()
 
 set(MWD_RTU_CASES
-  sim_truth sim_holding_registers sim_on_device rate_refused rs485_on_pty mbpoll pymodbus_master pymodbus_slave
+  sim_truth sim_truth_unpipelined sim_holding_registers sim_on_device rate_refused rs485_on_pty mbpoll pymodbus_master pymodbus_slave
   fault_tool_silent fault_tool_restart fault_pty_reopen fault_crc fault_noise fault_exception)
 foreach(case IN LISTS MWD_RTU_CASES)
   add_test(NAME rtu.e2e.${case}

@@ -112,6 +112,7 @@ def parse_probe(out):
     for k in ("slow_poll_calls", "poll_calls", "frames", "polls", "timeouts", "crc_errors", "exceptions", "bad_frames", "reconnects"):
         result[k] = int(result[k])
     result["longest_poll_call_ms"] = float(result["longest_poll_call_ms"])
+    result["median_delivery_ms"] = float(result["median_delivery_ms"])
     result["states"] = states
     return result
 
@@ -193,10 +194,10 @@ def check_clean(p):
 
 # ---------------------------------------------------------------- cases
 
-def case_sim_truth(env):
+def sim_truth(env, extra):
     link, truth, frames = env.path("tool"), env.path("truth.csv"), env.path("frames.csv")
     sim = Sim(env, link, ["--baud", "115200"], truth)
-    p = run_probe(env, link, 1.5, ["--baud", "115200", "--rate", "100"] + PATIENT, frames)
+    p = run_probe(env, link, 1.5, ["--baud", "115200", "--rate", "100"] + PATIENT + extra, frames)
     stats = sim.stop()
     check_clean(p)
     check(p["frames"] >= 100, f"only {p['frames']} frames in 1.5 s at 100 Hz")
@@ -210,6 +211,24 @@ def case_sim_truth(env):
     check_attitude(fr, tr, idx)
     dt = (int(fr[-1]["mono_ns"]) - int(fr[0]["mono_ns"])) / (len(fr) - 1) / 1e6
     check(9.0 < dt < 12.0, f"mean interval {dt:.2f} ms at 100 Hz")
+    return p
+
+
+def case_sim_truth(env):
+    # Pipelined (the default at 100 Hz): each reply is read when the next
+    # request goes out, so a frame reaches the caller about one period after
+    # its sample; the last reply is still taken at the stop (finish_in_flight),
+    # so the probe has every sample the tool served.
+    p = sim_truth(env, [])
+    check(5.0 < p["median_delivery_ms"] < 12.0,
+          f"median sample-to-delivery {p['median_delivery_ms']} ms: not one 10 ms period (pipelined)")
+
+
+def case_sim_truth_unpipelined(env):
+    # rtu.pipeline = false: every reply is waited for and handed on at once.
+    p = sim_truth(env, ["--no-pipeline"])
+    check(p["median_delivery_ms"] < 3.0,
+          f"median sample-to-delivery {p['median_delivery_ms']} ms: replies not handed on at once")
 
 
 def case_sim_holding_registers(env):

@@ -1,6 +1,7 @@
 // The link against a pty whose other end this test holds: a tool that never
-// answers (timeouts, tool-offline, poll()'s bound), and one that goes away
-// (the pty closed: down, then back up through the same name).
+// answers (timeouts, tool-offline, poll()'s bound), one that goes away (the
+// pty closed: down, then back up through the same name), and one that
+// answers, late at times, to pipelined polls.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -8,12 +9,18 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <poll.h>
+
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "drivers/modbus/rtu_link.hpp"
+#include "drivers/modbus/rtu_register_map.hpp"
 
 namespace mwd::drivers::rtu {
 namespace {
@@ -117,6 +124,119 @@ TEST(RtuLinkPty, APortThatVanishesIsDownAndReopenedWithBackoff) {
   EXPECT_LE(calls, 2 * (300 / 25) + 2);
   EXPECT_EQ(link->state(), LinkState::down);
   EXPECT_NE(link->last_error().find("No such file"), std::string::npos) << link->last_error();
+}
+
+// A tool on the pty's other end: answers each read request with the
+// request's number in the counter register, the third reply late (after
+// the link's response timeout, well before its next poll).
+class AnsweringTool {
+ public:
+  explicit AnsweringTool(int fd) : fd_(fd), thread_([this] { run(); }) {}
+  ~AnsweringTool() {
+    stop_ = true;
+    thread_.join();
+  }
+  int answered() const { return answered_.load(); }
+
+ private:
+  void run() {
+    std::vector<std::uint8_t> in;
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      std::array<std::uint8_t, 64> buf{};
+      const ssize_t n = ::read(fd_, buf.data(), buf.size());
+      if (n <= 0) return;
+      in.insert(in.end(), buf.begin(), buf.begin() + n);
+      while (in.size() >= 8) {
+        in.erase(in.begin(), in.begin() + 8);
+        const int k = answered_.load() + 1;
+        if (k == 3) std::this_thread::sleep_for(std::chrono::milliseconds(12));
+        ToolRegisters r;
+        r.g = {100, 200, 16384};
+        r.h = {1000, 2000, 3000};
+        r.counter = static_cast<std::uint16_t>(k);
+        const auto regs = encode_registers(r);
+        std::vector<std::uint8_t> reply{1, 4, 16};
+        for (const std::uint16_t v : regs) {
+          reply.push_back(static_cast<std::uint8_t>(v >> 8));
+          reply.push_back(static_cast<std::uint8_t>(v & 0xFF));
+        }
+        const std::uint16_t crc = crc16(reply);
+        reply.push_back(static_cast<std::uint8_t>(crc & 0xFF));
+        reply.push_back(static_cast<std::uint8_t>(crc >> 8));
+        if (::write(fd_, reply.data(), reply.size()) != static_cast<ssize_t>(reply.size())) return;
+        answered_ = k;
+      }
+    }
+  }
+  int fd_;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> answered_{0};
+  std::thread thread_;
+};
+
+TEST(RtuLinkPty, PipelinedRepliesAreReadAtTheNextPollAndTheLastAtTheStop) {
+  Pty pty;
+  RtuLinkConfig c = config_for(pty.slave);
+  c.poll_rate_hz = 25.0;  // 40 ms between polls: pipelined (>= 20 Hz)
+  c.response_timeout_ms = 5;
+  c.byte_timeout_ms = 5;
+  auto link = make_rtu_link(c);
+  std::string error;
+  ASSERT_TRUE(link->open(error)) << error;
+  AnsweringTool tool(pty.master);
+  std::vector<RawFrame> out(4);
+  std::vector<int> counters;
+  std::vector<double> delivery_ms;  // sample to the end of the poll() that returned it
+  for (int call = 0; call < 200 && counters.size() < 12; ++call) {
+    const std::size_t n = link->poll(out, 100);
+    const double now_ns = now_ms() * 1e6;
+    for (std::size_t i = 0; i < n; ++i) {
+      counters.push_back(out[i].counter);
+      delivery_ms.push_back((now_ns - static_cast<double>(out[i].mono_ns)) / 1e6);
+    }
+  }
+  ASSERT_EQ(counters.size(), 12u);
+  // Every reply in order, the late third one included: it came after the
+  // response timeout but before the next poll, with no other request out.
+  for (std::size_t i = 0; i < counters.size(); ++i) EXPECT_EQ(counters[i], static_cast<int>(i + 1)) << i;
+  EXPECT_EQ(link->counters().timeouts, 0u);
+  EXPECT_EQ(link->state(), LinkState::up);
+  // The first poll (link coming up) waits for its reply; after that each
+  // frame is handed on at the following poll, about 40 ms after its sample.
+  std::sort(delivery_ms.begin() + 1, delivery_ms.end());
+  EXPECT_LT(delivery_ms[0], 20.0);
+  EXPECT_GT(delivery_ms[6], 25.0) << "replies are not read at the next poll";
+  // One request is out: its reply is collected at the stop, not lost.
+  EXPECT_EQ(link->counters().polls, 13u);
+  EXPECT_EQ(link->finish_in_flight(out, 100), 1u);
+  EXPECT_EQ(out[0].counter, 13);
+  EXPECT_EQ(link->counters().frames, 13u);
+  EXPECT_EQ(link->finish_in_flight(out, 100), 0u) << "nothing is out any more";
+  EXPECT_EQ(tool.answered(), 13);
+}
+
+TEST(RtuLinkPty, NotPipelinedEachReplyComesWithItsOwnPoll) {
+  Pty pty;
+  RtuLinkConfig c = config_for(pty.slave);
+  c.poll_rate_hz = 25.0;
+  c.pipeline = false;
+  auto link = make_rtu_link(c);
+  std::string error;
+  ASSERT_TRUE(link->open(error)) << error;
+  AnsweringTool tool(pty.master);
+  std::vector<RawFrame> out(4);
+  int frames = 0;
+  for (int call = 0; call < 8; ++call) {
+    const std::size_t n = link->poll(out, 100);
+    if (n == 1) {
+      EXPECT_EQ(out[0].counter, ++frames);
+    }
+  }
+  EXPECT_EQ(frames, 8) << "one frame per poll() call";
+  EXPECT_EQ(link->finish_in_flight(out, 100), 0u);
+  EXPECT_EQ(tool.answered(), 8);
 }
 
 }  // namespace

@@ -20,12 +20,22 @@ constexpr const char* kUsage =
     "         [--fc 3|4] [--address A] [--count N] [--rate HZ] [--seconds S] [--until-frames N]\n"
     "         [--max-wait-ms MS] [--response-timeout-ms MS] [--byte-timeout-ms MS]\n"
     "         [--offline-after N] [--reconnect-min-ms MS] [--reconnect-max-ms MS] [--rs485]\n"
+    "         [--no-pipeline]\n"
     "         [--frames FILE.csv] [--trace]\n";
 
 double now_s() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+void write_frames(std::FILE* out, const std::vector<mwd::drivers::RawFrame>& buf, std::size_t n) {
+  for (std::size_t i = 0; i < n && out != nullptr; ++i) {
+    const auto& f = buf[i];
+    std::fprintf(out, "%llu,%lld,%u,%u,%d,%d,%d,%d,%d,%d\n", static_cast<unsigned long long>(f.seq),
+                 static_cast<long long>(f.mono_ns), f.counter, f.status, f.g[0], f.g[1], f.g[2], f.h[0], f.h[1],
+                 f.h[2]);
+  }
 }
 
 }  // namespace
@@ -62,6 +72,7 @@ int main(int argc, char** argv) {
       else if (o == "--reconnect-min-ms") cfg.reconnect_min_ms = a.integer(o, 0, 1000000);
       else if (o == "--reconnect-max-ms") cfg.reconnect_max_ms = a.integer(o, 0, 1000000);
       else if (o == "--rs485") cfg.rs485 = true;
+      else if (o == "--no-pipeline") cfg.pipeline = false;
       else if (o == "--frames") frames_path = a.value(o);
       else if (o == "--trace") trace = true;
       else throw mwd::tools::UsageError("unknown option '" + std::string(o) + "'");
@@ -91,25 +102,27 @@ int main(int argc, char** argv) {
   double longest_call_ms = 0.0;
   std::uint64_t calls = 0;
   std::uint64_t slow_calls = 0;  // poll() calls that overran max_wait by more than 20 ms
+  std::vector<double> delivery_ms;
   while (now_s() - start < seconds) {
     const double t0 = now_s();
     const std::size_t n = link->poll(buf, max_wait_ms);
     const double call_ms = (now_s() - t0) * 1e3;
+    // From the sample's time to its delivery: about a reply's time on the line
+    // when each reply is waited for, about one period when pipelined.
+    const double now_ns = now_s() * 1e9;
+    for (std::size_t i = 0; i < n; ++i) delivery_ms.push_back((now_ns - static_cast<double>(buf[i].mono_ns)) / 1e6);
     longest_call_ms = std::max(longest_call_ms, call_ms);
     if (call_ms > max_wait_ms + 20.0) ++slow_calls;
     ++calls;
-    for (std::size_t i = 0; i < n && frames != nullptr; ++i) {
-      const auto& f = buf[i];
-      std::fprintf(frames, "%llu,%lld,%u,%u,%d,%d,%d,%d,%d,%d\n", static_cast<unsigned long long>(f.seq),
-                   static_cast<long long>(f.mono_ns), f.counter, f.status, f.g[0], f.g[1], f.g[2], f.h[0], f.h[1],
-                   f.h[2]);
-    }
+    write_frames(frames, buf, n);
     if (trace && link->state() != last) {
       last = link->state();
       std::printf("state %.3f %s %s\n", now_s() - start, to_string(last), link->last_error().c_str());
     }
     if (until_frames > 0 && link->counters().frames >= static_cast<std::uint64_t>(until_frames)) break;
   }
+  // As mwdd does at a stop: the reply to a pipelined request is still taken.
+  write_frames(frames, buf, link->finish_in_flight(buf, max_wait_ms));
   const double elapsed = now_s() - start;
   const auto c = link->counters();
   std::printf("describe=%s\n", link->describe().c_str());
@@ -120,6 +133,13 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.crc_errors),
               static_cast<unsigned long long>(c.exceptions), static_cast<unsigned long long>(c.bad_frames),
               static_cast<unsigned long long>(c.reconnects));
+  double median_delivery_ms = -1.0;
+  if (!delivery_ms.empty()) {
+    std::nth_element(delivery_ms.begin(), delivery_ms.begin() + static_cast<std::ptrdiff_t>(delivery_ms.size() / 2),
+                     delivery_ms.end());
+    median_delivery_ms = delivery_ms[delivery_ms.size() / 2];
+  }
+  std::printf("median_delivery_ms=%.3f\n", median_delivery_ms);
   std::printf("elapsed_s=%.3f\npoll_calls=%llu\nslow_poll_calls=%llu\nlongest_poll_call_ms=%.3f\nframes_per_s=%.1f\n",
               elapsed, static_cast<unsigned long long>(calls), static_cast<unsigned long long>(slow_calls),
               longest_call_ms, static_cast<double>(c.frames) / elapsed);
