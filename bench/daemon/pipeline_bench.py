@@ -14,7 +14,7 @@ The reading client is bench/daemon/display_reader (C++; --reader BIN): a Python
 client cannot read 150 MB/s of JSON and would itself be dropped.
 
 usage: pipeline_bench.py --mwdd BIN --mwd-sim BIN [--reader BIN] [--mwdctl BIN] [--seconds S] [--rate HZ]
-                         [--ring N] [--out-lines N] [--client-buffer BYTES]
+                         [--ring N] [--out-lines N] [--client-buffer BYTES] [--no-rtu-pipeline]
 """
 import argparse
 import datetime
@@ -145,6 +145,7 @@ kind = "rtu"
 device = "{pty}"
 baud = 115200
 poll_rate_hz = 100
+pipeline = {"true" if args.rtu_pipeline else "false"}
 [display]
 socket = "{{socket}}"
 [state]
@@ -189,6 +190,8 @@ def main():
     ap.add_argument("--rate", type=float, default=500000.0)
     ap.add_argument("--reader", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                                       "build", "release", "bench", "daemon", "display_reader"))
+    ap.add_argument("--no-rtu-pipeline", dest="rtu_pipeline", action="store_false",
+                    help="poll100*: rtu.pipeline = false (each reply waited for: two wake-ups per poll)")
     ap.add_argument("--mwdctl", help="for poll100w; default: beside --mwdd in the build tree")
     ap.add_argument("--ring", type=int, default=4096, help="pipeline.ring_frames for throughput")
     ap.add_argument("--out-lines", type=int, default=2048, help="pipeline.output_lines for throughput")
