@@ -103,10 +103,7 @@ class Daemon {
     loop_.add(sigfd_, EPOLLIN, [this](std::uint32_t) { on_signal(); });
 
     display_.on_demand([this](std::size_t clients, double max_rate_hz) {
-      using W = Pipeline::OutputWakeups;
-      pipeline_.set_output_wakeups(max_rate_hz > Pipeline::kBatchedClientMaxHz ? W::per_frame
-                                   : clients > 0                               ? W::per_batch
-                                                                               : W::none);
+      pipeline_.set_output_wakeups(Pipeline::output_wakeups_for(clients, max_rate_hz));
     });
     pipeline_.set_output_wakeups(Pipeline::OutputWakeups::none);
     display_.open();

@@ -23,7 +23,7 @@ enum class LineClass : std::uint8_t { version, survey, fit, sweep, status, error
 struct OutputLine {
   static constexpr std::size_t kCapacity = 1024;  // a SURVEY line is about 450 bytes, a FIT line at order 6 under 900
   LineClass cls = LineClass::survey;
-  std::int64_t mono_ns = 0;  // frame receive time (for latency and throttling)
+  std::int64_t mono_ns = 0;  // the frame's sample time (for latency and throttling)
   std::uint16_t len = 0;
   char text[kCapacity];
 };

@@ -120,6 +120,7 @@ void DisplayServer::accept_clients() noexcept {
     } catch (...) {
       clients_.erase(fd);
       ::close(fd);
+      report_demand();
     }
   }
 }

@@ -146,7 +146,7 @@ void Pipeline::acquisition_loop() noexcept {
     acq_beat_.fetch_add(1, std::memory_order_relaxed);
     const bool last = stop_acquisition_.load(std::memory_order_relaxed);
     // At the stop, the sample still on its way (a pipelined reply) is taken too.
-    const std::size_t n = last ? link_->finish_in_flight(batch, config_.link_max_wait_ms)
+    const std::size_t n = last ? link_->finish_in_flight(batch, kLastReplyWaitMs)
                                : link_->poll(batch, config_.link_max_wait_ms);
     std::size_t pushed = 0;
     for (std::size_t i = 0; i < n; ++i) pushed += frames_.push(batch[i]);
@@ -367,7 +367,9 @@ void Pipeline::processing_loop() noexcept {
     if ((n && wakeups != OutputWakeups::none) || wake_output_now_ || output_.size() > output_.capacity() / 2)
       signal_eventfd(output_efd_);
     wake_output_now_ = false;
-    if (stop_.load(std::memory_order_relaxed) && frames_.size() == 0) break;
+    // Acquire: pairs with stop()'s store, made after the acquisition thread
+    // (and so its last pushes) ended, so an empty ring here is really empty.
+    if (stop_.load(std::memory_order_acquire) && frames_.size() == 0) break;
     // Sleep until woken (or 100 ms, for the heartbeat). See wake_processing().
     proc_sleeping_.store(1, std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_seq_cst);

@@ -69,6 +69,13 @@ class Pipeline {
   // delays their lines by at most half their period.
   static constexpr double kBatchedClientMaxHz = 10.0;
   void set_output_wakeups(OutputWakeups w) noexcept { output_wakeups_ = w; }
+  // The wake-ups for this many display clients, the fastest taking
+  // max_rate_hz SURVEY lines a second (infinity: one is not throttled).
+  static constexpr OutputWakeups output_wakeups_for(std::size_t clients, double max_rate_hz) noexcept {
+    return max_rate_hz > kBatchedClientMaxHz ? OutputWakeups::per_frame
+           : clients > 0                     ? OutputWakeups::per_batch
+                                             : OutputWakeups::none;
+  }
   std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
   Snapshot snapshot() const noexcept { return snapshot_.read(); }  // the latest frame, consistent
   bool link_up() const {
@@ -111,6 +118,9 @@ class Pipeline {
   std::atomic<bool> has_fit_{false}, fit_stale_{false};
   std::atomic<OutputWakeups> output_wakeups_{OutputWakeups::per_frame};
   static constexpr std::int64_t kBatchNs = 50'000'000;  // frame batching when no client takes every frame
+  // At a stop, the time the last (pipelined) reply gets: more than one poll
+  // period of the slowest pipelined link (20 Hz).
+  static constexpr int kLastReplyWaitMs = 250;
   std::size_t batch_wake_frames_ = 256;                    // or at most this many frames waiting
   // A FIT, VECTOR or station survey was queued: wake the I/O loop even when
   // it is not woken per frame (processing thread only).

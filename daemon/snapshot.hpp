@@ -15,8 +15,8 @@ namespace mwd::daemon {
 struct Snapshot {
   std::uint64_t seq = 0;        // frame sequence number
   std::uint64_t frames = 0;     // frames processed so far (0: no frame yet)
-  std::int64_t mono_ns = 0;     // frame receive time, CLOCK_MONOTONIC
-  std::int64_t utc_ns = 0;      // frame receive time, UTC
+  std::int64_t mono_ns = 0;     // the frame's sample time, CLOCK_MONOTONIC
+  std::int64_t utc_ns = 0;      // the frame's sample time, UTC
   bool valid = false;           // survey computed (not a rejected frame)
   bool azimuth_defined = false;
   double inclination_deg = 0.0;

@@ -69,7 +69,8 @@ class ToolLink {
 
   // At a stop, before close(): waits (at most max_wait_ms) for what is
   // still on its way, such as the reply to a pipelined request, and writes
-  // it into out, so that the last sample is not lost. Starts nothing new.
+  // it into out, so that the last sample is not lost (what does not come in
+  // time is counted as a timeout). Starts nothing new.
   virtual std::size_t finish_in_flight(std::span<RawFrame> /*out*/, int /*max_wait_ms*/) noexcept { return 0; }
 
   virtual void close() noexcept = 0;

@@ -82,7 +82,9 @@ class RtuLink final : public ToolLink {
     if (out.empty() || !in_flight_ || ctx_ == nullptr) return 0;
     const int rc = receive(monotonic_ns() + std::max(max_wait_ms, 0) * kNsPerMs);
     in_flight_ = false;
-    const std::size_t n = rc == kNotYet ? 0 : finish(rc, out[0], monotonic_ns());
+    // Not complete in the time given: an unanswered request, so that polls
+    // still add up to frames plus failures.
+    const std::size_t n = finish(rc == kNotYet ? -ETIMEDOUT : rc, out[0], monotonic_ns());
     publish();
     return n;
   }

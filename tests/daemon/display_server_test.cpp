@@ -19,6 +19,7 @@
 #include <string>
 
 #include "daemon/event_loop.hpp"
+#include "daemon/pipeline.hpp"
 
 namespace mwd::daemon {
 namespace {
@@ -113,9 +114,19 @@ TEST_F(DisplayServerDemand, ABadWatchCommandLeavesTheRate) {
   send_line(a, R"({"cmd":"status"})");
   const auto settle = std::chrono::steady_clock::now() + std::chrono::milliseconds(300);
   run_until([settle] { return std::chrono::steady_clock::now() > settle; });
+  EXPECT_EQ(server_->bad_commands(), 1u) << "the bad command was read and refused";
   EXPECT_EQ(max_rate_, 2.0);
   EXPECT_EQ(reports_, before);
   ::close(a);
+}
+
+TEST(OutputWakeups, FollowTheFastestClient) {
+  using W = Pipeline::OutputWakeups;
+  EXPECT_EQ(Pipeline::output_wakeups_for(0, 0.0), W::none) << "no client: batches, the I/O loop on its timer";
+  EXPECT_EQ(Pipeline::output_wakeups_for(1, 5.0), W::per_batch) << "mwdctl watch at its default 5 Hz";
+  EXPECT_EQ(Pipeline::output_wakeups_for(3, 10.0), W::per_batch) << "10 Hz: a 50 ms batch is half its period";
+  EXPECT_EQ(Pipeline::output_wakeups_for(1, 10.5), W::per_frame);
+  EXPECT_EQ(Pipeline::output_wakeups_for(2, kUnthrottled), W::per_frame) << "a client taking every frame";
 }
 
 }  // namespace

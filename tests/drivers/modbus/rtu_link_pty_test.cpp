@@ -127,11 +127,12 @@ TEST(RtuLinkPty, APortThatVanishesIsDownAndReopenedWithBackoff) {
 }
 
 // A tool on the pty's other end: answers each read request with the
-// request's number in the counter register, the third reply late (after
-// the link's response timeout, well before its next poll).
+// request's number in the counter register, the third reply `late_ms` late;
+// requests after the `last`-th are read and not answered.
 class AnsweringTool {
  public:
-  explicit AnsweringTool(int fd) : fd_(fd), thread_([this] { run(); }) {}
+  AnsweringTool(int fd, int late_ms, int last = 1 << 30)
+      : fd_(fd), late_ms_(late_ms), last_(last), thread_([this] { run(); }) {}
   ~AnsweringTool() {
     stop_ = true;
     thread_.join();
@@ -151,7 +152,8 @@ class AnsweringTool {
       while (in.size() >= 8) {
         in.erase(in.begin(), in.begin() + 8);
         const int k = answered_.load() + 1;
-        if (k == 3) std::this_thread::sleep_for(std::chrono::milliseconds(12));
+        if (k > last_) continue;
+        if (k == 3) std::this_thread::sleep_for(std::chrono::milliseconds(late_ms_));
         ToolRegisters r;
         r.g = {100, 200, 16384};
         r.h = {1000, 2000, 3000};
@@ -165,12 +167,15 @@ class AnsweringTool {
         const std::uint16_t crc = crc16(reply);
         reply.push_back(static_cast<std::uint8_t>(crc & 0xFF));
         reply.push_back(static_cast<std::uint8_t>(crc >> 8));
-        if (::write(fd_, reply.data(), reply.size()) != static_cast<ssize_t>(reply.size())) return;
+        // Counted before the write: the reader it wakes may look at once.
         answered_ = k;
+        if (::write(fd_, reply.data(), reply.size()) != static_cast<ssize_t>(reply.size())) return;
       }
     }
   }
   int fd_;
+  int late_ms_;
+  int last_;
   std::atomic<bool> stop_{false};
   std::atomic<int> answered_{0};
   std::thread thread_;
@@ -179,13 +184,14 @@ class AnsweringTool {
 TEST(RtuLinkPty, PipelinedRepliesAreReadAtTheNextPollAndTheLastAtTheStop) {
   Pty pty;
   RtuLinkConfig c = config_for(pty.slave);
-  c.poll_rate_hz = 25.0;  // 40 ms between polls: pipelined (>= 20 Hz)
-  c.response_timeout_ms = 5;
+  c.poll_rate_hz = 20.0;  // 50 ms between polls: pipelined (>= 20 Hz)
+  c.response_timeout_ms = 15;
   c.byte_timeout_ms = 5;
   auto link = make_rtu_link(c);
   std::string error;
   ASSERT_TRUE(link->open(error)) << error;
-  AnsweringTool tool(pty.master);
+  // The third reply after the response timeout, well before the next poll.
+  AnsweringTool tool(pty.master, 28);
   std::vector<RawFrame> out(4);
   std::vector<int> counters;
   std::vector<double> delivery_ms;  // sample to the end of the poll() that returned it
@@ -204,10 +210,10 @@ TEST(RtuLinkPty, PipelinedRepliesAreReadAtTheNextPollAndTheLastAtTheStop) {
   EXPECT_EQ(link->counters().timeouts, 0u);
   EXPECT_EQ(link->state(), LinkState::up);
   // The first poll (link coming up) waits for its reply; after that each
-  // frame is handed on at the following poll, about 40 ms after its sample.
+  // frame is handed on at the following poll, about 50 ms after its sample.
   std::sort(delivery_ms.begin() + 1, delivery_ms.end());
-  EXPECT_LT(delivery_ms[0], 20.0);
-  EXPECT_GT(delivery_ms[6], 25.0) << "replies are not read at the next poll";
+  EXPECT_LT(delivery_ms[0], 25.0);
+  EXPECT_GT(delivery_ms[6], 30.0) << "replies are not read at the next poll";
   // One request is out: its reply is collected at the stop, not lost.
   EXPECT_EQ(link->counters().polls, 13u);
   EXPECT_EQ(link->finish_in_flight(out, 100), 1u);
@@ -225,7 +231,7 @@ TEST(RtuLinkPty, NotPipelinedEachReplyComesWithItsOwnPoll) {
   auto link = make_rtu_link(c);
   std::string error;
   ASSERT_TRUE(link->open(error)) << error;
-  AnsweringTool tool(pty.master);
+  AnsweringTool tool(pty.master, 12);  // within the 40 ms response timeout
   std::vector<RawFrame> out(4);
   int frames = 0;
   for (int call = 0; call < 8; ++call) {
@@ -237,6 +243,25 @@ TEST(RtuLinkPty, NotPipelinedEachReplyComesWithItsOwnPoll) {
   EXPECT_EQ(frames, 8) << "one frame per poll() call";
   EXPECT_EQ(link->finish_in_flight(out, 100), 0u);
   EXPECT_EQ(tool.answered(), 8);
+}
+
+TEST(RtuLinkPty, ALastReplyThatDoesNotComeInTimeIsATimeout) {
+  Pty pty;
+  RtuLinkConfig c = config_for(pty.slave);
+  c.poll_rate_hz = 50.0;
+  c.response_timeout_ms = 200;
+  auto link = make_rtu_link(c);
+  std::string error;
+  ASSERT_TRUE(link->open(error)) << error;
+  std::vector<RawFrame> out(4);
+  AnsweringTool tool(pty.master, 0, 4);  // request 5 goes unanswered
+  for (int call = 0; call < 200 && link->counters().frames < 4; ++call) link->poll(out, 100);
+  ASSERT_EQ(link->counters().frames, 4u);
+  ASSERT_EQ(link->counters().polls, 5u) << "pipelined: request 5 is out when frame 4 is handed on";
+  // The stop gives it 5 ms, far less than its 200 ms response timeout.
+  EXPECT_EQ(link->finish_in_flight(out, 5), 0u);
+  EXPECT_EQ(link->counters().timeouts, 1u) << "an unanswered last request is counted, not forgotten";
+  EXPECT_EQ(link->counters().frames, 4u);
 }
 
 }  // namespace
