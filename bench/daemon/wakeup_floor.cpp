@@ -1,20 +1,59 @@
-// The cost floor of the daemon's 100 Hz design on this machine: one thread
-// sleeping to the next poll and waking a second through an eventfd, as the
-// acquisition and processing threads do for every frame. Prints CPU % of
-// one core at 100 Hz. On a paravirtualised VM each wake-up is expensive;
-// compare the daemon's own figure with this one.
+// The cost floor of the daemon's 100 Hz design on this machine, in CPU % of
+// one core at 100 Hz:
+//   - one thread sleeping to the next tick and nothing else: the least a
+//     pipelined Modbus-RTU poll can cost (one wake-up per poll);
+//   - the same thread also waking a second one through an eventfd, as the
+//     acquisition thread wakes the processing thread for every frame while
+//     a display client takes every frame.
+// On a paravirtualised VM each wake-up is expensive; compare the daemon's
+// own figures with these.
 #include <poll.h>
 #include <sys/eventfd.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <thread>
 
+namespace {
+
+constexpr int kCycles = 1000;
+constexpr std::int64_t kPeriodNs = 10'000'000;  // 100 Hz
+
+std::int64_t now_ns(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Sleeps to each of kCycles ticks, calling after_wake() on each; returns the
+// process's CPU seconds meanwhile (all threads).
+template <class F>
+double ticks(F after_wake) {
+  const std::int64_t c0 = now_ns(CLOCK_PROCESS_CPUTIME_ID);
+  std::int64_t next = now_ns(CLOCK_MONOTONIC);
+  for (int i = 0; i < kCycles; ++i) {
+    next += kPeriodNs;
+    const timespec ts{static_cast<time_t>(next / 1'000'000'000), static_cast<long>(next % 1'000'000'000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+    }
+    if (!after_wake()) break;
+  }
+  return static_cast<double>(now_ns(CLOCK_PROCESS_CPUTIME_ID) - c0) * 1e-9;
+}
+
+void report(const char* what, double cpu_s) {
+  std::printf("%s: CPU %.2f %% of one core (%.1f us per cycle)\n", what,
+              cpu_s / (kCycles * static_cast<double>(kPeriodNs) * 1e-9) * 100.0, cpu_s / kCycles * 1e6);
+}
+
+}  // namespace
+
 int main() {
+  report("wake-up floor: sleep to the next 100 Hz tick", ticks([] { return true; }));
+
   const int efd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   std::atomic<bool> stop{false};
   std::thread consumer([&] {
@@ -25,22 +64,11 @@ int main() {
       if (::read(efd, &v, sizeof v) < 0) continue;
     }
   });
-  constexpr int kCycles = 1000;
-  timespec c0{}, c1{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
-  for (int i = 0; i < kCycles; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    const std::uint64_t one = 1;
-    if (::write(efd, &one, sizeof one) < 0) break;
-  }
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
-  stop = true;
   const std::uint64_t one = 1;
+  const double both = ticks([&] { return ::write(efd, &one, sizeof one) == sizeof one; });
+  stop = true;
   if (::write(efd, &one, sizeof one) < 0) return 1;
   consumer.join();
-  const double cpu_s = static_cast<double>(c1.tv_sec - c0.tv_sec) + static_cast<double>(c1.tv_nsec - c0.tv_nsec) * 1e-9;
-  std::printf("wake-up floor: sleep to the next 100 Hz tick + eventfd wake of a second thread: "
-              "CPU %.2f %% of one core (%.1f us per cycle)\n",
-              cpu_s / (kCycles * 0.01) * 100.0, cpu_s / kCycles * 1e6);
+  report("wake-up floor: sleep to the next 100 Hz tick + eventfd wake of a second thread", both);
   return 0;
 }
