@@ -15,6 +15,7 @@ client cannot read 150 MB/s of JSON and would itself be dropped.
 
 usage: pipeline_bench.py --mwdd BIN --mwd-sim BIN [--reader BIN] [--mwdctl BIN] [--seconds S] [--rate HZ]
                          [--ring N] [--out-lines N] [--client-buffer BYTES] [--no-rtu-pipeline]
+                         [--repeat N]
 """
 import argparse
 import datetime
@@ -190,6 +191,7 @@ def main():
     ap.add_argument("--rate", type=float, default=500000.0)
     ap.add_argument("--reader", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                                       "build", "release", "bench", "daemon", "display_reader"))
+    ap.add_argument("--repeat", type=int, default=1, help="poll100*: runs of each (the VM is noisy): median and range")
     ap.add_argument("--no-rtu-pipeline", dest="rtu_pipeline", action="store_false",
                     help="poll100*: rtu.pipeline = false (each reply waited for: two wake-ups per poll)")
     ap.add_argument("--mwdctl", help="for poll100w; default: beside --mwdd in the build tree")
@@ -219,11 +221,18 @@ def main():
         if args.only not in (None, mode):
             continue
         client, what = clients[mode]
-        r = poll100(args, client=client)
-        print(f"100 Hz Modbus-RTU polling of mwd-sim on a pty, {what}: "
-              f"CPU {r['cpu_percent']:.2f} % of one core (utime+stime; schedstat run time {r['sched_percent']:.2f} %), "
-              f"RSS {r['rss_mib']:.1f} MiB (peak {r['peak_rss_mib']:.1f} MiB), {r['frames']} frames, "
-              f"{r['timeouts']} timeouts; per thread %: {r['threads']}")
+        runs = []
+        for _ in range(args.repeat):
+            r = poll100(args, client=client)
+            runs.append(r["sched_percent"])
+            print(f"100 Hz Modbus-RTU polling of mwd-sim on a pty, {what}: "
+                  f"CPU {r['cpu_percent']:.2f} % of one core (utime+stime; schedstat run time {r['sched_percent']:.2f} %), "
+                  f"RSS {r['rss_mib']:.1f} MiB (peak {r['peak_rss_mib']:.1f} MiB), {r['frames']} frames, "
+                  f"{r['timeouts']} timeouts; per thread %: {r['threads']}", flush=True)
+        if len(runs) > 1:
+            runs.sort()
+            print(f"  {what}: median {runs[len(runs) // 2]:.2f} %, range {runs[0]:.2f} .. {runs[-1]:.2f} % "
+                  f"over {len(runs)} runs (schedstat)")
 
 
 if __name__ == "__main__":
