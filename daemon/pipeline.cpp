@@ -155,7 +155,7 @@ void Pipeline::acquisition_loop() noexcept {
     // (latency). Otherwise nobody waits on single frames: the processing
     // thread takes them in batches (its timeout, or a quarter ring), one
     // wake-up instead of one per frame; PLC and WITS values are then up to
-    // kBatchNs older.
+    // kBatchNs (throttled clients) or kIdleBatchNs (none) older.
     if (pushed && (output_wakeups_.load(std::memory_order_relaxed) == OutputWakeups::per_frame ||
                    frames_.size() >= batch_wake_frames_))
       wake_processing();
@@ -232,22 +232,28 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
                  std::string("frame ") + std::to_string(raw.seq) + " rejected: " + to_string(p.survey.status));
   }
 
+  // SURVEY and SWEEP lines only go to the clients connected when they are
+  // made: with none, they are not made at all.
+  const bool clients = output_wakeups_.load(std::memory_order_relaxed) != OutputWakeups::none;
   SurveyCtx sc{&p, processor_.compensator().fit().id};
-  emit(LineClass::survey, f.mono_ns,
-       [](void* c, char* b, std::size_t n) {
-         auto* s = static_cast<SurveyCtx*>(c);
-         return format_survey(*s->p, s->fit_id, b, n);
-       },
-       &sc);
+  if (clients)
+    emit(LineClass::survey, f.mono_ns,
+         [](void* c, char* b, std::size_t n) {
+           auto* s = static_cast<SurveyCtx*>(c);
+           return format_survey(*s->p, s->fit_id, b, n);
+         },
+         &sc);
   if (p.sectors_filled != last_filled_ || is_restart(p.sweep_event) || p.sweep_event == SweepEvent::complete) {
     last_filled_ = p.sectors_filled;
-    SweepCtx w{&p, processor_.collector().filled_mask(), processor_.collector().samples()};
-    emit(LineClass::sweep, f.mono_ns,
-         [](void* c, char* b, std::size_t n) {
-           auto* s = static_cast<SweepCtx*>(c);
-           return format_sweep(*s->p, s->mask, s->samples, b, n);
-         },
-         &w);
+    if (clients) {
+      SweepCtx w{&p, processor_.collector().filled_mask(), processor_.collector().samples()};
+      emit(LineClass::sweep, f.mono_ns,
+           [](void* c, char* b, std::size_t n) {
+             auto* s = static_cast<SweepCtx*>(c);
+             return format_sweep(*s->p, s->mask, s->samples, b, n);
+           },
+           &w);
+    }
   }
   if (p.fit_event != FitEvent::none) {
     FitCtx fc{&processor_, p.fit_event, f.utc_ns};
@@ -370,12 +376,13 @@ void Pipeline::processing_loop() noexcept {
     // Acquire: pairs with stop()'s store, made after the acquisition thread
     // (and so its last pushes) ended, so an empty ring here is really empty.
     if (stop_.load(std::memory_order_acquire) && frames_.size() == 0) break;
-    // Sleep until woken (or 100 ms, for the heartbeat). See wake_processing().
+    // Sleep until woken, or for the batch (see acquisition_loop()), or 100 ms
+    // for the heartbeat. See wake_processing().
     proc_sleeping_.store(1, std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_seq_cst);
     // Survey requests wait for frames, so they are no reason to stay awake.
     if (frames_.size() == 0 && calibrations_.size() == 0 && !stop_.load(std::memory_order_relaxed))
-      futex_wait(proc_sleeping_, 1, wake ? 100'000'000 : kBatchNs);
+      futex_wait(proc_sleeping_, 1, wakeups == OutputWakeups::per_batch ? kBatchNs : kIdleBatchNs);
     proc_sleeping_.store(0, std::memory_order_relaxed);
   }
   signal_eventfd(output_efd_);

@@ -59,11 +59,11 @@ class Pipeline {
   SpscRing<StationSurvey>& station_surveys() noexcept { return surveys_; }
   // How promptly output must reach the I/O loop. per_frame: a client takes
   // every frame (latency matters), both threads are woken for each. With
-  // only throttled clients (mwdctl watch, 5 Hz) or none, the processing
-  // thread takes frames in batches of up to kBatchNs (see
-  // acquisition_loop()) and wakes the I/O loop once per batch (per_batch)
-  // or not at all (none: it drains the output on its timer, and is woken
-  // at once only for a FIT, VECTOR or station survey).
+  // only throttled clients (mwdctl watch, 5 Hz), the processing thread
+  // takes frames in batches of up to kBatchNs (see acquisition_loop()) and
+  // wakes the I/O loop once per batch (per_batch). With none, batches of up
+  // to kIdleBatchNs, no SURVEY or SWEEP lines, and the I/O loop is woken
+  // only for a FIT, VECTOR or station survey.
   enum class OutputWakeups : std::uint8_t { none, per_batch, per_frame };
   // Clients throttled to this rate or less are served per batch: a batch
   // delays their lines by at most half their period.
@@ -117,7 +117,8 @@ class Pipeline {
   std::atomic<std::uint64_t> fits_installed_{0}, fits_refused_{0};
   std::atomic<bool> has_fit_{false}, fit_stale_{false};
   std::atomic<OutputWakeups> output_wakeups_{OutputWakeups::per_frame};
-  static constexpr std::int64_t kBatchNs = 50'000'000;  // frame batching when no client takes every frame
+  static constexpr std::int64_t kBatchNs = 50'000'000;       // frame batches for throttled clients
+  static constexpr std::int64_t kIdleBatchNs = 100'000'000;  // and with no client (also the heartbeat)
   // At a stop, the time the last (pipelined) reply gets: more than one poll
   // period of the slowest pipelined link (20 Hz).
   static constexpr int kLastReplyWaitMs = 250;
