@@ -103,9 +103,9 @@ class Daemon {
     loop_.add(sigfd_, EPOLLIN, [this](std::uint32_t) { on_signal(); });
 
     display_.on_demand([this](std::size_t clients, double max_rate_hz) {
-      pipeline_.set_output_wakeups(Pipeline::output_wakeups_for(clients, max_rate_hz));
+      pipeline_.set_output_plan(Pipeline::output_plan_for(clients, max_rate_hz));
     });
-    pipeline_.set_output_wakeups(Pipeline::OutputWakeups::none);
+    pipeline_.set_output_plan(Pipeline::output_plan_for(0, 0.0));
     display_.open();
     wits_.open();
     plc_.open();

@@ -155,7 +155,7 @@ void Pipeline::acquisition_loop() noexcept {
     // (latency). Otherwise nobody waits on single frames: the processing
     // thread takes them in batches (its timeout, or a quarter ring), one
     // wake-up instead of one per frame; PLC and WITS values are then up to
-    // kBatchNs (throttled clients) or kIdleBatchNs (none) older.
+    // batch_ns_ older (50 to 100 ms).
     if (pushed && (output_wakeups_.load(std::memory_order_relaxed) == OutputWakeups::per_frame ||
                    frames_.size() >= batch_wake_frames_))
       wake_processing();
@@ -382,7 +382,7 @@ void Pipeline::processing_loop() noexcept {
     std::atomic_thread_fence(std::memory_order_seq_cst);
     // Survey requests wait for frames, so they are no reason to stay awake.
     if (frames_.size() == 0 && calibrations_.size() == 0 && !stop_.load(std::memory_order_relaxed))
-      futex_wait(proc_sleeping_, 1, wakeups == OutputWakeups::per_batch ? kBatchNs : kIdleBatchNs);
+      futex_wait(proc_sleeping_, 1, batch_ns_.load(std::memory_order_relaxed));
     proc_sleeping_.store(0, std::memory_order_relaxed);
   }
   signal_eventfd(output_efd_);

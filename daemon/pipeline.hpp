@@ -60,21 +60,33 @@ class Pipeline {
   // How promptly output must reach the I/O loop. per_frame: a client takes
   // every frame (latency matters), both threads are woken for each. With
   // only throttled clients (mwdctl watch, 5 Hz), the processing thread
-  // takes frames in batches of up to kBatchNs (see acquisition_loop()) and
-  // wakes the I/O loop once per batch (per_batch). With none, batches of up
-  // to kIdleBatchNs, no SURVEY or SWEEP lines, and the I/O loop is woken
-  // only for a FIT, VECTOR or station survey.
+  // takes frames in batches (see acquisition_loop()) of half the fastest
+  // client's period, 50 to 100 ms, and wakes the I/O loop once per batch
+  // (per_batch). With none, batches of up to kIdleBatchNs, no SURVEY or
+  // SWEEP lines, and the I/O loop is woken only for a FIT, VECTOR or
+  // station survey.
   enum class OutputWakeups : std::uint8_t { none, per_batch, per_frame };
+  struct OutputPlan {
+    OutputWakeups wakeups = OutputWakeups::per_frame;
+    std::int64_t batch_ns = kIdleBatchNs;  // the processing thread's longest sleep
+  };
   // Clients throttled to this rate or less are served per batch: a batch
   // delays their lines by at most half their period.
   static constexpr double kBatchedClientMaxHz = 10.0;
-  void set_output_wakeups(OutputWakeups w) noexcept { output_wakeups_ = w; }
-  // The wake-ups for this many display clients, the fastest taking
-  // max_rate_hz SURVEY lines a second (infinity: one is not throttled).
-  static constexpr OutputWakeups output_wakeups_for(std::size_t clients, double max_rate_hz) noexcept {
-    return max_rate_hz > kBatchedClientMaxHz ? OutputWakeups::per_frame
-           : clients > 0                     ? OutputWakeups::per_batch
-                                             : OutputWakeups::none;
+  static constexpr std::int64_t kIdleBatchNs = 100'000'000;  // no client (also the heartbeat)
+  void set_output_plan(OutputPlan plan) noexcept {
+    batch_ns_ = plan.batch_ns;
+    output_wakeups_ = plan.wakeups;
+  }
+  // The plan for this many display clients, the fastest taking max_rate_hz
+  // SURVEY lines a second (infinity: one is not throttled).
+  static constexpr OutputPlan output_plan_for(std::size_t clients, double max_rate_hz) noexcept {
+    if (max_rate_hz > kBatchedClientMaxHz) return {OutputWakeups::per_frame, kIdleBatchNs};
+    if (clients == 0) return {OutputWakeups::none, kIdleBatchNs};
+    const double half_period_ns = 0.5e9 / max_rate_hz;  // max_rate_hz > 0: a client is throttled
+    return {OutputWakeups::per_batch,
+            half_period_ns >= static_cast<double>(kIdleBatchNs) ? kIdleBatchNs
+                                                                : static_cast<std::int64_t>(half_period_ns)};
   }
   std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
   Snapshot snapshot() const noexcept { return snapshot_.read(); }  // the latest frame, consistent
@@ -117,8 +129,7 @@ class Pipeline {
   std::atomic<std::uint64_t> fits_installed_{0}, fits_refused_{0};
   std::atomic<bool> has_fit_{false}, fit_stale_{false};
   std::atomic<OutputWakeups> output_wakeups_{OutputWakeups::per_frame};
-  static constexpr std::int64_t kBatchNs = 50'000'000;       // frame batches for throttled clients
-  static constexpr std::int64_t kIdleBatchNs = 100'000'000;  // and with no client (also the heartbeat)
+  std::atomic<std::int64_t> batch_ns_{kIdleBatchNs};
   // At a stop, the time the last (pipelined) reply gets: more than one poll
   // period of the slowest pipelined link (20 Hz).
   static constexpr int kLastReplyWaitMs = 250;

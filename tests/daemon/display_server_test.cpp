@@ -120,13 +120,21 @@ TEST_F(DisplayServerDemand, ABadWatchCommandLeavesTheRate) {
   ::close(a);
 }
 
-TEST(OutputWakeups, FollowTheFastestClient) {
+TEST(OutputPlan, FollowsTheFastestClient) {
   using W = Pipeline::OutputWakeups;
-  EXPECT_EQ(Pipeline::output_wakeups_for(0, 0.0), W::none) << "no client: batches, the I/O loop on its timer";
-  EXPECT_EQ(Pipeline::output_wakeups_for(1, 5.0), W::per_batch) << "mwdctl watch at its default 5 Hz";
-  EXPECT_EQ(Pipeline::output_wakeups_for(3, 10.0), W::per_batch) << "10 Hz: a 50 ms batch is half its period";
-  EXPECT_EQ(Pipeline::output_wakeups_for(1, 10.5), W::per_frame);
-  EXPECT_EQ(Pipeline::output_wakeups_for(2, kUnthrottled), W::per_frame) << "a client taking every frame";
+  constexpr std::int64_t ms = 1'000'000;
+  const auto none = Pipeline::output_plan_for(0, 0.0);
+  EXPECT_EQ(none.wakeups, W::none) << "no client: batches, the I/O loop on its timer";
+  EXPECT_EQ(none.batch_ns, 100 * ms);
+  const auto watch = Pipeline::output_plan_for(1, 5.0);  // mwdctl watch at its default 5 Hz
+  EXPECT_EQ(watch.wakeups, W::per_batch);
+  EXPECT_EQ(watch.batch_ns, 100 * ms) << "half of a 5 Hz client's period";
+  const auto ten = Pipeline::output_plan_for(3, 10.0);
+  EXPECT_EQ(ten.wakeups, W::per_batch);
+  EXPECT_EQ(ten.batch_ns, 50 * ms) << "10 Hz: half its period";
+  EXPECT_EQ(Pipeline::output_plan_for(1, 1.0).batch_ns, 100 * ms) << "never longer than 100 ms";
+  EXPECT_EQ(Pipeline::output_plan_for(1, 10.5).wakeups, W::per_frame);
+  EXPECT_EQ(Pipeline::output_plan_for(2, kUnthrottled).wakeups, W::per_frame) << "a client taking every frame";
 }
 
 }  // namespace
