@@ -123,7 +123,7 @@ void PlcRtuSlave::answer(std::span<const std::uint8_t> adu) noexcept {
   const std::size_t pdu_len = answer_request(
       adu.subspan(1, adu.size() - 3), [this](RegisterImage& img) { image_.build(img); }, reply + 1, exception);
   reply[0] = address;
-  const std::uint16_t crc = modbus_crc16({reply, 1 + pdu_len});
+  const std::uint16_t crc = crc16({reply, 1 + pdu_len});
   reply[1 + pdu_len] = static_cast<std::uint8_t>(crc & 0xFF);
   reply[2 + pdu_len] = static_cast<std::uint8_t>(crc >> 8);
   ++counters_.requests;

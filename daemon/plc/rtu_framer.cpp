@@ -2,15 +2,6 @@
 
 namespace mwd::daemon::plc {
 
-std::uint16_t modbus_crc16(std::span<const std::uint8_t> bytes) noexcept {
-  std::uint16_t crc = 0xFFFF;
-  for (const std::uint8_t b : bytes) {
-    crc ^= b;
-    for (int i = 0; i < 8; ++i) crc = (crc & 1u) ? static_cast<std::uint16_t>((crc >> 1) ^ 0xA001u) : crc >> 1;
-  }
-  return crc;
-}
-
 int rtu_request_length(std::span<const std::uint8_t> h) noexcept {
   if (h.size() < 2) return 0;
   switch (h[1]) {
@@ -27,7 +18,7 @@ int rtu_request_length(std::span<const std::uint8_t> h) noexcept {
 namespace {
 bool crc_ok(const std::uint8_t* p, std::size_t n) noexcept {
   if (n < 4) return false;
-  const std::uint16_t crc = modbus_crc16({p, n - 2});
+  const std::uint16_t crc = crc16({p, n - 2});
   return p[n - 2] == (crc & 0xFF) && p[n - 1] == (crc >> 8);
 }
 }  // namespace

@@ -9,11 +9,11 @@
 #include <cstdint>
 #include <span>
 
+#include "core/crc16.hpp"  // the frames' CRC (mwd::crc16)
+
 namespace mwd::daemon::plc {
 
 inline constexpr std::size_t kMaxRtuAdu = 256;
-
-std::uint16_t modbus_crc16(std::span<const std::uint8_t> bytes) noexcept;
 
 // Length of a request frame from its first bytes: 0 = need more bytes to
 // tell, -1 = unknown function (the CRC is searched for instead).

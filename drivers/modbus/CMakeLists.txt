@@ -3,7 +3,7 @@
 # libmodbus master behind the ToolLink interface.
 add_library(mwd_rtu_wire STATIC rtu_register_map.cpp rtu_timing.cpp rtu_link_config.cpp)
 target_include_directories(mwd_rtu_wire PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mwd_rtu_wire PUBLIC mwd_tool_link)
+target_link_libraries(mwd_rtu_wire PUBLIC mwd_tool_link mwd::core)
 
 add_library(mwd_rtu_link STATIC rtu_link.cpp rtu_error_class.cpp)
 target_link_libraries(mwd_rtu_link PUBLIC mwd_rtu_wire PRIVATE PkgConfig::libmodbus)

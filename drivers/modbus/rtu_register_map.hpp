@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/crc16.hpp"  // every frame's CRC (mwd::crc16)
 #include "drivers/tool_link.hpp"
 
 namespace mwd::drivers::rtu {
@@ -35,8 +36,5 @@ struct ToolRegisters {
   std::uint16_t status = 0;
 };
 std::array<std::uint16_t, kMapRegisters> encode_registers(const ToolRegisters& r) noexcept;
-
-// CRC-16/MODBUS (polynomial 0xA001 reflected, initial 0xFFFF); sent low byte first.
-std::uint16_t crc16(std::span<const std::uint8_t> bytes) noexcept;
 
 }  // namespace mwd::drivers::rtu

@@ -11,7 +11,7 @@ using Bytes = std::vector<std::uint8_t>;
 constexpr std::int64_t kSilence = 5'000'000;
 
 Bytes with_crc(Bytes b) {
-  const std::uint16_t crc = modbus_crc16(b);
+  const std::uint16_t crc = crc16(b);
   b.push_back(static_cast<std::uint8_t>(crc & 0xFF));
   b.push_back(static_cast<std::uint8_t>(crc >> 8));
   return b;

@@ -163,7 +163,7 @@ void RtuSlave::write_corrupted_reply(const std::uint8_t* req, int first, int cou
     rsp.push_back(static_cast<std::uint8_t>(v >> 8));
     rsp.push_back(static_cast<std::uint8_t>(v & 0xFF));
   }
-  const std::uint16_t crc = static_cast<std::uint16_t>(rtu::crc16(rsp) ^ 0x0101u);  // both bytes wrong
+  const std::uint16_t crc = static_cast<std::uint16_t>(mwd::crc16(rsp) ^ 0x0101u);  // both bytes wrong
   rsp.push_back(static_cast<std::uint8_t>(crc & 0xFF));
   rsp.push_back(static_cast<std::uint8_t>(crc >> 8));
   if (::write(fd_, rsp.data(), rsp.size()) < 0) {
