@@ -43,10 +43,26 @@ void set_timeout(modbus_t* ctx, int (*setter)(modbus_t*, std::uint32_t, std::uin
   setter(ctx, static_cast<std::uint32_t>(us / 1'000'000), static_cast<std::uint32_t>(us % 1'000'000));
 }
 
+// The one request the link sends: read register_count registers from
+// register_address of the slave, with its CRC (low byte first).
+std::array<std::uint8_t, kReadRequestBytes> read_request(const RtuLinkConfig& c) noexcept {
+  const auto fc = static_cast<std::uint8_t>(c.function == ReadFunction::input_registers ? 0x04 : 0x03);
+  std::array<std::uint8_t, kReadRequestBytes> req{static_cast<std::uint8_t>(c.slave_id), fc,
+                                                  static_cast<std::uint8_t>(c.register_address >> 8),
+                                                  static_cast<std::uint8_t>(c.register_address & 0xFF),
+                                                  static_cast<std::uint8_t>(c.register_count >> 8),
+                                                  static_cast<std::uint8_t>(c.register_count & 0xFF), 0, 0};
+  const std::uint16_t crc = crc16(std::span<const std::uint8_t>(req.data(), 6));
+  req[6] = static_cast<std::uint8_t>(crc & 0xFF);
+  req[7] = static_cast<std::uint8_t>(crc >> 8);
+  return req;
+}
+
 class RtuLink final : public ToolLink {
  public:
   explicit RtuLink(const RtuLinkConfig& config)
       : cfg_(config),
+        request_(read_request(config)),
         request_wire_ns_(static_cast<std::int64_t>(kReadRequestBytes * character_time_s(config.serial) * 1e9)),
         backoff_ms_(config.reconnect_min_ms) {}
   ~RtuLink() override { close(); }
@@ -218,15 +234,7 @@ class RtuLink final : public ToolLink {
   // reply is read at once or at the next tick.
   int send_request(std::int64_t deadline) noexcept {
     const int fd = modbus_get_socket(ctx_);
-    const auto fc = static_cast<std::uint8_t>(cfg_.function == ReadFunction::input_registers ? 0x04 : 0x03);
-    std::array<std::uint8_t, kReadRequestBytes> req{static_cast<std::uint8_t>(cfg_.slave_id), fc,
-                                                    static_cast<std::uint8_t>(cfg_.register_address >> 8),
-                                                    static_cast<std::uint8_t>(cfg_.register_address & 0xFF),
-                                                    static_cast<std::uint8_t>(cfg_.register_count >> 8),
-                                                    static_cast<std::uint8_t>(cfg_.register_count & 0xFF), 0, 0};
-    const std::uint16_t crc = crc16(std::span<const std::uint8_t>(req.data(), 6));
-    req[6] = static_cast<std::uint8_t>(crc & 0xFF);  // Modbus sends the CRC low byte first
-    req[7] = static_cast<std::uint8_t>(crc >> 8);
+    const auto& req = request_;
     const std::int64_t response_ns = cfg_.response_timeout_ms * kNsPerMs;
     for (std::size_t sent = 0; sent < req.size();) {
       const ssize_t n = ::write(fd, req.data() + sent, req.size() - sent);
@@ -241,8 +249,6 @@ class RtuLink final : public ToolLink {
     const std::int64_t sent_mono = monotonic_ns();
     sample_mono_ns_ = sent_mono + request_wire_ns_;
     sample_utc_ns_ = clock_ns(CLOCK_REALTIME) + request_wire_ns_;
-    reply_.slave = req[0];
-    reply_.function = fc;
     reply_.have = 0;
     reply_.want = static_cast<std::size_t>(read_response_bytes(cfg_.register_count));
     reply_.first_due = sent_mono + response_ns;
@@ -264,6 +270,7 @@ class RtuLink final : public ToolLink {
     const int fd = modbus_get_socket(ctx_);
     const std::int64_t byte_ns = cfg_.byte_timeout_ms * kNsPerMs;
     Reply& r = reply_;
+    const std::uint8_t slave = request_[0], function = request_[1];
     bool first = true;  // first look without waiting: bytes that came before now count, however late
     while (r.have < r.want) {
       std::int64_t wait = 0, due = 0;
@@ -295,16 +302,16 @@ class RtuLink final : public ToolLink {
       }
       r.have += static_cast<std::size_t>(n);
       // An exception reply is five bytes: slave, function | 0x80, code, CRC.
-      if (r.have >= 2 && r.bytes[0] == r.slave && r.bytes[1] == (r.function | 0x80)) r.want = 5;
+      if (r.have >= 2 && r.bytes[0] == slave && r.bytes[1] == (function | 0x80)) r.want = 5;
     }
     const auto& b = r.bytes;
     const std::size_t want = r.want;
     // The checks in libmodbus's order: slave, CRC, exception, function, byte count.
-    if (b[0] != r.slave) return -EMBBADSLAVE;
+    if (b[0] != slave) return -EMBBADSLAVE;
     const std::uint16_t got = static_cast<std::uint16_t>(b[want - 2] | (b[want - 1] << 8));
     if (crc16(std::span<const std::uint8_t>(b.data(), want - 2)) != got) return -EMBBADCRC;
-    if (b[1] == (r.function | 0x80)) return b[2] >= 1 && b[2] <= 11 ? -(MODBUS_ENOBASE + b[2]) : -EMBBADEXC;
-    if (b[1] != r.function || b[2] != 2 * cfg_.register_count) return -EMBBADDATA;
+    if (b[1] == (function | 0x80)) return b[2] >= 1 && b[2] <= 11 ? -(MODBUS_ENOBASE + b[2]) : -EMBBADEXC;
+    if (b[1] != function || b[2] != 2 * cfg_.register_count) return -EMBBADDATA;
     for (int i = 0; i < cfg_.register_count; ++i) {
       const auto k = static_cast<std::size_t>(3 + 2 * i);
       regs_[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>((b[k] << 8) | b[k + 1]);
@@ -459,9 +466,10 @@ class RtuLink final : public ToolLink {
     std::array<std::uint8_t, static_cast<std::size_t>(read_response_bytes(kMapRegisters))> bytes{};
     std::size_t have = 0, want = 0;
     std::int64_t first_due = 0;  // its first byte is late after this (CLOCK_MONOTONIC)
-    std::uint8_t slave = 0, function = 0;
   } reply_;
   bool in_flight_ = false;  // a pipelined request whose reply has not been read
+  // The read request never changes: slave, function, address, count, CRC.
+  const std::array<std::uint8_t, kReadRequestBytes> request_;
   const std::int64_t request_wire_ns_;  // the request's time on the line
   std::int64_t sample_mono_ns_ = 0;     // when the tool received the request
   std::int64_t sample_utc_ns_ = 0;
