@@ -138,12 +138,13 @@ struct View {
       l.push_back("Inc " + fmt("%6.2f", num(survey, "inc")) + "   " + az + "   Toolface " +
                   fmt("%6.1f", num(survey, "toolface")) + " " + str(survey, "toolface_kind"));
       const auto vec = survey.find("azi_vec");
-      if (vec != survey.end() && vec->is_object() && !flag(flags, "azimuth_undefined"))
+      // QC goes beside the vector-corrected field where that line is shown, else on the raw one.
+      const bool vector_shown = vec != survey.end() && vec->is_object() && !flag(flags, "azimuth_undefined");
+      if (vector_shown)
         l.push_back("Vector-corrected azimuth " + fmt("%7.2f", num(*vec, "mag")) + " (true " +
                     fmt("%.2f", num(*vec, "true")) + ")   B " + fmt("%.6g", num(survey, "b_vec")) + "   Dip " +
                     fmt("%.2f", num(survey, "dip_vec")) + "   " + qc_text(survey) + "   correction: " +
                     str(survey, "model"));
-      const bool vector_shown = vec != survey.end() && vec->is_object();
       l.push_back("G " + fmt("%.5f", num(survey, "g")) + "   B raw " + fmt("%.1f", num(survey, "b")) + "   Dip raw " +
                   fmt("%.2f", num(survey, "dip")) + (vector_shown ? "" : "   " + qc_text(survey)) + "   seq " +
                   std::to_string(survey.value("seq", 0ULL)));
