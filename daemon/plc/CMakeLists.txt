@@ -23,4 +23,5 @@ target_include_directories(mwdd_plc_headers INTERFACE ${PROJECT_SOURCE_DIR})
 set(MWD_PLC_FRAMING_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/mbap_framer.cpp ${CMAKE_CURRENT_SOURCE_DIR}/rtu_framer.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/modbus_request.cpp ${CMAKE_CURRENT_SOURCE_DIR}/register_map.cpp
+    ${PROJECT_SOURCE_DIR}/core/crc16.cpp
     CACHE INTERNAL "PLC frame buffering and request checks")
