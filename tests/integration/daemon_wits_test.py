@@ -66,6 +66,10 @@ def main():
         d = Daemon(args.mwdd, workdir("mwdd-wits-"), CONFIG % (port, north)).start()
         try:
             c = Client(d.socket)
+            # With no display client mwdd processes frames in batches of up to
+            # 100 ms; let the frames from before this client connected (whose
+            # SURVEY lines it never gets) pass before WITS records are compared.
+            list(c.lines(0.3))
             edr = socket.create_connection(("127.0.0.1", port), timeout=5)
             surveys = []
             data = b""
