@@ -35,6 +35,12 @@ add_test(NAME cli.mwdctl_fit
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mwdctl_fit_test.sh)
 set_tests_properties(cli.mwdctl_fit PROPERTIES LABELS unit)
 
+# The package-list check's scanner and probe (scripts/package_check); the
+# check itself, in a clean Debian tree, runs in scripts/test before the build.
+add_test(NAME package_check.scanner
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_check/package_check_test.sh)
+set_tests_properties(package_check.scanner PROPERTIES LABELS unit TIMEOUT 60)
+
 # Tool links: unit tests of the wire codecs, and end-to-end tests against
 # mwd-sim on real vcan (natively or in User-Mode Linux) and real ptys.
 add_subdirectory(drivers/can)
