@@ -23,6 +23,18 @@ mwd_install_packages() {
   "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# mwd_check_package_list SCOPE: prove scripts/debian-packages.txt complete for
+# what SCOPE (test or demo) runs, in a clean tree that has only that list
+# (scripts/package_check). MWD_SKIP_PACKAGE_CHECK=1 skips it, loudly: for a
+# machine that cannot reach Debian's archive.
+mwd_check_package_list() {
+  if [ "${MWD_SKIP_PACKAGE_CHECK:-0}" = 1 ]; then
+    echo "==> package list check: SKIPPED (MWD_SKIP_PACKAGE_CHECK=1); the list is not proven complete" >&2
+    return 0
+  fi
+  bash "$MWD_ROOT/scripts/package_check/check_package_list.sh" --scope "$1"
+}
+
 # mwd_build PRESET: configure (once) and build.
 mwd_build() {
   local preset=$1

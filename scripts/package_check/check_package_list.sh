@@ -52,8 +52,15 @@ if [ ! -e "$tree/.complete" ]; then
   mkdir -p "$cache"
   rm -rf "$tree" "$tree.partial"
   start=$SECONDS
+  # Downloaded .debs are kept beside the trees (sync-in/sync-out), so that a
+  # changed list downloads only what is new.
+  mkdir -p "$cache/archives"
   if ! mmdebstrap --quiet --mode=root --variant="$variant" \
       --aptopt='APT::Install-Recommends "false"' \
+      --skip=essential/unlink \
+      --setup-hook='mkdir -p "$1"/var/cache/apt/archives/' \
+      --setup-hook="sync-in $cache/archives /var/cache/apt/archives/" \
+      --customize-hook="sync-out /var/cache/apt/archives $cache/archives" \
       --dpkgopt='path-exclude=/usr/share/doc/*' --dpkgopt='path-exclude=/usr/share/man/*' \
       --dpkgopt='path-exclude=/usr/share/locale/*' \
       --include="$(echo "$packages" | paste -sd, -)" \
@@ -67,7 +74,8 @@ if [ ! -e "$tree/.complete" ]; then
   echo "    tree built in $((SECONDS - start)) s"
   # Older trees are of lists that are no longer ours.
   for old in "$cache"/*/; do
-    [ "${old%/}" = "$tree" ] || rm -rf "${old%/}" "${old%/}.log"
+    case ${old%/} in "$tree"|"$cache/archives") continue ;; esac
+    rm -rf "${old%/}" "${old%/}.log"
   done
 else
   echo "==> package list check: cached tree $tree"

@@ -14,7 +14,14 @@ import sys
 
 
 def owner(path: str) -> str:
+    """dpkg's owner of path, trying both sides of the /usr merge."""
+    candidates = []
     for p in (path, os.path.realpath(path)):
+        candidates.append(p)
+        for a, b in (("/usr/bin/", "/bin/"), ("/usr/sbin/", "/sbin/"), ("/usr/lib/", "/lib/")):
+            if p.startswith(a):
+                candidates.append(b + p[len(a):])
+    for p in candidates:
         r = subprocess.run(["dpkg-query", "-S", p], capture_output=True, text=True)
         if r.returncode == 0 and r.stdout and not r.stdout.startswith("diversion"):
             return r.stdout.split(":")[0].split(",")[0].strip()
