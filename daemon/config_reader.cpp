@@ -141,6 +141,20 @@ std::array<std::string, 3> ConfigReader::strings3(std::string_view table, std::s
   return out;
 }
 
+std::optional<std::vector<std::string>> ConfigReader::string_list(std::string_view table, std::string_view key) {
+  const toml::node* n = find(table, key);
+  if (!n) return std::nullopt;
+  const toml::array* a = n->as_array();
+  if (!a) fail(table, key, "must be an array of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const auto s = a->get(i)->value_exact<std::string>();
+    if (!s) fail(table, key, "must be an array of strings");
+    out.push_back(*s);
+  }
+  return out;
+}
+
 void ConfigReader::finish() const {
   for (const auto& [tkey, tnode] : root_) {
     const std::string table(tkey.str());

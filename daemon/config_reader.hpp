@@ -4,10 +4,12 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 #include <toml++/toml.h>
 
 namespace mwd::daemon {
@@ -34,6 +36,8 @@ class ConfigReader {
   std::array<double, 3> vector3(std::string_view table, std::string_view key, std::array<double, 3> fallback);
   std::array<std::string, 3> strings3(std::string_view table, std::string_view key,
                                       std::array<std::string, 3> fallback);
+  // An array of strings of any length; nullopt when the key is absent.
+  std::optional<std::vector<std::string>> string_list(std::string_view table, std::string_view key);
 
   // A key's line, for messages about values that are valid alone but not together.
   std::string where(std::string_view table, std::string_view key) const;

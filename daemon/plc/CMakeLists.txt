@@ -9,6 +9,7 @@ add_library(mwdd_plc STATIC
   mbap_framer.cpp
   rtu_framer.cpp
   listen_socket.cpp
+  peer_policy.cpp
   plc_tcp_server.cpp
   plc_rtu_slave.cpp
   plc_server.cpp

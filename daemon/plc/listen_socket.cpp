@@ -58,7 +58,7 @@ ListenSocket open_listen_socket(const std::string& bind, std::uint16_t port) {
   if (fd < 0) throw std::runtime_error("PLC socket: " + std::string(std::strerror(errno)));
   const int one = 1;
   ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 || ::listen(fd, 16) != 0) {
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 || ::listen(fd, 64) != 0) {
     const int e = errno;
     ::close(fd);
     throw std::runtime_error("cannot listen for PLCs on " + where + ": " + std::strerror(e) +

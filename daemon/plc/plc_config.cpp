@@ -25,7 +25,27 @@ void read_plc_config(ConfigReader& r, PlcConfig& out) {
   out.tcp.port = static_cast<std::uint16_t>(r.integer(t, "port", out.tcp.port, 0, 65535));
   out.tcp.max_clients = static_cast<std::size_t>(
       r.integer(t, "max_clients", static_cast<std::int64_t>(out.tcp.max_clients), 1, 256));
+  out.tcp.max_per_source = static_cast<std::size_t>(
+      r.integer(t, "max_per_source", static_cast<std::int64_t>(out.tcp.max_per_source), 1, 256));
+  if (out.tcp.max_per_source > out.tcp.max_clients)
+    r.fail(t, "max_per_source", "must not exceed plc.max_clients (" + std::to_string(out.tcp.max_clients) + ")");
+  out.tcp.first_request_timeout_s =
+      r.number(t, "first_request_timeout_s", out.tcp.first_request_timeout_s, 0.1, 3600.0);
+  out.tcp.request_timeout_s = r.number(t, "request_timeout_s", out.tcp.request_timeout_s, 0.1, 3600.0);
   out.tcp.idle_timeout_s = r.number(t, "idle_timeout_s", out.tcp.idle_timeout_s, 0.1, 86400.0);
+  if (const auto allow = r.string_list(t, "allow")) {
+    if (allow->empty())
+      r.fail(t, "allow", "is empty, which would refuse every PLC; leave the key out to allow any address");
+    out.tcp.allow.clear();
+    out.tcp.allow_text.clear();
+    for (const std::string& a : *allow) {
+      std::string why;
+      const auto range = parse_range(a, why);
+      if (!range) r.fail(t, "allow", why);
+      out.tcp.allow.push_back(*range);
+      out.tcp.allow_text.push_back(a);
+    }
+  }
   out.tcp.max_pending_reply_bytes = static_cast<std::size_t>(r.integer(
       t, "max_pending_reply_bytes", static_cast<std::int64_t>(out.tcp.max_pending_reply_bytes), 260, 1 << 20));
   const std::string order = r.string(t, "word_order", out.map.word_order == WordOrder::big ? "big" : "little");

@@ -39,6 +39,11 @@ bool PlcServer::open_tcp(int inherited_fd) noexcept {
     tcp_ = std::move(server);
     tcp_what_ = "TCP " + (ls.inherited ? ls.description + " (port " + std::to_string(tcp_->port()) + ")"
                                        : config_.tcp.bind + ":" + std::to_string(tcp_->port()));
+    if (!config_.tcp.allow_text.empty()) {
+      std::string list;
+      for (const std::string& a : config_.tcp.allow_text) list += (list.empty() ? "" : " ") + a;
+      tcp_what_ += " allowing " + list;
+    }
     return true;
   } catch (const std::exception& e) {
     log::limited(log::Level::error, "plc-listen", std::string(e.what()) + " (retrying every 5 s)");

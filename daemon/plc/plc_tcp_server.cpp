@@ -25,7 +25,7 @@ constexpr std::size_t kReadChunk = 2048;  // per readiness event: one busy PLC c
 
 PlcTcpServer::PlcTcpServer(EventLoop& loop, const PlcTcpConfig& config, const ImageSource& image,
                            PlcCounters& counters)
-    : loop_(loop), config_(config), image_(image), counters_(counters) {}
+    : loop_(loop), config_(config), image_(image), counters_(counters), allow_(config.allow) {}
 
 PlcTcpServer::~PlcTcpServer() { close(); }
 
@@ -38,15 +38,16 @@ std::int64_t PlcTcpServer::now_ns() const noexcept {
 void PlcTcpServer::open(int listen_fd) {
   listen_fd_ = listen_fd;
   loop_.add(listen_fd_, EPOLLIN, [this](std::uint32_t) { accept_clients(); });
-  const double period = std::clamp(config_.idle_timeout_s / 4.0, 0.05, 1.0);
-  idle_timer_fd_ = loop_.add_timer(period, [this] { close_idle(); });
+  const double shortest =
+      std::min({config_.idle_timeout_s, config_.first_request_timeout_s, config_.request_timeout_s});
+  timer_fd_ = loop_.add_timer(std::clamp(shortest / 4.0, 0.05, 1.0), [this] { close_expired(); });
 }
 
 void PlcTcpServer::close() noexcept {
   while (!clients_.empty()) drop(clients_.begin()->first);
-  if (idle_timer_fd_ >= 0) {
-    loop_.remove(idle_timer_fd_);  // the loop closes its timer fds when it goes
-    idle_timer_fd_ = -1;
+  if (timer_fd_ >= 0) {
+    loop_.remove(timer_fd_);  // the loop closes its timer fds when it goes
+    timer_fd_ = -1;
   }
   if (listen_fd_ >= 0) {
     loop_.remove(listen_fd_);
@@ -59,18 +60,25 @@ std::uint16_t PlcTcpServer::port() const noexcept { return listen_fd_ >= 0 ? loc
 
 void PlcTcpServer::accept_clients() noexcept {
   while (true) {
-    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    sockaddr_storage addr{};
+    socklen_t addr_len = sizeof addr;
+    const int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &addr_len, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) {
-      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
+      if (errno == EINTR || errno == ECONNABORTED) continue;
+      if (errno != EAGAIN && errno != EWOULDBLOCK)
         log::limited(log::Level::warning, "plc-accept", std::string("PLC accept: ") + std::strerror(errno));
       return;
     }
-    if (clients_.size() >= config_.max_clients) {
+    const PeerAddress peer = peer_address(addr);
+    if (!allow_.allows(peer)) {
       ::close(fd);
       ++counters_.refused;
-      log::limited(log::Level::warning, "plc-refused",
-                   "PLC connection refused: " + std::to_string(config_.max_clients) +
-                       " PLCs connected already (plc.max_clients)");
+      log::limited(log::Level::warning, "plc-not-allowed",
+                   "PLC connection from " + to_string(peer) + " refused: not in plc.allow");
+      continue;
+    }
+    if (!admit(peer)) {
+      ::close(fd);
       continue;
     }
     const int one = 1, sndbuf = kClientSendBuffer;
@@ -79,7 +87,8 @@ void PlcTcpServer::accept_clients() noexcept {
     try {
       auto c = std::make_unique<Client>();
       c->fd = fd;
-      c->last_request_ns = now_ns();
+      c->peer = peer;
+      c->connected_ns = now_ns();
       clients_.emplace(fd, std::move(c));
       loop_.add(fd, EPOLLIN | EPOLLRDHUP, [this, fd](std::uint32_t ev) { on_client(fd, ev); });
       ++counters_.accepted;
@@ -87,7 +96,48 @@ void PlcTcpServer::accept_clients() noexcept {
     } catch (...) {
       clients_.erase(fd);
       ::close(fd);
+      counters_.clients = clients_.size();
     }
+  }
+}
+
+bool PlcTcpServer::admit(const PeerAddress& peer) noexcept {
+  try {
+    std::vector<ConnectionView> views;
+    std::vector<int> fds;
+    std::vector<std::size_t> same;
+    views.reserve(clients_.size());
+    for (const auto& [fd, c] : clients_) {
+      if (c->peer == peer) same.push_back(views.size());
+      views.push_back({c->peer, c->connected_ns, c->last_request_ns});
+      fds.push_back(fd);
+    }
+    const auto describe = [&](const Eviction& e) {
+      const ConnectionView& v = views[e.index];
+      return e.reason == EvictReason::never_requested
+                 ? "it had sent no complete request in " +
+                       std::to_string((now_ns() - v.connected_ns) / 1'000'000) + " ms"
+                 : "idle for " + std::to_string((now_ns() - v.last_request_ns) / 1'000'000) + " ms";
+    };
+    if (same.size() >= config_.max_per_source) {
+      const Eviction e = choose_replacement(views, same);
+      ++counters_.replaced;
+      log::limited(log::Level::notice, "plc-replaced",
+                   "PLC connection from " + to_string(peer) + " closed for a newer one from the same address (" +
+                       describe(e) + "; plc.max_per_source = " + std::to_string(config_.max_per_source) + ")");
+      drop(fds[e.index]);
+    } else if (clients_.size() >= config_.max_clients) {
+      const Eviction e = choose_eviction(views, peer);
+      ++counters_.evicted;
+      log::limited(log::Level::warning, "plc-evicted",
+                   "PLC connection from " + to_string(views[e.index].peer) + " evicted for one from " +
+                       to_string(peer) + " (" + describe(e) + "; plc.max_clients = " +
+                       std::to_string(config_.max_clients) + " reached)");
+      drop(fds[e.index]);
+    }
+    return true;
+  } catch (...) {  // no memory for the bookkeeping: refuse this one, keep the others
+    return false;
   }
 }
 
@@ -100,24 +150,39 @@ void PlcTcpServer::drop(int fd) noexcept {
   counters_.clients = clients_.size();
 }
 
-void PlcTcpServer::close_idle() noexcept {
-  const std::int64_t limit = static_cast<std::int64_t>(config_.idle_timeout_s * 1e9);
+void PlcTcpServer::close_expired() noexcept {
+  const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
+  const std::int64_t idle = ns(config_.idle_timeout_s), first = ns(config_.first_request_timeout_s),
+                     request = ns(config_.request_timeout_s);
   const std::int64_t now = now_ns();
   for (auto it = clients_.begin(); it != clients_.end();) {
+    const Client& c = *it->second;
     const int fd = it->first;
-    const bool idle = now - it->second->last_request_ns > limit;
     ++it;
-    if (idle) {
-      ++counters_.idle_closed;
-      log::limited(log::Level::info, "plc-idle", "PLC connection closed: no complete request within plc.idle_timeout_s");
-      drop(fd);
+    const char* why = nullptr;
+    bool deadline = true;
+    if (c.framer.partial() && now - c.request_start_ns > request) {
+      why = "a request begun and not completed within plc.request_timeout_s";
+    } else if (c.last_request_ns == 0 && now - c.connected_ns > first) {
+      why = "no complete request within plc.first_request_timeout_s of connecting";
+    } else if (c.last_request_ns != 0 && now - c.last_request_ns > idle) {
+      why = "no request within plc.idle_timeout_s";
+      deadline = false;
     }
+    if (!why) continue;
+    if (deadline) ++counters_.deadline_closed;
+    else ++counters_.idle_closed;
+    log::limited(log::Level::info, deadline ? "plc-deadline" : "plc-idle",
+                 "PLC connection from " + to_string(c.peer) + " closed: " + why);
+    drop(fd);
   }
 }
 
 bool PlcTcpServer::serve_frames(Client& c, const std::uint8_t* data, std::size_t n) noexcept {
   std::span<const std::uint8_t> in(data, n);
+  const std::int64_t now = now_ns();
   while (!in.empty()) {
+    if (!c.framer.partial()) c.request_start_ns = now;  // this byte begins a request
     in = in.subspan(c.framer.push(in));
     const MbapState st = c.framer.state();
     if (st == MbapState::need_more) continue;
@@ -146,7 +211,7 @@ bool PlcTcpServer::serve_frames(Client& c, const std::uint8_t* data, std::size_t
     c.framer.next();
     ++counters_.requests;
     if (exception) ++counters_.exceptions;
-    c.last_request_ns = now_ns();
+    c.last_request_ns = now;
     if (c.out.size() - c.out_off + 6 + len > config_.max_pending_reply_bytes) {
       ++counters_.slow_readers_dropped;
       log::limited(log::Level::warning, "plc-slow-reader",

@@ -124,6 +124,9 @@ void build_register_image(const ImageInputs& in, const PlcMapConfig& config, Reg
   r[reg::diag_bad_frames] = low16(c.bad_frames);
   r[reg::diag_exceptions] = low16(c.exceptions);
   r[reg::diag_rtu_crc_errors] = low16(c.rtu_crc_errors);
+  r[reg::diag_evicted] = low16(c.evicted);
+  r[reg::diag_deadline_closed] = low16(c.deadline_closed);
+  r[reg::diag_replaced] = low16(c.replaced);
 
   const WordOrder o = config.word_order;
   const auto norm360 = [](double v) { return std::isfinite(v) ? v - 360.0 * std::floor(v / 360.0) : v; };

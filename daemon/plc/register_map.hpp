@@ -52,6 +52,9 @@ inline constexpr std::uint16_t diag_idle_closed = 33;
 inline constexpr std::uint16_t diag_bad_frames = 34;
 inline constexpr std::uint16_t diag_exceptions = 35;
 inline constexpr std::uint16_t diag_rtu_crc_errors = 36;
+inline constexpr std::uint16_t diag_evicted = 37;         // max_clients reached: a connection made room
+inline constexpr std::uint16_t diag_deadline_closed = 38;  // first_request_timeout_s / request_timeout_s
+inline constexpr std::uint16_t diag_replaced = 39;        // max_per_source reached: the address's oldest closed
 // float32 copies, two registers each, in the configured word order.
 inline constexpr std::uint16_t f_inclination = 100;
 inline constexpr std::uint16_t f_azimuth_raw_mag = 102;

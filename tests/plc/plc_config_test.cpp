@@ -29,7 +29,11 @@ TEST(PlcConfig, Defaults) {
   EXPECT_TRUE(c.tcp.enabled);
   EXPECT_EQ(c.tcp.bind, "127.0.0.1");
   EXPECT_EQ(c.tcp.port, 1502);
-  EXPECT_EQ(c.tcp.max_clients, 8u);
+  EXPECT_EQ(c.tcp.max_clients, 16u);
+  EXPECT_EQ(c.tcp.max_per_source, 2u);
+  EXPECT_DOUBLE_EQ(c.tcp.first_request_timeout_s, 5.0);
+  EXPECT_DOUBLE_EQ(c.tcp.request_timeout_s, 2.0);
+  EXPECT_TRUE(c.tcp.allow.empty());
   EXPECT_EQ(c.map.word_order, WordOrder::big);
   EXPECT_FALSE(c.rtu.enabled);
 }
@@ -44,6 +48,10 @@ word_order = "little"
 data_valid_ms = 500
 idle_timeout_s = 2.5
 max_pending_reply_bytes = 1024
+max_per_source = 3
+first_request_timeout_s = 1.5
+request_timeout_s = 0.5
+allow = ["10.20.0.0/16", "192.168.7.12", "fe80::/10"]
 [plc_rtu]
 enabled = true
 device = "/dev/ttyUSB0"
@@ -61,6 +69,14 @@ rs485 = true
   EXPECT_EQ(c.map.data_valid_ms, 500);
   EXPECT_DOUBLE_EQ(c.tcp.idle_timeout_s, 2.5);
   EXPECT_EQ(c.tcp.max_pending_reply_bytes, 1024u);
+  EXPECT_EQ(c.tcp.max_per_source, 3u);
+  EXPECT_DOUBLE_EQ(c.tcp.first_request_timeout_s, 1.5);
+  EXPECT_DOUBLE_EQ(c.tcp.request_timeout_s, 0.5);
+  ASSERT_EQ(c.tcp.allow.size(), 3u);
+  EXPECT_EQ(c.tcp.allow[0].prefix, 16);
+  EXPECT_EQ(c.tcp.allow[1].prefix, 32);
+  EXPECT_EQ(c.tcp.allow[2].prefix, 10);
+  EXPECT_EQ(c.tcp.allow_text[1], "192.168.7.12");
   EXPECT_TRUE(c.rtu.enabled);
   EXPECT_EQ(c.rtu.device, "/dev/ttyUSB0");
   EXPECT_EQ(c.rtu.baud, 9600);
@@ -79,6 +95,16 @@ TEST(PlcConfig, ErrorsNameFileLineKeyAndReason) {
   EXPECT_NE(error_of("[plc_rtu]\nenabled = true\n").find("plc_rtu.device: is required"), std::string::npos);
   EXPECT_NE(error_of("[plc_rtu]\nparity = \"X\"\n").find("plc_rtu.parity"), std::string::npos);
   EXPECT_NE(error_of("[plc_rtu]\nslave_id = 248\n").find("plc_rtu.slave_id"), std::string::npos);
+  EXPECT_NE(error_of("[plc]\nmax_clients = 4\nmax_per_source = 5\n").find("plc.max_per_source: must not exceed"),
+            std::string::npos);
+  EXPECT_NE(error_of("[plc]\nrequest_timeout_s = 0\n").find("plc.request_timeout_s"), std::string::npos);
+  EXPECT_NE(error_of("[plc]\nallow = []\n").find("test.toml:2: plc.allow: is empty"), std::string::npos);
+  EXPECT_NE(error_of("[plc]\nallow = \"10.0.0.0/8\"\n").find("plc.allow: must be an array of strings"),
+            std::string::npos);
+  EXPECT_NE(error_of("[plc]\nallow = [\"rig-plc\"]\n").find("plc.allow: \"rig-plc\" is not a numeric"),
+            std::string::npos);
+  EXPECT_NE(error_of("[plc]\nallow = [\"10.0.0.0/33\"]\n").find("prefix length must be 0..32"), std::string::npos);
+  EXPECT_NE(error_of("[plc]\nallow = [\"10.1.2.7/24\"]\n").find("the network is 10.1.2.0/24"), std::string::npos);
   EXPECT_NE(error_of("[plc]\nportt = 1\n").find("plc.portt: unknown key"), std::string::npos);
 }
 

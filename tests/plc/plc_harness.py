@@ -18,6 +18,7 @@ STATUS, HEARTBEAT, AGE, VERSION = 0, 1, 2, 3
 INC, AZI_RAW, AZI, TOOLFACE, TF_KIND = 10, 11, 14, 17, 18
 G, B, DIP, RMS, DELTA = 21, 22, 23, 24, 25
 DIAG_CLIENTS, DIAG_REFUSED, DIAG_SLOW, DIAG_IDLE, DIAG_BAD, DIAG_EXC, DIAG_CRC = 30, 31, 32, 33, 34, 35, 36
+DIAG_EVICTED, DIAG_DEADLINE, DIAG_REPLACED = 37, 38, 39
 F_INC, F_AZI_RAW, F_AZI, F_TOOLFACE, F_AGE = 100, 102, 108, 114, 132
 MAP_SIZE = 140
 BIT_DATA_VALID, BIT_FIT_VALID, BIT_FIT_STALE, BIT_LINK_UP = 1, 2, 4, 8
@@ -97,8 +98,9 @@ def raw_read(s, address, count, fc=3, tid=1):
     return list(struct.unpack(f">{pdu[1] // 2}H", pdu[2:]))
 
 
-def connect(port, timeout=3.0):
-    s = socket.create_connection(("127.0.0.1", port), timeout=timeout)
+def connect(port, timeout=3.0, src=None):
+    """A connection to the server on 127.0.0.1, from the loopback address src if given."""
+    s = socket.create_connection(("127.0.0.1", port), timeout=timeout, source_address=(src, 0) if src else None)
     s.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
     return s
 

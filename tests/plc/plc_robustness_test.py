@@ -1,7 +1,9 @@
-"""Hostile and awkward PLCs: a client cap, slow-loris and idle connections,
-random bytes, wrong MBAP lengths and protocol ids, unknown function codes, a
-PLC that stops reading its replies. Each gets an exception or a disconnect,
-and a well-behaved PLC polling all along keeps being answered promptly."""
+"""Hostile and awkward PLCs: a client cap that evicts, slow-loris and idle
+connections, random bytes, wrong MBAP lengths and protocol ids, unknown
+function codes, a PLC that stops reading its replies. Each gets an exception
+or a disconnect, and a well-behaved PLC polling all along keeps being
+answered promptly. (Many peers at other addresses, the allow list and the
+per-address limit: plc_hostile_test.py.)"""
 import argparse
 import os
 import random
@@ -22,7 +24,10 @@ c = Checks()
 p = Probe(args.probe, """[plc]
 port = 0
 max_clients = 4
+max_per_source = 4   # every peer here is 127.0.0.1
 idle_timeout_s = 2.0
+request_timeout_s = 1.0
+first_request_timeout_s = 3.0
 max_pending_reply_bytes = 2048
 """)
 
@@ -83,14 +88,15 @@ try:
         except OSError:
             closed = True
             break
-    c.check("slow-loris closed after the idle timeout", closed and 1.8 < time.time() - t0 < 4.8,
+    c.check("slow-loris closed after plc.request_timeout_s", closed and 0.8 < time.time() - t0 < 2.8,
             f"after {time.time() - t0:.2f} s")
+    c.check("deadline closes counted (register 38)", diag(p.port)[DIAG_DEADLINE] >= 1)
 
     # Idle connection after one request: also closed.
     idle = connect(p.port)
     raw_read(idle, 0, 1)
     c.check("idle connection closed", closed_by_peer(idle, 5.0))
-    c.check("idle closes counted (register 33)", diag(p.port)[DIAG_IDLE] >= 2)
+    c.check("idle closes counted (register 33)", diag(p.port)[DIAG_IDLE] >= 1)
 
     # Random bytes: an exception or a disconnect, never a hang of the others.
     rng = random.Random(1502)
@@ -161,17 +167,35 @@ try:
     c.check("non-reading PLC disconnected and counted (register 32)", r[DIAG_SLOW] >= 1, f"sent-error {dropped}")
     lazy.close()
 
-    # The cap: max_clients = 4 (the poller is one of them).
-    extra = [connect(p.port) for _ in range(3)]
+    # The cap: max_clients = 4 (the poller is one of them). A new connection is
+    # not refused: it evicts the oldest connection that has never completed a
+    # request, then (when all have) the one idle longest.
+    # Each from its own address, so the per-address limit plays no part.
+    time.sleep(0.2)
+    silent = [connect(p.port, src=a) for a in ("127.0.0.2", "127.0.0.3")]
+    time.sleep(0.05)
+    talker = connect(p.port, src="127.0.0.4")
+    raw_read(talker, 0, 1)
     time.sleep(0.1)
-    fifth = connect(p.port)
-    c.check("fifth PLC refused while four are connected", closed_by_peer(fifth, 1.0))
-    for s in extra:
+    fifth = connect(p.port, src="127.0.0.5")
+    c.check("a fifth PLC evicts the oldest silent connection", closed_by_peer(silent[0], 1.0))
+    c.check("... and is served", raw_read(fifth, 0, 1, tid=5) is not None)
+    c.check("... and the younger silent one stays", not closed_by_peer(silent[1], 0.3))
+    raw_read(fifth, 0, 1, tid=6)
+    sixth = connect(p.port, src="127.0.0.6")
+    c.check("a sixth evicts the last silent one", closed_by_peer(silent[1], 1.0))
+    raw_read(sixth, 0, 1, tid=7)
+    time.sleep(0.3)
+    raw_read(fifth, 0, 1, tid=8)
+    raw_read(sixth, 0, 1, tid=9)
+    seventh = connect(p.port, src="127.0.0.7")  # all have completed requests now: the idle longest goes
+    c.check("with none silent, the connection idle longest is evicted", closed_by_peer(talker, 1.0))
+    for s in [*silent, talker, fifth, sixth, seventh]:
         s.close()
     time.sleep(0.2)
     r = diag(p.port)
-    c.check("refusal counted (register 31), clients back to 2 (register 30)",
-            r[DIAG_REFUSED] >= 1 and r[DIAG_CLIENTS] == 2, str(r[30:37]))
+    c.check("evictions counted (register 37), none refused (31), clients back to 2 (register 30)",
+            r[DIAG_EVICTED] == 3 and r[DIAG_REFUSED] == 0 and r[DIAG_CLIENTS] == 2, str(r[30:40]))
 
     good.stop = True
     good.join(5)

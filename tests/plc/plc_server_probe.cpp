@@ -129,11 +129,14 @@ int main(int argc, char** argv) {
     const plc::PlcCounters& c = server.counters();
     std::printf(
         "{\"accepted\":%llu,\"refused\":%llu,\"slow_readers_dropped\":%llu,\"idle_closed\":%llu,"
-        "\"bad_frames\":%llu,\"requests\":%llu,\"exceptions\":%llu,\"rtu_crc_errors\":%llu}\n",
+        "\"bad_frames\":%llu,\"requests\":%llu,\"exceptions\":%llu,\"rtu_crc_errors\":%llu,"
+        "\"evicted\":%llu,\"deadline_closed\":%llu,\"replaced\":%llu,\"rtu_discarded\":%llu}\n",
         static_cast<unsigned long long>(c.accepted), static_cast<unsigned long long>(c.refused),
         static_cast<unsigned long long>(c.slow_readers_dropped), static_cast<unsigned long long>(c.idle_closed),
         static_cast<unsigned long long>(c.bad_frames), static_cast<unsigned long long>(c.requests),
-        static_cast<unsigned long long>(c.exceptions), static_cast<unsigned long long>(c.rtu_crc_errors));
+        static_cast<unsigned long long>(c.exceptions), static_cast<unsigned long long>(c.rtu_crc_errors),
+        static_cast<unsigned long long>(c.evicted), static_cast<unsigned long long>(c.deadline_closed),
+        static_cast<unsigned long long>(c.replaced), static_cast<unsigned long long>(c.rtu_discarded));
     std::fflush(stdout);
     server.close();
     ::close(sigfd);

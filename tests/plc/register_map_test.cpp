@@ -162,6 +162,9 @@ TEST(PlcRegisterMap, CountersAndClamping) {
   c.clients = 3;
   c.refused = 65536 + 2;
   c.exceptions = 9;
+  c.evicted = 4;
+  c.deadline_closed = 65536 * 3 + 5;
+  c.replaced = 6;
   Snapshot s = survey_frame();
   s.total_field = 1e9;
   s.dip_deg = -1000.0;
@@ -169,6 +172,9 @@ TEST(PlcRegisterMap, CountersAndClamping) {
   EXPECT_EQ(r[reg::diag_clients], 3);
   EXPECT_EQ(r[reg::diag_refused], 2);
   EXPECT_EQ(r[reg::diag_exceptions], 9);
+  EXPECT_EQ(r[reg::diag_evicted], 4);
+  EXPECT_EQ(r[reg::diag_deadline_closed], 5);
+  EXPECT_EQ(r[reg::diag_replaced], 6);
   EXPECT_EQ(r[reg::total_field], 65534);  // clamped below the sentinel
   EXPECT_EQ(static_cast<std::int16_t>(r[reg::dip]), -32767);
 }
