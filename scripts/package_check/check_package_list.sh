@@ -81,7 +81,7 @@ else
   echo "==> package list check: cached tree $tree"
 fi
 
-reqs=$(/usr/bin/python3 "$here/requirements.py" "${scopes[@]}") || fail "requirements.py failed: $reqs"
+reqs=$(/usr/bin/python3 "$here/requirements.py" "${scopes[@]}") || fail "requirements.py could not read the project's scripts (above)"
 work=$tree/tmp/package-check
 rm -rf "$work" && mkdir -p "$work"
 printf '%s\n' "$reqs" >"$work/requirements.tsv"

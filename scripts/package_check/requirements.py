@@ -148,11 +148,16 @@ def guarded_by_import_error(node: ast.AST, parents: dict[ast.AST, ast.AST]) -> b
     return False
 
 
-def scan_python_source(source: str, where: str, req: Requirements, local: set[str]) -> None:
+def scan_python_source(source: str, where: str, req: Requirements, local: set[str],
+                       embedded: bool = False) -> None:
+    """embedded: a snippet inside a shell script, which may hold shell expansions
+    that make it no Python until the shell has run; one that does not parse is
+    left out (a .py file that does not parse is an error)."""
     try:
         tree = ast.parse(source)
     except SyntaxError as e:
-        req.add("error", f"cannot parse Python: {e.msg}", f"{where}:{e.lineno}")
+        if not embedded:
+            req.add("error", f"cannot parse Python: {e.msg}", f"{where}:{e.lineno}")
         return
     parents = {c: p for p in ast.walk(tree) for c in ast.iter_child_nodes(p)}
     for node in ast.walk(tree):
@@ -263,11 +268,11 @@ def scan_shell_text(text: str, where: str, req: Requirements, functions: set[str
     text, bodies = split_heredocs(text)
     for opener, start, body in bodies:
         if re.search(r"\bpython3?\b", opener):
-            scan_python_source(body, where, req, LOCAL_MODULES)
+            scan_python_source(body, where, req, LOCAL_MODULES, embedded=True)
         elif re.search(r"\b(cat|tee)\b", opener):  # a script written out (a guest's init, ...)
             scan_shell_text(body, where, req, functions, base_line + start)
     for m in re.finditer(r"python3?\s+-c\s+(['\"])(.*?)\1", text, re.S):
-        scan_python_source(m.group(2), where, req, LOCAL_MODULES)
+        scan_python_source(m.group(2), where, req, LOCAL_MODULES, embedded=True)
     for no, line in shell_lines(text):
         line = re.sub(r"\$?\(\(.*?\)\)", " ", line)  # arithmetic
         line = line.replace("$(", " ( ")
@@ -392,10 +397,14 @@ def main() -> int:
     for scope in args.scope or sorted(SCOPES):
         for key, where in collect(scope).items.items():
             merged.setdefault(key, where)
-    errors = [what for (kind, what) in merged if kind == "error"]
+    errors = [(what, where) for (kind, what), where in merged.items() if kind == "error"]
+    for what, where in errors:
+        print(f"requirements.py: {where}: {what}", file=sys.stderr)
+    if errors:
+        return 1
     for (kind, what), where in sorted(merged.items()):
         print(f"{kind}\t{what}\t{where}")
-    return 1 if errors else 0
+    return 0
 
 
 if __name__ == "__main__":

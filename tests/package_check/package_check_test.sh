@@ -70,6 +70,17 @@ expect "builtin echo left out" expect_not has program echo
 expect "word in a comment left out" expect_not has program mbpoll
 expect "word in a string left out" expect_not has program cat
 
+# A snippet with shell expansions is no Python until the shell has run: left
+# out. A .py file that does not parse is an error, named.
+echo 'python3 -c "import $module_from_shell"' >"$fake/tests/c_test.sh"
+$py "$root/scripts/package_check/requirements.py" --root "$fake" --scope test >/dev/null
+expect "unparsable embedded snippet left out" test $? -eq 0
+echo 'import (' >"$fake/tests/broken.py"
+err=$($py "$root/scripts/package_check/requirements.py" --root "$fake" --scope test 2>&1 >/dev/null)
+expect "unparsable .py file: exit 1" test $? -eq 1
+expect "unparsable .py file named" grep -q "tests/broken.py:1" <<<"$err"
+rm "$fake/tests/broken.py"
+
 reqs=$tmp/reqs.tsv
 printf 'python\timport json\ta.py:1\npython\tfrom no_such_module_mwd.sub import thing\ta.py:2\nprogram\tsed\tb.sh:1\nprogram\tno-such-program-mwd\tb.sh:2\npath\t/usr/bin/python3\tc:1\npath\t/no/such/path-mwd\tc:2\n' >"$reqs"
 # A module whose own import fails on a missing dependency (pymodbus without
