@@ -2,8 +2,9 @@
 # Proves scripts/debian-packages.txt complete: installs that list, and nothing
 # else, with no Recommends, into a clean Debian tree (mmdebstrap), then looks
 # there for every Python import and every program that the project's scripts
-# use (requirements.py lists them). A miss stops with the module or program
-# named, where it is used, and which package provides it on this machine.
+# use (requirements.py lists them), and configures the build there (the
+# libraries, compilers and tools CMake finds). A miss stops with the module or
+# program named, where it is used, and which package provides it on this machine.
 #
 #   check_package_list.sh [--scope test|demo]...
 #
@@ -94,6 +95,20 @@ set -e
 [ $rc -le 1 ] || fail "the probe could not run inside the tree (exit $rc): is python3 in the list?"
 if [ $rc -eq 0 ]; then
   echo "    complete: every import and program was found in the tree"
+  # The libraries and tools the build finds (find_package, pkg-config, the
+  # compilers and Ninja): CMake's configure step in the tree, for each preset
+  # that scripts/test builds. Configure only; the build itself runs on the host.
+  mkdir -p "$work/src"
+  tar -C "$root" --exclude=./build --exclude=./.git -cf - . | tar -C "$work/src" -xf -
+  for preset in release asan fuzz; do
+    if ! chroot "$tree" /usr/bin/cmake --preset "$preset" -S /tmp/package-check/src >"$work/configure-$preset.log" 2>&1; then
+      echo "check_package_list: scripts/debian-packages.txt is incomplete: CMake's configure ($preset preset) fails with only its packages installed:" >&2
+      grep -E -A3 'CMake Error|Could NOT find|not found' "$work/configure-$preset.log" | head -n 20 >&2
+      rm -rf "$work"
+      exit 1
+    fi
+  done
+  echo "    the build configures there (release, asan, fuzz presets)"
   rm -rf "$work"
   exit 0
 fi
