@@ -9,6 +9,8 @@ add_library(mwdd_lib STATIC
   display_command.cpp
   fit_state.cpp
   state_store.cpp
+  state_directory.cpp
+  survey_store.cpp
   log.cpp
   pipeline.cpp
   event_loop.cpp

@@ -19,26 +19,16 @@
 #include "daemon/json_writer.hpp"
 #include "daemon/log.hpp"
 #include "daemon/plc/plc_server.hpp"
+#include "daemon/state_directory.hpp"
 #include "daemon/station_survey_output.hpp"
+#include "daemon/survey_store.hpp"
 #include "drivers/clock.hpp"
 #include "drivers/can/can_link.hpp"
 #include "drivers/modbus/rtu_link.hpp"
-#include "survey_log/survey_log.hpp"
 
 namespace mwd::daemon {
 
 namespace {
-
-void make_directories(const std::string& path) {
-  std::string partial;
-  for (std::size_t i = 0; i <= path.size(); ++i) {
-    if (i == path.size() || (path[i] == '/' && i > 0)) {
-      partial = path.substr(0, i);
-      if (::mkdir(partial.c_str(), 0750) != 0 && errno != EEXIST)
-        throw std::runtime_error("cannot create state directory " + partial + ": " + std::strerror(errno));
-    }
-  }
-}
 
 std::string format_error_line(std::string_view message) {
   char buf[512];
@@ -61,6 +51,7 @@ class Daemon {
       : config_path_(std::move(config_path)),
         config_(std::move(config)),
         store_(config_.state_directory, config_.state),
+        surveys_(config_.state_directory, config_.state.retry_interval_s),
         pipeline_(config_.pipeline, make_link(config_)),
         display_(loop_, config_.display, [this](const DisplayCommand& c) { return on_command(c); },
                  [this] { return greeting(); }),
@@ -72,13 +63,13 @@ class Daemon {
   int run() {
     log::set_min_level(config_.log_level);
     start_ns_ = clock_ns(CLOCK_MONOTONIC);
-    make_directories(config_.state_directory);
+    // A state directory that cannot be created, written or kept does not stop
+    // the service: the fit stays in memory, surveys are refused loudly.
+    std::string dir_error;
+    if (!ensure_directory(config_.state_directory, dir_error)) log::error(dir_error);
     if (!config_.field.summary.empty()) log::notice(config_.field.summary);
     if (!config_.field.warning.empty()) log::warning("reference field: " + config_.field.warning);
-    survey_log_.emplace(config_.state_directory);  // throws naming the path
-    for (const std::string& w : survey_log_->open_report().warnings) log::warning(survey_log_->path() + ": " + w);
-    log::info(survey_log_->path() + ": " + std::to_string(survey_log_->open_report().records) +
-              " surveys; the next is " + std::to_string(survey_log_->next_id()));
+    surveys_.open(clock_ns(CLOCK_MONOTONIC));  // throws only when another mwdd holds the log
     const StateStore::Loaded loaded = store_.load(clock_ns(CLOCK_REALTIME));
     if (!loaded.warning.empty()) log::warning(loaded.warning);
     if (loaded.state) {
@@ -98,6 +89,7 @@ class Daemon {
     sigaddset(&mask, SIGHUP);
     pthread_sigmask(SIG_BLOCK, &mask, nullptr);
     ::signal(SIGPIPE, SIG_IGN);
+    ::signal(SIGXFSZ, SIG_IGN);  // past RLIMIT_FSIZE a write fails with EFBIG instead of killing mwdd
     sigfd_ = ::signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
     if (sigfd_ < 0) throw std::runtime_error(std::string("signalfd: ") + std::strerror(errno));
     loop_.add(sigfd_, EPOLLIN, [this](std::uint32_t) { on_signal(); });
@@ -128,7 +120,8 @@ class Daemon {
     drain_output();
     std::string error;
     if (auto fit = pipeline_.take_new_fit()) store_.offer(*fit, clock_ns(CLOCK_MONOTONIC), error);
-    if (!store_.flush(clock_ns(CLOCK_MONOTONIC), error)) log::error("could not save the fit: " + error);
+    if (!store_.flush(clock_ns(CLOCK_MONOTONIC), error))
+      log::error("could not save the fit at shutdown: " + error + "; it is lost, the saved one stays");
     display_.close();
     wits_.close();
     plc_.close();
@@ -205,8 +198,7 @@ class Daemon {
     if (fit_seen) {
       if (auto fit = pipeline_.take_new_fit()) {
         std::string error;
-        if (!store_.offer(*fit, clock_ns(CLOCK_MONOTONIC), error))
-          log::limited(log::Level::error, "state-write", "could not save the fit: " + error);
+        note_fit_saved(store_.offer(*fit, clock_ns(CLOCK_MONOTONIC), error), error);
       }
     }
   }
@@ -217,11 +209,11 @@ class Daemon {
     while (const StationSurvey* queued = pipeline_.station_surveys().begin_read()) {
       StationSurvey s = *queued;
       pipeline_.station_surveys().commit_read();
-      s.id = survey_log_->next_id();
       std::string error;
-      const bool logged = survey_log_->append(s, error);
+      const bool logged = surveys_.append(s, clock_ns(CLOCK_MONOTONIC), error);
       if (logged) log::notice(station_survey_summary(s));
-      else log::limited(log::Level::error, "survey-log", "survey not logged: " + error);
+      else
+        log::limited(log::Level::error, "survey-refused", "NOT LOGGED: " + station_survey_summary(s) + ": " + error);
       try {
         display_.broadcast(format_station_line(s, logged, error));
         display_.flush();
@@ -248,9 +240,22 @@ class Daemon {
 
   void persist_if_due() {
     const std::int64_t now = clock_ns(CLOCK_MONOTONIC);
+    surveys_.check(now);
     if (!store_.due(now)) return;
     std::string error;
-    if (!store_.flush(now, error)) log::limited(log::Level::error, "state-write", "could not save the fit: " + error);
+    note_fit_saved(store_.flush(now, error), error);
+  }
+
+  // Said once when saving the fit starts failing, and once when it works again.
+  void note_fit_saved(bool ok, const std::string& error) {
+    if (!ok && !fit_save_failing_)
+      log::limited(log::Level::error, "state-write",
+                   "cannot save the fit: " + error +
+                       "; mwdd goes on surveying and serving with the fit in memory and saves it when the state "
+                       "directory can be written again");
+    else if (ok && fit_save_failing_ && !store_.failing())
+      log::limited(log::Level::notice, "state-write", "the fit is saved again in " + store_.fit_path());
+    fit_save_failing_ = store_.failing();
   }
 
   // Vouches for the daemon's own loops only: a tool link that is down is
@@ -295,11 +300,12 @@ class Daemon {
   DaemonConfig config_;
   EventLoop loop_;
   StateStore store_;
+  SurveyStore surveys_;
   Pipeline pipeline_;
   DisplayServer display_;
   WitsOutput wits_;
   plc::PlcServer plc_;
-  std::optional<survey_log::SurveyLog> survey_log_;
+  bool fit_save_failing_ = false;
   int sigfd_ = -1;
   std::int64_t start_ns_ = 0;
   std::uint64_t last_acq_beat_ = 0, last_proc_beat_ = 0;

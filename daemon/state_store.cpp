@@ -1,5 +1,7 @@
 #include "daemon/state_store.hpp"
 
+#include "daemon/state_directory.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -20,35 +22,28 @@ std::string errno_text(const std::string& what, const std::string& path) {
 
 bool write_file_atomically(const std::string& path, const std::string& content, std::string& error) {
   const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
-  if (fd < 0) {
-    error = errno_text("cannot create", tmp);
+  // On failure errno is left as the failing call set it (the clean-up does not change it).
+  const auto fail = [&](const char* what, const std::string& target, int fd) {
+    const int e = errno;
+    error = errno_text(what, target);
+    if (fd >= 0) ::close(fd);
+    ::unlink(tmp.c_str());
+    errno = e;
     return false;
-  }
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
+  if (fd < 0) return fail("cannot create", tmp, -1);
   std::size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      error = errno_text("cannot write", tmp);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return false;
-    }
+    if (n == 0) errno = ENOSPC;
+    if (n <= 0) return fail("cannot write", tmp, fd);
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) {
-    error = errno_text("cannot fsync", tmp);
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return false;
-  }
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    error = errno_text("cannot rename to", path);
-    ::unlink(tmp.c_str());
-    return false;
-  }
+  if (::fsync(fd) != 0) return fail("cannot fsync", tmp, fd);
+  if (::close(fd) != 0) return fail("cannot close", tmp, -1);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) return fail("cannot rename to", path, -1);
   // The rename itself must reach the disk too.
   const std::size_t slash = path.rfind('/');
   const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
@@ -105,18 +100,33 @@ bool StateStore::material(const FitState& s) const noexcept {
 
 bool StateStore::due(std::int64_t mono_ns) const noexcept {
   if (!pending_) return false;
+  if (failing_) return static_cast<double>(mono_ns - failed_at_ns_) * 1e-9 >= policy_.retry_interval_s;
   const double since_s = static_cast<double>(mono_ns - last_write_ns_) * 1e-9;
   return !written_once_ || since_s >= policy_.max_interval_s ||
          (pending_material_ && since_s >= policy_.min_interval_s);
 }
 
 bool StateStore::write(const FitState& s, std::int64_t mono_ns, std::string& error) {
-  if (!write_file_atomically(fit_path_, serialize_fit_state(s), error) ||
-      !write_file_atomically(sectors_path_, sectors_csv(s), error)) {
+  const auto attempt = [&] {
+    return write_file_atomically(fit_path_, serialize_fit_state(s), error) &&
+           write_file_atomically(sectors_path_, sectors_csv(s), error);
+  };
+  bool ok = attempt();
+  if (!ok && errno == ENOENT) {
+    // The directory was removed while mwdd runs: create it again and retry.
+    std::string mkdir_error;
+    if (ensure_directory(dir_, mkdir_error)) ok = attempt();
+    else error += "; " + mkdir_error;
+  }
+  if (!ok) {
     ++write_errors_;
-    pending_ = s;  // try again later; the old good file is untouched
+    pending_material_ = pending_material_ || material(s);
+    pending_ = s;  // try again after the retry interval; the old good file is untouched
+    failing_ = true;
+    failed_at_ns_ = mono_ns;
     return false;
   }
+  failing_ = false;
   ++writes_;
   saved_ = s;
   pending_.reset();
@@ -128,6 +138,12 @@ bool StateStore::write(const FitState& s, std::int64_t mono_ns, std::string& err
 
 bool StateStore::offer(const FitState& s, std::int64_t mono_ns, std::string& error) {
   const double since_s = static_cast<double>(mono_ns - last_write_ns_) * 1e-9;
+  if (failing_) {  // a fit every few seconds must not turn into a write attempt every few seconds
+    pending_material_ = pending_material_ || material(s);
+    pending_ = s;
+    ++deferred_;
+    return due(mono_ns) ? write(s, mono_ns, error) : true;
+  }
   if (!written_once_ || (material(s) && since_s >= policy_.min_interval_s) || since_s >= policy_.max_interval_s)
     return write(s, mono_ns, error);
   pending_material_ = pending_material_ || material(s);

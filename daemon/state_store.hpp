@@ -1,6 +1,9 @@
 // The state directory: the fit survives restarts. Writes are atomic (write a
 // temporary file, fsync, rename, fsync the directory) and rate-limited so
 // that a tool rotating for hours does not wear out the surface unit's flash.
+// A write that fails (directory read-only, full, removed) keeps the fit
+// pending and is tried again every retry interval; a removed directory is
+// created again. The old good file is never touched by a failed write.
 #pragma once
 
 #include <cstdint>
@@ -15,6 +18,7 @@ struct StatePolicy {
   double min_interval_s = 10.0;   // never write more often than this
   double max_interval_s = 600.0;  // an unsaved fit is written at the latest after this
   double material_change_deg = 0.1;  // max |delta(phi)| difference that makes a change material
+  double retry_interval_s = 5.0;     // after a failed write, the next attempt no sooner than this
 };
 
 // Writes content to path atomically. Returns false with a reason.
@@ -46,6 +50,8 @@ class StateStore {
   std::uint64_t write_errors() const noexcept { return write_errors_; }
   std::uint64_t deferred() const noexcept { return deferred_; }
   bool pending() const noexcept { return pending_.has_value(); }
+  // The last write attempt failed (cleared by the next one that succeeds).
+  bool failing() const noexcept { return failing_; }
 
  private:
   bool write(const FitState& s, std::int64_t mono_ns, std::string& error);
@@ -57,6 +63,8 @@ class StateStore {
   std::int64_t last_write_ns_ = 0;
   bool written_once_ = false;
   bool pending_material_ = false;
+  bool failing_ = false;
+  std::int64_t failed_at_ns_ = 0;
   std::uint64_t writes_ = 0, write_errors_ = 0, deferred_ = 0;
 };
 

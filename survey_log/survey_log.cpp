@@ -6,6 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <ctime>
 #include <cstring>
@@ -128,7 +129,7 @@ SurveyLog::SurveyLog(const std::string& directory)
   try {
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       if (errno == EWOULDBLOCK)
-        throw std::runtime_error("survey log " + path_ +
+        throw SurveyLogInUse("survey log " + path_ +
                                  " is in use by another process (another mwdd on this state directory?)");
       throw_errno("cannot lock survey log", path_);
     }
@@ -256,6 +257,44 @@ bool SurveyLog::append(const StationSurvey& s, std::string& error) noexcept {
   } catch (...) {  // only std::bad_alloc can get here
     try {
       error = "out of memory writing the survey log";
+    } catch (...) {
+    }
+    return false;
+  }
+}
+
+bool SurveyLog::removed() const noexcept {
+  if (fd_ < 0) return false;
+  struct stat open_st {}, path_st {};
+  if (::fstat(fd_, &open_st) != 0) return true;
+  if (open_st.st_nlink == 0) return true;
+  if (::stat(path_.c_str(), &path_st) != 0) return true;  // ENOENT, or the directory is gone
+  return path_st.st_dev != open_st.st_dev || path_st.st_ino != open_st.st_ino;
+}
+
+bool SurveyLog::carry_over(const SurveyLog& old, std::string& error) noexcept {
+  try {
+    if (fd_ < 0 || old.fd_ < 0) {
+      error = "survey log " + path_ + " is not open";
+      return false;
+    }
+    if (size_ != 0) {
+      error = "survey log " + path_ + " is not empty: the surveys of the removed log are not copied into it";
+      return false;
+    }
+    std::string bytes = read_all(old.fd_, old.path_, static_cast<std::size_t>(old.size_));
+    bytes.resize(std::min<std::size_t>(bytes.size(), static_cast<std::size_t>(old.size_)));
+    if (!write_all(fd_, bytes) || ::fdatasync(fd_) != 0) {
+      error = errno_text("cannot copy the removed log's surveys to", path_, errno);
+      roll_back(0, error);
+      return false;
+    }
+    size_ = bytes.size();
+    next_id_ = std::max(next_id_, old.next_id_);
+    return true;
+  } catch (const std::exception& e) {  // read_all: the removed file cannot be read
+    try {
+      error = e.what();
     } catch (...) {
     }
     return false;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,12 +22,19 @@ namespace mwd::survey_log {
 
 inline constexpr std::string_view kSurveyLogFileName = "surveys.jsonl";
 
+// Thrown by SurveyLog's constructor when another process holds the log.
+class SurveyLogInUse : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class SurveyLog {
  public:
   // Opens (creating if needed) DIR/surveys.jsonl; the directory must exist.
   // Throws std::runtime_error naming the path on any failure: the directory
   // is missing, the file cannot be opened, read or locked (another mwdd), or
-  // a torn tail cannot be moved aside.
+  // a torn tail cannot be moved aside. SurveyLogInUse when another process
+  // has it locked.
   explicit SurveyLog(const std::string& directory);
   ~SurveyLog();
   SurveyLog(SurveyLog&& other) noexcept;
@@ -51,6 +59,21 @@ class SurveyLog {
   // false with a message naming the file, and takes back any part of the
   // line that reached the file, so the next append starts on a clean line.
   bool append(const StationSurvey& s, std::string& error) noexcept;
+
+  // True when path() no longer names the file this log has open: the file or
+  // its directory was removed (or replaced) while the log was open. Appends
+  // would still succeed, into a file nobody can find, so the owner must open
+  // the log again (SurveyLog(directory)) before the next append.
+  bool removed() const noexcept;
+
+  // Copies the complete records of old (a log whose file was removed, still
+  // held open) into this one, which must be empty, and syncs them: the
+  // surveys acknowledged before the removal are not lost with it. Ids go on
+  // after the highest of either. False with a message on failure (this log
+  // is then as it was).
+  bool carry_over(const SurveyLog& old, std::string& error) noexcept;
+  // Bytes of complete, acknowledged records in the file.
+  std::uint64_t size() const noexcept { return size_; }
 
  private:
   void close_fd() noexcept;

@@ -232,5 +232,61 @@ TEST_F(StateStoreTest, AFailedWriteKeepsTheGoodFile) {
   EXPECT_EQ(reread.load(0).state->fit.id, 42u);
 }
 
+TEST_F(StateStoreTest, AFailedWriteIsRetriedAfterTheRetryIntervalNotAtEveryFit) {
+  StatePolicy policy;
+  policy.min_interval_s = 0.0;
+  policy.retry_interval_s = 5.0;
+  StateStore store(dir_.string(), policy);
+  std::string error;
+  constexpr std::int64_t kS = 1'000'000'000;
+  ASSERT_TRUE(store.offer(sample_state(), 0, error));
+  std::filesystem::create_directory(dir_ / "fit.json.tmp");  // the next writes fail
+  FitState s = sample_state();
+  s.fit.polynomial.coefficients[0] += 5.0;
+  for (int i = 0; i < 4; ++i) {
+    s.fit.id = 100 + static_cast<std::uint64_t>(i);
+    store.offer(s, (10 + i) * kS, error);  // a new fit every second
+  }
+  EXPECT_TRUE(store.failing());
+  EXPECT_EQ(store.write_errors(), 1u) << "a failing directory is tried once per retry interval";
+  EXPECT_TRUE(store.pending());
+  EXPECT_FALSE(store.due(14 * kS));
+  EXPECT_TRUE(store.due(15 * kS));
+  std::filesystem::remove(dir_ / "fit.json.tmp");
+  ASSERT_TRUE(store.flush(15 * kS, error)) << error;
+  EXPECT_FALSE(store.failing());
+  EXPECT_FALSE(store.pending());
+  StateStore reread(dir_.string(), policy);
+  EXPECT_EQ(reread.load(0).state->fit.id, 103u) << "the latest fit offered is the one written";
+}
+
+TEST_F(StateStoreTest, ARemovedDirectoryIsCreatedAgain) {
+  StatePolicy policy;
+  policy.min_interval_s = 0.0;
+  StateStore store(dir_.string() + "/sub", policy);
+  std::string error;
+  ASSERT_TRUE(store.offer(sample_state(), 0, error)) << error;
+  std::filesystem::remove_all(dir_);
+  FitState s = sample_state();
+  s.fit.id = 77;
+  s.fit.polynomial.coefficients[0] += 5.0;
+  ASSERT_TRUE(store.offer(s, 1'000'000'000, error)) << error;
+  EXPECT_FALSE(store.failing());
+  StateStore reread(dir_.string() + "/sub", policy);
+  EXPECT_EQ(reread.load(0).state->fit.id, 77u);
+}
+
+TEST_F(StateStoreTest, ADirectoryThatCannotBeCreatedIsAFailureWithTheReason) {
+  StatePolicy policy;
+  policy.min_interval_s = 0.0;
+  StateStore store((dir_ / "file" / "state").string(), policy);
+  std::ofstream(dir_ / "file") << "not a directory";
+  std::string error;
+  EXPECT_FALSE(store.offer(sample_state(), 0, error));
+  EXPECT_NE(error.find("fit.json.tmp"), std::string::npos) << error;
+  EXPECT_TRUE(store.failing());
+  EXPECT_TRUE(store.pending());
+}
+
 }  // namespace
 }  // namespace mwd::daemon

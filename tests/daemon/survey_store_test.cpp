@@ -1,0 +1,146 @@
+// SurveyStore: the survey log through faults of the state directory. A log
+// that cannot be opened refuses surveys (and does not stop the caller); a
+// removed log is created again with the surveys it held; ids never go back.
+#include "daemon/survey_store.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "survey_log/survey_log_reader.hpp"
+
+namespace mwd::daemon {
+namespace {
+
+constexpr std::int64_t kS = 1'000'000'000;
+
+class SurveyStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("mwdd-surveys-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    state_ = dir_ / "state";
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::vector<std::uint64_t> ids_in_file() const {
+    std::ifstream in(state_ / "surveys.jsonl", std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::vector<std::uint64_t> ids;
+    for (const StationSurvey& s : survey_log::read_survey_log(ss.str()).surveys) ids.push_back(s.id);
+    return ids;
+  }
+
+  static StationSurvey survey() {
+    StationSurvey s;
+    s.utc_ns = 1'782'971'200'000'000'000;
+    s.frames = 100;
+    s.inclination_deg = 45.0;
+    return s;
+  }
+
+  std::filesystem::path dir_, state_;
+};
+
+TEST_F(SurveyStoreTest, CreatesTheDirectoryAndAppends) {
+  SurveyStore store(state_.string());
+  store.open(0);
+  ASSERT_TRUE(store.is_open());
+  std::string error;
+  StationSurvey s = survey();
+  ASSERT_TRUE(store.append(s, 0, error)) << error;
+  EXPECT_EQ(s.id, 1u);
+  EXPECT_EQ(ids_in_file(), (std::vector<std::uint64_t>{1}));
+}
+
+TEST_F(SurveyStoreTest, ARemovedLogIsCreatedAgainWithTheSurveysItHeld) {
+  SurveyStore store(state_.string());
+  store.open(0);
+  std::string error;
+  for (int i = 0; i < 2; ++i) {
+    StationSurvey s = survey();
+    ASSERT_TRUE(store.append(s, 0, error)) << error;
+  }
+  std::filesystem::remove_all(state_);
+  store.check(1 * kS);
+  ASSERT_TRUE(std::filesystem::is_directory(state_));
+  EXPECT_EQ(ids_in_file(), (std::vector<std::uint64_t>{1, 2}));
+  StationSurvey s = survey();
+  ASSERT_TRUE(store.append(s, 2 * kS, error)) << error;
+  EXPECT_EQ(s.id, 3u);
+  EXPECT_EQ(ids_in_file(), (std::vector<std::uint64_t>{1, 2, 3}));
+}
+
+TEST_F(SurveyStoreTest, ARemovedLogIsNoticedByTheNextAppendToo) {
+  SurveyStore store(state_.string());
+  store.open(0);
+  std::string error;
+  StationSurvey a = survey();
+  ASSERT_TRUE(store.append(a, 0, error)) << error;
+  std::filesystem::remove(state_ / "surveys.jsonl");  // the file only
+  StationSurvey b = survey();
+  ASSERT_TRUE(store.append(b, 0, error)) << error;
+  EXPECT_EQ(b.id, 2u);
+  EXPECT_EQ(ids_in_file(), (std::vector<std::uint64_t>{1, 2})) << "not appended to the removed file";
+}
+
+TEST_F(SurveyStoreTest, UnusableAtStartRefusesSurveysThenRecovers) {
+  std::filesystem::create_directories(dir_);
+  std::ofstream(state_) << "a file where the state directory should be";
+  SurveyStore store(state_.string(), 5.0);
+  store.open(0);  // does not throw
+  EXPECT_FALSE(store.is_open());
+  std::string error;
+  StationSurvey s = survey();
+  EXPECT_FALSE(store.append(s, 1 * kS, error));
+  EXPECT_NE(error.find(state_.string()), std::string::npos) << error;
+  EXPECT_EQ(store.refused(), 1u);
+  std::filesystem::remove(state_);
+  store.check(2 * kS);  // within the retry interval of the append's attempt
+  EXPECT_FALSE(store.is_open());
+  store.check(7 * kS);
+  ASSERT_TRUE(store.is_open());
+  StationSurvey t = survey();
+  ASSERT_TRUE(store.append(t, 7 * kS, error)) << error;
+  EXPECT_EQ(ids_in_file(), (std::vector<std::uint64_t>{t.id}));
+}
+
+TEST_F(SurveyStoreTest, ALogThatCannotBeCreatedAgainRefusesThenKeepsTheRemovedSurveys) {
+  SurveyStore store(state_.string());
+  store.open(0);
+  std::string error;
+  for (int i = 0; i < 3; ++i) {
+    StationSurvey s = survey();
+    ASSERT_TRUE(store.append(s, 0, error)) << error;
+  }
+  // The directory replaced by a file: the log cannot be created again.
+  std::filesystem::rename(state_, dir_ / "gone");
+  std::ofstream(state_) << "x";
+  StationSurvey refused = survey();
+  EXPECT_FALSE(store.append(refused, 1 * kS, error));
+  EXPECT_EQ(refused.id, 4u) << "the id it would have had, not one already in the log";
+  std::filesystem::remove(state_);
+  store.check(10 * kS);
+  ASSERT_TRUE(store.is_open());
+  EXPECT_EQ(ids_in_file(), (std::vector<std::uint64_t>{1, 2, 3})) << "carried over from the removed log";
+  StationSurvey next = survey();
+  ASSERT_TRUE(store.append(next, 10 * kS, error)) << error;
+  EXPECT_EQ(next.id, 4u);
+}
+
+TEST_F(SurveyStoreTest, AnotherProcessHoldingTheLogAtStartIsFatal) {
+  std::filesystem::create_directories(state_);
+  survey_log::SurveyLog holder(state_.string());
+  SurveyStore store(state_.string());
+  EXPECT_THROW(store.open(0), survey_log::SurveyLogInUse);
+}
+
+}  // namespace
+}  // namespace mwd::daemon
