@@ -32,3 +32,21 @@ add_test(NAME integration.daemon_surveys
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_survey_test.py
                  --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl> --mwd-sim $<TARGET_FILE:mwd-sim>)
 set_tests_properties(integration.daemon_surveys PROPERTIES LABELS integration TIMEOUT 240)
+
+# The state directory failing under a running mwdd (issue 11, part 5): past
+# RLIMIT_FSIZE (any user), and full, read-only and removed (root: tmpfs and
+# bind mounts; skipped otherwise).
+add_test(NAME integration.daemon_state_fsize
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_state_faults_test.py --fault fsize
+                 --mwdd $<TARGET_FILE:mwdd>)
+set_tests_properties(integration.daemon_state_fsize PROPERTIES LABELS integration TIMEOUT 60)
+add_test(NAME integration.daemon_state_faults
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_state_faults_test.py --fault mounts
+                 --mwdd $<TARGET_FILE:mwdd>)
+set_tests_properties(integration.daemon_state_faults PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# The wall clock stepped back an hour and forward a day for mwdd alone (libfaketime).
+add_test(NAME integration.daemon_clock_jump
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_clock_jump_test.py
+                 --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl>)
+set_tests_properties(integration.daemon_clock_jump PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
