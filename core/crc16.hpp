@@ -10,4 +10,8 @@ namespace mwd {
 
 std::uint16_t crc16(std::span<const std::uint8_t> bytes) noexcept;
 
+// One more byte into a running CRC (start from 0xFFFF). A frame followed by
+// its own CRC (low byte first) gives 0: the check of an RTU frame.
+std::uint16_t crc16_update(std::uint16_t crc, std::uint8_t byte) noexcept;
+
 }  // namespace mwd

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <modbus/modbus.h>
 #include <sys/epoll.h>
+#include <sys/ioctl.h>
+#include <sys/timerfd.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -28,7 +30,12 @@ std::int64_t rtu_silence_ns(const PlcRtuConfig& c) noexcept {
 
 PlcRtuSlave::PlcRtuSlave(EventLoop& loop, const PlcRtuConfig& config, const ImageSource& image,
                          PlcCounters& counters)
-    : loop_(loop), config_(config), image_(image), counters_(counters), framer_(rtu_silence_ns(config)) {}
+    : loop_(loop),
+      config_(config),
+      image_(image),
+      counters_(counters),
+      framer_(rtu_silence_ns(config)),
+      silence_ns_(rtu_silence_ns(config)) {}
 
 PlcRtuSlave::~PlcRtuSlave() { close(); }
 
@@ -59,6 +66,9 @@ void PlcRtuSlave::open() {
   ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) | O_NONBLOCK);
   ::fcntl(fd_, F_SETFD, FD_CLOEXEC);
   loop_.add(fd_, EPOLLIN, [this](std::uint32_t ev) { on_readable(ev); });
+  silence_timer_fd_ = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+  if (silence_timer_fd_ < 0) throw std::runtime_error(std::string("plc_rtu: timerfd: ") + std::strerror(errno));
+  loop_.add(silence_timer_fd_, EPOLLIN, [this](std::uint32_t) { on_silence(); });
   resume_timer_fd_ = loop_.add_timer(1.0, [this] {
     if (paused_ && fd_ >= 0) {
       paused_ = false;
@@ -71,6 +81,11 @@ void PlcRtuSlave::close() noexcept {
   if (resume_timer_fd_ >= 0) {
     loop_.remove(resume_timer_fd_);
     resume_timer_fd_ = -1;
+  }
+  if (silence_timer_fd_ >= 0) {
+    loop_.remove(silence_timer_fd_);
+    ::close(silence_timer_fd_);
+    silence_timer_fd_ = -1;
   }
   if (fd_ >= 0) {
     loop_.remove(fd_);
@@ -106,12 +121,31 @@ void PlcRtuSlave::on_readable(std::uint32_t events) noexcept {
   while (!in.empty()) {
     const RtuFramer::Result r = framer_.push(in, now);
     in = in.subspan(r.consumed);
-    if (r.event == RtuEvent::frame) answer(framer_.frame());
+    if (r.event == RtuEvent::frame) {
+      if (framer_.frame_is_request()) answer(framer_.frame());  // a reply is another slave's (or our echo)
+    }
     else if (r.event == RtuEvent::bad_crc && framer_.frame()[0] == config_.slave_id) {
       ++counters_.rtu_crc_errors;
       log::limited(log::Level::warning, "plc-rtu-crc", "plc_rtu: request with a bad CRC ignored");
     }
   }
+  counters_.rtu_discarded += framer_.discarded_bytes() - discarded_before;
+  if (framer_.buffered() && silence_timer_fd_ >= 0) {  // look again once the line is quiet
+    const std::int64_t at = silence_ns_ + 1'000'000;
+    itimerspec its{};
+    its.it_value.tv_sec = static_cast<time_t>(at / 1'000'000'000);
+    its.it_value.tv_nsec = static_cast<long>(at % 1'000'000'000);
+    ::timerfd_settime(silence_timer_fd_, 0, &its, nullptr);
+  }
+}
+
+void PlcRtuSlave::on_silence() noexcept {
+  std::uint64_t ticks = 0;
+  if (::read(silence_timer_fd_, &ticks, sizeof ticks) != sizeof ticks) return;
+  int waiting = 0;  // bytes not read yet: the line was not quiet after all (read, then re-armed)
+  if (fd_ < 0 || (::ioctl(fd_, FIONREAD, &waiting) == 0 && waiting > 0)) return;
+  const std::uint64_t discarded_before = framer_.discarded_bytes();
+  if (framer_.at_silence() == RtuEvent::frame && framer_.frame_is_request()) answer(framer_.frame());
   counters_.rtu_discarded += framer_.discarded_bytes() - discarded_before;
 }
 

@@ -3,7 +3,8 @@
 // the frames are read from its fd on the epoll loop through RtuFramer and
 // answered here, because modbus_receive() would block the loop in select()
 // until a whole frame (or its byte timeout) arrived. A bad CRC is counted and
-// resynchronised on the next silence, never fatal.
+// resynchronised at once (RtuFramer), never fatal; other slaves' replies are
+// stepped over, never answered.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +36,7 @@ class PlcRtuSlave {
 
  private:
   void on_readable(std::uint32_t events) noexcept;
+  void on_silence() noexcept;  // the one-shot timer: the line is quiet since the last byte
   void answer(std::span<const std::uint8_t> adu) noexcept;
   void write_some() noexcept;
   static std::int64_t now_ns() noexcept;
@@ -51,6 +53,8 @@ class PlcRtuSlave {
   bool want_write_ = false;
   bool paused_ = false;  // the port hung up; retried every second
   int resume_timer_fd_ = -1;
+  int silence_timer_fd_ = -1;  // one-shot, armed after bytes that left a partial frame
+  std::int64_t silence_ns_;
 };
 
 }  // namespace mwd::daemon::plc

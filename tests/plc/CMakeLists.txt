@@ -18,7 +18,7 @@ target_link_libraries(plc_server_probe PRIVATE mwdd_plc)
 
 # pymodbus is Debian's (python3-pymodbus) and lives in /usr/bin/python3.
 set(MWD_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with python3-pymodbus")
-foreach(t plc_tcp plc_robustness plc_rtu plc_listening plc_hostile)
+foreach(t plc_tcp plc_robustness plc_rtu plc_listening plc_hostile plc_rtu_hostile)
   add_test(NAME integration.${t}
            COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py
                    --probe $<TARGET_FILE:plc_server_probe> --mwdd $<TARGET_FILE:mwdd>

@@ -42,10 +42,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       in = in.subspan(r.consumed);
       if (r.event == RtuEvent::frame) {
         const auto f = rtu.frame();
-        if (f.size() < 4 || f.size() > kMaxRtuAdu) __builtin_trap();
+        if (f.size() < 4 || f.size() > kMaxRtuAdu || mwd::crc16(f) != 0) __builtin_trap();
         bool exc = false;
         answer_request(f.subspan(1, f.size() - 3), [&](RegisterImage& img) { img = image; }, out, exc);
       }
+    }
+    if (piece.back() & 0x40 && rtu.buffered() && rtu.at_silence() == RtuEvent::frame) {  // the line falls quiet
+      const auto f = rtu.frame();
+      if (f.size() < 4 || f.size() > kMaxRtuAdu || mwd::crc16(f) != 0) __builtin_trap();
     }
   }
   return 0;

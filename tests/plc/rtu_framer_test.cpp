@@ -61,19 +61,88 @@ TEST(PlcRtuFramer, LengthFromTheFunctionCode) {
   EXPECT_EQ(seen.frames[1], unknown);
 }
 
-TEST(PlcRtuFramer, BadCrcResynchronisesAfterSilence) {
+TEST(PlcRtuFramer, BadCrcResynchronisesWithoutWaitingForSilence) {
   Bytes corrupt = with_crc({0x01, 0x03, 0x00, 0x00, 0x00, 0x0A});
   corrupt[7] ^= 0x55;
   const Bytes good = with_crc({0x01, 0x03, 0x00, 0x00, 0x00, 0x01});
   RtuFramer f(kSilence);
   Seen seen;
   push_all(f, corrupt, 1'000'000, seen);
-  push_all(f, good, 1'000'000 + kSilence / 2, seen);  // no gap: still discarding
   EXPECT_EQ(seen.bad_crc, 1);
-  EXPECT_TRUE(seen.frames.empty());
-  push_all(f, good, 1'000'000 + 3 * kSilence, seen);  // after a silence
+  push_all(f, good, 1'000'000 + kSilence / 2, seen);  // no gap: found by the resynchronising scan
   ASSERT_EQ(seen.frames.size(), 1u);
   EXPECT_EQ(seen.frames[0], good);
+  EXPECT_TRUE(f.frame_is_request());
+  push_all(f, good, 1'000'000 + 3 * kSilence, seen);  // and after a silence
+  ASSERT_EQ(seen.frames.size(), 2u);
+  EXPECT_EQ(seen.frames[1], good);
+}
+
+// A bus: the master asks slave 5, slave 5 replies, the master asks us, with
+// no silence the loop could see between them (3.5 characters at 19200 baud
+// is 2 ms, less than the 5 ms the slave waits for).
+TEST(PlcRtuFramer, OtherSlavesRepliesAreSteppedOver) {
+  const Bytes ask5 = with_crc({0x05, 0x03, 0x00, 0x10, 0x00, 0x02});
+  const Bytes reply5 = with_crc({0x05, 0x03, 0x04, 0x12, 0x34, 0x56, 0x78});
+  const Bytes exc5 = with_crc({0x05, 0x83, 0x02});
+  const Bytes write5 = with_crc({0x05, 0x10, 0x00, 0x00, 0x00, 0x02, 0x04, 1, 2, 3, 4});
+  const Bytes write5_reply = with_crc({0x05, 0x10, 0x00, 0x00, 0x00, 0x02});
+  const Bytes ask_us = with_crc({0x11, 0x03, 0x00, 0x00, 0x00, 0x0A});
+  Bytes bus;
+  for (const Bytes* b : {&ask5, &reply5, &ask_us, &ask5, &exc5, &write5, &write5_reply, &ask_us})
+    bus.insert(bus.end(), b->begin(), b->end());
+  RtuFramer f(kSilence);
+  Seen seen;
+  std::vector<bool> request;
+  std::span<const std::uint8_t> in(bus);
+  while (!in.empty()) {
+    const auto r = f.push(in, 1'000'000);
+    in = in.subspan(r.consumed);
+    if (r.event == RtuEvent::frame) {
+      seen.frames.emplace_back(f.frame().begin(), f.frame().end());
+      request.push_back(f.frame_is_request());
+    }
+    if (r.event == RtuEvent::bad_crc) ++seen.bad_crc;
+  }
+  EXPECT_EQ(seen.bad_crc, 0);
+  ASSERT_EQ(seen.frames.size(), 8u);
+  EXPECT_EQ(seen.frames[1], reply5);
+  EXPECT_FALSE(request[1]) << "a reply, never answered";
+  EXPECT_EQ(seen.frames[2], ask_us);
+  EXPECT_TRUE(request[2]);
+  EXPECT_FALSE(request[4]) << "an exception reply";
+  EXPECT_TRUE(request[5]);
+  EXPECT_FALSE(request[6]) << "an FC16 reply";
+  EXPECT_EQ(seen.frames[7], ask_us);
+  EXPECT_TRUE(request[7]);
+}
+
+// Garbage, then a request with no silence between (a master flooding the
+// line): the request is found at its last byte or, when a longer candidate
+// swallowed it, as soon as the line falls silent after it.
+TEST(PlcRtuFramer, ARequestGluedToGarbageIsFound) {
+  const Bytes ask_us = with_crc({0x11, 0x04, 0x00, 0x64, 0x00, 0x02});
+  for (std::uint32_t seed = 1; seed <= 200; ++seed) {
+    Bytes stream;
+    std::uint32_t x = seed;
+    const std::size_t n = 20 + seed % 200;
+    for (std::size_t i = 0; i < n; ++i) {
+      x = x * 1103515245u + 12345u;
+      stream.push_back(static_cast<std::uint8_t>(x >> 16));
+    }
+    stream.insert(stream.end(), ask_us.begin(), ask_us.end());
+    RtuFramer f(kSilence);
+    Seen seen;
+    push_all(f, stream, 1'000'000, seen);
+    if (seen.frames.empty() || seen.frames.back() != ask_us) {  // swallowed by a longer candidate:
+      ASSERT_TRUE(f.buffered()) << "seed " << seed;             // found when the line falls silent
+      ASSERT_EQ(f.at_silence(), RtuEvent::frame) << "seed " << seed;
+      seen.frames.emplace_back(f.frame().begin(), f.frame().end());
+      EXPECT_TRUE(f.frame_is_request());
+    }
+    ASSERT_FALSE(seen.frames.empty()) << "seed " << seed;
+    EXPECT_EQ(seen.frames.back(), ask_us) << "seed " << seed;
+  }
 }
 
 TEST(PlcRtuFramer, APartialFrameIsDroppedAtTheNextSilence) {
