@@ -1,5 +1,6 @@
-# The Debian package: built with cpack, unpacked and checked file by file, and
-# its systemd units checked by systemd-analyze (verify; security score <= 1.5).
+# The Debian package: built with cpack, unpacked and checked file by file, its
+# systemd units checked by systemd-analyze (verify; security score <= 1.5), and
+# the .deb checked by lintian (no error, no warning).
 # Installing it and running the installed daemon needs root and changes the
 # machine: that is installed_package_test.sh, run by scripts/test, not ctest.
 # A sanitizer build is no package anyone installs: the tests are left out there.
@@ -21,3 +22,9 @@ add_test(NAME package.systemd_security
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_check.sh security ${MWD_PACKAGE_TEST_DIR} 1.5)
 set_tests_properties(package.layout package.systemd_verify package.systemd_security PROPERTIES
                      LABELS package TIMEOUT 60 FIXTURES_REQUIRED mwd_package)
+
+# lintian takes about a minute on these machines (it unpacks and inspects the
+# whole .deb); the timeout leaves room for a loaded machine.
+add_test(NAME package.lintian
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lintian_check.sh ${MWD_PACKAGE_TEST_DIR})
+set_tests_properties(package.lintian PROPERTIES LABELS package TIMEOUT 300 FIXTURES_REQUIRED mwd_package)

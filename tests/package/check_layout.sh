@@ -16,6 +16,7 @@ for f in /usr/sbin/mwdd /usr/bin/mwdctl /usr/bin/mwd-sim \
          /usr/lib/sysusers.d/mwdd.conf /usr/lib/modules-load.d/mwdd.conf \
          /lib/udev/rules.d/60-mwdd-serial.rules \
          /usr/share/doc/mwdd/README.md \
+         /usr/share/doc/mwdd/copyright /usr/share/doc/mwdd/changelog.Debian.gz \
          /usr/share/doc/mwdd/examples/80-mwdd-can.network \
          /usr/share/doc/mwdd/examples/61-mwd-tool.rules; do
   has "$f"
@@ -28,8 +29,38 @@ for f in usr/sbin/mwdd usr/bin/mwdctl usr/bin/mwd-sim; do
   check "/$f is a stripped executable" $?
 done
 # Nothing outside the expected trees (a stray /usr/local, /usr/etc or /bin/mwdd).
-stray=$(cd "$root" && find . -type f | grep -Ev '^\./(usr/(s?bin|lib/(sysusers|modules-load)\.d|share/doc/mwdd)|etc/mwdd|lib/(systemd/system|udev/rules\.d))/' || true)
+stray=$(cd "$root" && find . -type f | grep -Ev '^\./(usr/(s?bin|lib/(sysusers|modules-load)\.d|share/(doc/mwdd|man/man[18]|lintian/overrides))|etc/mwdd|lib/(systemd/system|udev/rules\.d))/' || true)
 [ -z "$stray" ]; check "no file outside the expected directories ${stray:+(found: $stray)}" $?
+
+# A manual page for every program (section 8 for /usr/sbin, 1 for /usr/bin),
+# compressed, whose NAME line names the program, and that man(1) formats
+# without a warning.
+for prog in "$root"/usr/sbin/* "$root"/usr/bin/*; do
+  name=$(basename "$prog")
+  case "$prog" in */usr/sbin/*) sec=8 ;; *) sec=1 ;; esac
+  page=$root/usr/share/man/man$sec/$name.$sec.gz
+  gzip -t "$page" 2>/dev/null &&
+    zcat "$page" | sed -n '/^\.SH NAME/{n;p}' | sed 's/\\-/-/g' | grep -q "^$name - "
+  check "man page /usr/share/man/man$sec/$name.$sec.gz (NAME: $name - ...)" $?
+  if command -v man >/dev/null && [ -f "$page" ]; then
+    warnings=$(LC_ALL=C.UTF-8 MANWIDTH=80 man --warnings -E UTF-8 -l -Tutf8 -Z "$page" 2>&1 >/dev/null)
+    [ -z "$warnings" ]; check "man -l $name.$sec formats without warnings${warnings:+: $warnings}" $?
+  fi
+done
+n_pages=$(find "$root/usr/share/man" -name '*.gz' 2>/dev/null | wc -l)
+n_progs=$(find "$root/usr/bin" "$root/usr/sbin" -type f | wc -l)
+[ "$n_pages" -eq "$n_progs" ]; check "as many man pages as programs ($n_pages, $n_progs)" $?
+
+# The machine-readable copyright file and the Debian changelog, whose latest
+# entry is this package's version, signed by the package's maintainer.
+grep -q '^Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/' "$root/usr/share/doc/mwdd/copyright"
+check "copyright is in the machine-readable format (DEP-5)" $?
+version=$(sed -n 's/^Version: //p' "$control/control")
+top=$(zcat "$root/usr/share/doc/mwdd/changelog.Debian.gz" 2>/dev/null | head -1)
+[[ "$top" == "mwdd ($version) "* ]]; check "changelog.Debian.gz's latest entry is $version (${top:-none})" $?
+maint=$(sed -n 's/^Maintainer: //p' "$control/control")
+zcat "$root/usr/share/doc/mwdd/changelog.Debian.gz" 2>/dev/null | grep -m1 '^ -- ' | grep -qF -- " -- $maint  "
+check "the changelog entry is signed by the Maintainer ($maint)" $?
 
 # Control data.
 grep -qx '/etc/mwdd/mwdd.toml' "$control/conffiles" 2>/dev/null; check "/etc/mwdd/mwdd.toml is a conffile" $?
@@ -38,6 +69,15 @@ for s in postinst prerm postrm; do
 done
 grep -q 'systemd-sysusers' "$control/postinst"; check "postinst runs systemd-sysusers" $?
 grep -q '\[ -d /run/systemd/system \]' "$control/postinst"; check "postinst guards systemctl on a running systemd" $?
+# As Debian's helpers write them: units through deb-systemd-helper and
+# deb-systemd-invoke, systemctl only for daemon-reload, the user from sysusers.d.
+grep -q 'deb-systemd-helper update-state' "$control/postinst"; check "postinst records the units with deb-systemd-helper" $?
+grep -q 'deb-systemd-invoke try-restart mwdd.service' "$control/postinst"; check "postinst restarts a running mwdd on upgrade (deb-systemd-invoke)" $?
+grep -q 'deb-systemd-invoke stop mwdd.service mwdd-plc.socket' "$control/prerm"; check "prerm stops the units (deb-systemd-invoke)" $?
+grep -q 'deb-systemd-helper purge' "$control/postrm"; check "postrm purges the units' enablement (deb-systemd-helper)" $?
+calls=$(cat "$control/postinst" "$control/prerm" "$control/postrm" | grep -v '^[[:space:]]*#' | grep -E '(^|;)[[:space:]]*systemctl\b' | grep -v daemon-reload || true)
+[ -z "$calls" ]; check "no maintainer script calls systemctl but for daemon-reload${calls:+: $calls}" $?
+! grep -qE '^[^#]*\badduser\b' "$control/postinst"; check "postinst does not call adduser" $?
 depends=$(sed -n 's/^Depends: //p' "$control/control")
 echo "     Depends: $depends"
 for d in libmodbus5 libsystemd0 libc6 libstdc++6 systemd; do
