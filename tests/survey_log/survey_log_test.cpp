@@ -251,5 +251,25 @@ TEST(SurveyLog, FailedAppendReturnsFalseWithAMessageAndLeavesNoFragment) {
   }
 }
 
+TEST(SurveyLog, NoticesItsFileRemovedOrReplacedAndCarriesItsRecordsOver) {
+  ScratchDir dir;
+  SurveyLog log(dir.str());
+  std::string error;
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(log.append(sample_survey(log.next_id()), error)) << error;
+  EXPECT_FALSE(log.removed());
+  write_bytes(dir.path() / "other", sample_log(1, 7).bytes);
+  std::filesystem::rename(dir.path() / "other", dir.log());  // replaced
+  EXPECT_TRUE(log.removed());
+  std::filesystem::remove(dir.log());  // removed
+  EXPECT_TRUE(log.removed());
+  SurveyLog fresh(dir.str());
+  EXPECT_FALSE(fresh.removed());
+  ASSERT_TRUE(fresh.carry_over(log, error)) << error;
+  EXPECT_EQ(fresh.next_id(), 3u);
+  EXPECT_EQ(read_bytes(dir.log()), sample_log(2).bytes);
+  EXPECT_FALSE(fresh.carry_over(log, error)) << "only into an empty log";
+  EXPECT_EQ(read_bytes(dir.log()), sample_log(2).bytes);
+}
+
 }  // namespace
 }  // namespace mwd::survey_log
