@@ -23,8 +23,11 @@ add_test(NAME package.systemd_security
 set_tests_properties(package.layout package.systemd_verify package.systemd_security PROPERTIES
                      LABELS package TIMEOUT 60 FIXTURES_REQUIRED mwd_package)
 
-# lintian takes about a minute on these machines (it unpacks and inspects the
-# whole .deb); the timeout leaves room for a loaded machine.
+# lintian unpacks and inspects the whole .deb: 7 s on an idle machine of 2
+# cores here, 30-40 s at a load of 12; the timeout leaves room beyond that.
 add_test(NAME package.lintian
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lintian_check.sh ${MWD_PACKAGE_TEST_DIR})
 set_tests_properties(package.lintian PROPERTIES LABELS package TIMEOUT 300 FIXTURES_REQUIRED mwd_package)
+
+# The package installed and run under a real systemd, in a guest (guest/).
+add_subdirectory(guest)
