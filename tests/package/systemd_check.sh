@@ -15,12 +15,12 @@ case $mode in
 verify)
   # A copy of the unpacked package (the other tests keep theirs as unpacked)
   # with what the package relies on from the system: the host's own units
-  # (sysinit.target, network.target, ...) and /bin/kill, which ExecReload=
+  # (sysinit.target, network.target, ...) and /bin/sh, which ExecReload=
   # runs. verify then loads the units from this root and checks every Exec
   # line against a file in it: a binary installed elsewhere is an error.
   vroot=$out/verify-root
   rm -rf "$vroot"; cp -a "$root" "$vroot"
-  mkdir -p "$vroot/bin"; cp /bin/kill "$vroot/bin/kill"
+  mkdir -p "$vroot/bin"; cp -L /bin/sh "$vroot/bin/sh"
   cp -an /lib/systemd/system/. "$vroot/lib/systemd/system/"
   root=$vroot
   log=$out/verify.log

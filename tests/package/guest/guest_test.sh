@@ -1,0 +1,287 @@
+#!/bin/bash
+# Runs inside the systemd guest (systemd_guest.sh boots it; mwdd-guest-test.service
+# starts this as root once multi-user.target is reached). Installs the .deb the
+# host put in SHARE and proves the unit's settings by their effect on the
+# running service. Writes one line per check to SHARE/results.txt ("ok ...",
+# "FAIL ...", "not applied here: ..."), the journal to SHARE/journal.txt, and
+# the exit status to SHARE/guest_rc; the guest then powers off.
+#     guest_test.sh SHARE
+set -u
+share=${1:?usage: guest_test.sh SHARE}
+results=$share/results.txt
+probe="python3 $share/probe.py"
+: >"$results"
+fail=0
+t0=$SECONDS
+# A trace of every command, for when something hangs (the host shows its tail).
+exec 7>"$share/trace.log"; BASH_XTRACEFD=7; PS4='+ [$SECONDS] '; set -x
+# Never hang the guest: after this many seconds the journal is saved and the
+# test fails (the host's own timeout is the last resort).
+( sleep "${MWD_GUEST_DEADLINE:-420}"
+  echo "FAIL the guest checks did not finish within ${MWD_GUEST_DEADLINE:-420} s" >>"$results"
+  journalctl -b --no-pager -o short-monotonic >"$share/journal.txt" 2>&1
+  echo 1 >"$share/guest_rc"; systemctl poweroff --force --force ) &
+say() { echo "$*" | tee -a "$results"; }
+ok() { say "ok   $*"; }
+bad() { say "FAIL $*"; fail=1; }
+check() { if [ "$2" -eq 0 ]; then ok "$1"; else bad "$1"; fi; }
+step() { say "---- [$((SECONDS - t0)) s] $*"; }
+finish() {
+  journalctl -b --no-pager -o short-monotonic >"$share/journal.txt" 2>&1
+  say "guest: $((SECONDS - t0)) s of checks"
+  echo "$fail" >"$share/guest_rc"
+  exit "$fail"
+}
+# Waits up to $1 seconds for the command to succeed.
+wait_for() { local end=$((SECONDS + $1)); shift; while ! "$@"; do [ $SECONDS -lt $end ] || return 1; sleep 0.2; done; }
+prop() { systemctl show -P "$2" "$1"; }
+main_pid() { prop mwdd.service MainPID; }
+status_json() { mwdctl status --socket /run/mwdd/display.sock --json 2>/dev/null; }
+# status_is 'PYTHON EXPRESSION over s': true when the daemon's status satisfies it.
+status_is() { status_json | python3 -c "import json,sys; s=json.load(sys.stdin); sys.exit(0 if ($1) else 1)" 2>/dev/null; }
+status_field() { status_json | python3 -c "import json,sys; s=json.load(sys.stdin); print($1)" 2>/dev/null; }
+mwdd_journal() { journalctl -b -u mwdd.service --no-pager -o cat 2>/dev/null; }
+count_in_journal() { mwdd_journal | grep -c -- "$1"; }
+# A command run inside mwdd.service's cgroup (as root, without the rest of the
+# sandbox): what systemd attaches to that cgroup (the BPF IP and device
+# filters) applies to it as it does to the daemon.
+in_unit_cgroup() {
+  sh -c 'echo $$ >/sys/fs/cgroup/system.slice/mwdd.service/cgroup.procs && exec "$@"' sh "$@"
+}
+unsupported() { journalctl -b --no-pager -o cat | grep -m1 -iE "$1"; }
+
+step "guest: up $(cut -d' ' -f1 /proc/uptime) s, $(uname -sr), $(systemctl --version | head -1), PID 1 is $(cat /proc/1/comm)"
+[ "$(cat /proc/1/comm)" = systemd ] || { bad "PID 1 is systemd"; finish; }
+findmnt -n -o SOURCE,FSTYPE / | grep -q '^/dev/ubda ext4$'
+check "the guest's root is its own image ($(findmnt -n -o SOURCE,FSTYPE /)), not the host's" $?
+
+step "install the package"
+deb=$share/mwdd.deb
+t=$SECONDS
+DEBIAN_FRONTEND=noninteractive dpkg -i "$deb" >"$share/dpkg.log" 2>&1
+rc=$?; [ $rc -eq 0 ] || cat "$share/dpkg.log"
+check "dpkg -i $(dpkg-deb -f "$deb" Package)_$(dpkg-deb -f "$deb" Version) under systemd (exit $rc, $((SECONDS - t)) s)" $rc
+getent passwd mwdd >/dev/null; check "postinst created the user mwdd" $?
+[ -f /lib/systemd/system/mwdd.service ] || { bad "mwdd.service installed"; finish; }
+mwdd_uid=$(id -u mwdd); mwdd_gid=$(id -g mwdd); dialout_gid=$(getent group dialout | cut -d: -f3)
+
+# The guest's test network: loopback only (the guest has no other interface, so
+# nothing can leave it), plus 192.0.2.0/24 (TEST-NET-1) on lo as the
+# "non-loopback" addresses.
+ip addr add 192.0.2.2/24 dev lo
+ip -4 -o addr show | grep -v ' lo ' | grep -q . && bad "the guest has no interface but lo"
+$probe listen 0.0.0.0 10002 >"$share/listener.log" 2>&1 &
+wait_for 5 grep -q listening "$share/listener.log"
+
+# A serial device outside DeviceAllow=: the legacy pty ttyp0 (char major 3,
+# "ttyp" in /proc/devices; the unit allows ttyS, ttyUSB and, as systemd always
+# does, pts). With its master held open it opens like any tty, given the same
+# owner and mode as the pty the daemon does use.
+exec 8<>/dev/ptyp0
+chgrp dialout /dev/ttyp0 && chmod 0660 /dev/ttyp0
+say "     $(ls -l /dev/ttyp0)"
+# The unit's user and groups (User=, Group=, SupplementaryGroups=dialout).
+control=$(setpriv --reuid=mwdd --regid=mwdd --groups="$dialout_gid,$mwdd_gid" -- $probe open /dev/ttyp0)
+[ "$control" = opened ]
+check "control: user mwdd (group dialout) opens /dev/ttyp0 outside the unit ($control)" $?
+
+cat >/etc/mwdd/mwdd.toml <<EOF
+# The guest test's configuration: the tool on a pty, the PLC's RTU slave on a
+# device outside DeviceAllow=, WITS on all addresses (IPAddressDeny= applies).
+[link]
+kind = "rtu"
+[rtu]
+device = "/run/mwd-sim/tool.pty"
+baud = 115200
+parity = "E"
+poll_rate_hz = 20
+[reference]
+mode = "sweep-mean"
+[display]
+socket = "/run/mwdd/display.sock"
+mode = "0660"
+group = "mwdd"
+[state]
+directory = "/var/lib/mwdd"
+min_interval_s = 0
+max_interval_s = 0
+[plc]
+enabled = true
+[plc_rtu]
+enabled = true
+device = "/dev/ttyp0"
+[wits]
+enabled = true
+bind = "0.0.0.0"
+port = 10001
+[log]
+level = "info"
+EOF
+/usr/sbin/mwdd --check-config --config /etc/mwdd/mwdd.toml >/dev/null
+check "the guest configuration passes --check-config" $?
+
+step "systemctl start mwdd (before the tool is there)"
+systemctl start mwdd.service
+rc=$?
+check "systemctl start mwdd (exit $rc)" $rc
+[ "$(prop mwdd.service ActiveState)" = active ] || { bad "mwdd.service active"; systemctl status mwdd --no-pager; finish; }
+pid=$(main_pid)
+st=/proc/$pid/status
+grep -E '^(Uid|Gid|Groups|Seccomp|NoNewPrivs|CapEff|CapBnd):' "$st" | sed 's/^/     /' | tee -a "$results"
+awk -v u="$mwdd_uid" '/^Uid:/ { exit !($2 == u && $3 == u && $4 == u && $5 == u) }' "$st"
+check "the daemon (PID $pid) runs as user mwdd (uid $mwdd_uid: real, effective, saved, fs)" $?
+awk -v g="$dialout_gid" '/^Groups:/ { for (i = 2; i <= NF; i++) if ($i == g) f = 1 } END { exit !f }' "$st"
+check "its supplementary groups include dialout ($dialout_gid)" $?
+grep -q '^Seccomp:[[:space:]]*2$' "$st"; check "/proc/$pid/status shows Seccomp: 2 (a filter)" $?
+grep -q '^NoNewPrivs:[[:space:]]*1$' "$st"; check "NoNewPrivs: 1" $?
+grep -q '^CapEff:[[:space:]]*0*$' "$st" && grep -q '^CapBnd:[[:space:]]*0*$' "$st"
+check "no capabilities (CapEff and CapBnd 0)" $?
+systemctl is-active -q mwdd-plc.socket; check "mwdd-plc.socket is active alongside" $?
+
+step "the tool on a pty passed in"
+install -d -m 0755 /run/mwd-sim
+mwd-sim rtu --pty /run/mwd-sim/tool.pty --baud 115200 >"$share/sim.log" 2>&1 &
+sim_pid=$!
+wait_for 10 test -e /run/mwd-sim/tool.pty
+pts=$(readlink -f /run/mwd-sim/tool.pty)
+chgrp dialout "$pts" && chmod 0660 "$pts"
+check "mwd-sim made its pty ($pts, now root:dialout 0660, as udev makes a serial adapter)" $?
+wait_for 30 status_is 's["link"]["state"] == "up" and s["frames"] > 0'
+check "the daemon opened the pty (DeviceAllow= lets pts through): link up, $(status_field 's["frames"]') frames" $?
+
+step "a device outside DeviceAllow="
+wait_for 15 sh -c 'journalctl -b -u mwdd.service --no-pager -o cat | grep -q "plc_rtu: cannot open /dev/ttyp0"'
+line=$(mwdd_journal | grep -m1 "plc_rtu: cannot open /dev/ttyp0")
+if echo "$line" | grep -q 'Operation not permitted'; then
+  ok "the daemon cannot open /dev/ttyp0: \"$line\" (EPERM is the device filter; DAC would say EACCES)"
+elif why=$(unsupported 'device (control|policy|access).*not supported|BPF device'); then
+  say "not applied here: DeviceAllow=/DevicePolicy= (systemd: $why)"
+else
+  bad "the daemon's open of /dev/ttyp0 is refused with EPERM (journal: ${line:-nothing})"
+fi
+res=$(in_unit_cgroup $probe open /dev/ttyp0)
+[ "$res" = "errno EPERM" ]
+check "a process in mwdd.service's cgroup, as root, cannot open /dev/ttyp0 either ($res)" $?
+res=$(in_unit_cgroup $probe open /dev/null)
+[ "$res" = opened ]; check "... but opens /dev/null, which systemd always allows ($res)" $?
+
+step "IP: loopback only"
+res=$($probe udp 192.0.2.1 10003)
+[ "$res" = sent ]; check "control: outside the unit, a UDP datagram to 192.0.2.1 is sent ($res)" $?
+res=$($probe connect 192.0.2.1 10002)
+[ "$res" = connected ]; check "control: outside the unit, a TCP connect to 192.0.2.1:10002 succeeds ($res)" $?
+res=$(in_unit_cgroup $probe udp 192.0.2.1 10003)
+res_tcp=$(in_unit_cgroup $probe connect 192.0.2.1 10002 --timeout 3)
+if [ "$res" = "errno EPERM" ] && [ "$res_tcp" = timeout ]; then
+  ok "in mwdd.service's cgroup, traffic to 192.0.2.1 is refused before it leaves: a datagram fails with $res, a TCP connect never completes ($res_tcp: the SYN is dropped; TCP retries it, so connect() gets no error)"
+elif why=$(unsupported 'BPF firewalling not supported|firewall.*not supported'); then
+  say "not applied here: IPAddressDeny=/IPAddressAllow= (systemd: $why)"
+else
+  bad "in mwdd.service's cgroup traffic to 192.0.2.1 is refused (UDP: $res, TCP: $res_tcp)"
+fi
+res=$(in_unit_cgroup $probe connect 127.0.0.1 10002)
+[ "$res" = connected ]; check "... and one to 127.0.0.1:10002 succeeds (IPAddressAllow=localhost: $res)" $?
+res=$($probe connect 127.0.0.1 10001 --read)
+case $res in "connected read "[1-9]*) true ;; *) false ;; esac
+check "the daemon's own WITS port 10001 (bound to 0.0.0.0) serves a client from 127.0.0.1 ($res)" $?
+res=$($probe connect 192.0.2.2 10001 --source 192.0.2.2 --timeout 2)
+res_control=$($probe connect 192.0.2.2 10002 --source 192.0.2.2 --timeout 2)
+[ "$res" = timeout ] && [ "$res_control" = connected ]
+check "... but not one from 192.0.2.2 ($res; the same from 192.0.2.2 to a listener outside the unit: $res_control)" $?
+
+step "the fit, saved"
+wait_for 60 status_is 's["has_fit"] and s["fits"] > 0'
+check "the daemon refits after a full rotation ($(status_field 's["fits"]') fits)" $?
+wait_for 10 test -s /var/lib/mwdd/fit.json
+check "the fit is saved in /var/lib/mwdd (StateDirectory=)" $?
+
+step "SIGSTOP: the watchdog"
+old=$(main_pid); restarts=$(prop mwdd.service NRestarts)
+kill -STOP "$old"; t=$SECONDS
+# Its last WATCHDOG=1 was at most WatchdogSec/2 = 5 s before the SIGSTOP.
+sleep 4
+[ "$(main_pid)" = "$old" ] && grep -q '^State:[[:space:]]*T' "/proc/$old/status"
+check "the daemon is stopped (state T), still PID $old after 4 s" $?
+wait_for 40 sh -c "p=\$(systemctl show -P MainPID mwdd.service); [ \"\$p\" != 0 ] && [ \"\$p\" != $old ] && [ \"\$(systemctl show -P ActiveState mwdd.service)\" = active ]"
+new=$(main_pid)
+check "systemd killed and restarted it (PID $old -> $new, $((SECONDS - t)) s after the SIGSTOP)" $?
+[ "$(prop mwdd.service NRestarts)" -gt "$restarts" ]; check "NRestarts counts it ($(prop mwdd.service NRestarts))" $?
+mwdd_journal >/dev/null
+journalctl -b -u mwdd.service --no-pager -o cat | grep -m1 -i 'watchdog timeout' | tee -a "$results" | grep -q .
+check "the journal says why: a watchdog timeout" $?
+[ ! -d "/proc/$old" ]; check "the stopped process is gone" $?
+wait_for 10 status_is 's["has_fit"]'
+restored=$(status_field 's["has_fit"], s["fits"]')
+status_is 's["has_fit"] and s["fits"] == 0'
+check "the fit is back at once, restored from the state directory, not refitted (has_fit, fits: $restored)" $?
+mwdd_journal | grep -q "restored fit"; check "the journal says: restored fit" $?
+
+step "mwdd-plc.socket: activation on port 502"
+systemctl stop mwdd.service
+[ "$(prop mwdd.service ActiveState)" = inactive ]; check "mwdd.service stopped" $?
+systemctl is-active -q mwdd-plc.socket; check "mwdd-plc.socket still listens" $?
+grep -q ':01F6 00000000:0000 0A' /proc/net/tcp; check "127.0.0.1:502 is listening (held by systemd)" $?
+res=$($probe modbus 127.0.0.1 502 --timeout 30)
+echo "$res" | grep -qE '^regs ([0-9]+ ){3}1 '
+check "a Modbus-TCP read on 127.0.0.1:502 starts the service and is answered by it (map version 1: $res)" $?
+[ "$(prop mwdd.service ActiveState)" = active ]; check "mwdd.service active again, started by the connection" $?
+! grep -q ':05DE 00000000:0000 0A' /proc/net/tcp
+check "the daemon uses the socket passed in: it has not bound its own port 1502" $?
+
+step "systemctl reload"
+pid=$(main_pid); n=$(count_in_journal "reloaded /etc/mwdd/mwdd.toml")
+timeout 60 systemctl reload mwdd.service; rc=$?
+check "systemctl reload mwdd (exit $rc)" $rc
+[ $rc -eq 0 ] || journalctl -b -u mwdd.service --no-pager -o cat | grep -iE 'reload|kill' | tail -n 5 | sed 's/^/     /' | tee -a "$results"
+wait_for 10 sh -c "[ \$(journalctl -b -u mwdd.service --no-pager -o cat | grep -c 'reloaded /etc/mwdd/mwdd.toml') -gt $n ]"
+check "the daemon re-read its configuration (journal: reloaded /etc/mwdd/mwdd.toml)" $?
+[ "$(main_pid)" = "$pid" ] && [ "$(prop mwdd.service ActiveState)" = active ]
+check "same process (PID $pid), still active" $?
+sed -i 's/^level = "info"/level = "error"/' /etc/mwdd/mwdd.toml
+n=$(count_in_journal "reloaded /etc/mwdd/mwdd.toml")
+timeout 60 systemctl reload mwdd.service && sleep 2 &&
+  [ "$(count_in_journal "reloaded /etc/mwdd/mwdd.toml")" -eq "$n" ]
+check "after a reload with [log] level = \"error\", its notice is no longer logged (the level is applied)" $?
+echo 'this is not TOML' >>/etc/mwdd/mwdd.toml
+timeout 60 systemctl reload mwdd.service
+wait_for 10 sh -c 'journalctl -b -u mwdd.service --no-pager -o cat | grep -q "reload refused"'
+check "a broken configuration is refused on reload (journal: reload refused)" $?
+[ "$(main_pid)" = "$pid" ]; check "... and the daemon keeps running (PID $pid)" $?
+sed -i -e '/^this is not TOML$/d' -e 's/^level = "error"/level = "info"/' /etc/mwdd/mwdd.toml
+timeout 60 systemctl reload mwdd.service
+
+step "journald: the priorities"
+journalctl -b -u mwdd.service -o json --no-pager >"$share/mwdd-journal.json"
+python3 - "$share/mwdd-journal.json" >>"$results" <<'PY'
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+own = [e for e in lines if e.get("SYSLOG_IDENTIFIER") == "mwdd"]
+expect = [("plc_rtu: cannot open /dev/ttyp0", "3"), ("reload refused", "3"),
+          ("; retrying", "4"), (" started: ", "5"), ("restored fit", "5"), ("reloaded /etc/mwdd", "5")]
+bad = 0
+for text, prio in expect:
+    found = [e for e in own if text in e.get("MESSAGE", "")]
+    got = sorted({e.get("PRIORITY") for e in found})
+    if found and got == [prio]:
+        print("ok   journal: \"%s\" at priority %s" % (text, prio))
+    else:
+        print("FAIL journal: \"%s\" at priority %s (found %d, priorities %s)" % (text, prio, len(found), got))
+        bad = 1
+raw = [e["MESSAGE"] for e in own if isinstance(e.get("MESSAGE"), str) and e["MESSAGE"][:1] == "<"]
+if raw:
+    print("FAIL journal: %d lines with the <N> prefix left in, e.g. %s" % (len(raw), raw[0]))
+    bad = 1
+else:
+    print("ok   journal: %d lines from mwdd, none with the <N> prefix left in; priorities %s"
+          % (len(own), " ".join(sorted({e.get("PRIORITY", "?") for e in own}))))
+sys.exit(bad)
+PY
+[ $? -eq 0 ] || fail=1
+grep '^FAIL journal' "$results" >&2
+
+step "stop"
+timeout 60 systemctl stop mwdd.service mwdd-plc.socket
+[ "$(prop mwdd.service ActiveState)" = inactive ]; check "systemctl stop mwdd" $?
+mwdd_journal | grep -q "mwdd stopped"; check "it stopped cleanly (journal: mwdd stopped)" $?
+kill "$sim_pid" 2>/dev/null
+finish
