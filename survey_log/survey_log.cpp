@@ -268,7 +268,7 @@ bool SurveyLog::removed() const noexcept {
   struct stat open_st {}, path_st {};
   if (::fstat(fd_, &open_st) != 0) return true;
   if (open_st.st_nlink == 0) return true;
-  if (::stat(path_.c_str(), &path_st) != 0) return true;  // ENOENT, or the directory is gone
+  if (::stat(path_.c_str(), &path_st) != 0) return errno == ENOENT || errno == ENOTDIR;  // else: cannot tell
   return path_st.st_dev != open_st.st_dev || path_st.st_ino != open_st.st_ino;
 }
 
