@@ -49,6 +49,25 @@ if [ -n "$stale" ]; then
   printf '%s\n' "$stale" | sed 's/^/       /'
   fail=1
 fi
+# The overrides themselves: each has its reason in a comment right above it,
+# and none hides an error (the errors this package had, no-copyright-file,
+# no-changelog and bogus-mail-host, above all).
+overrides=$out/root/usr/share/lintian/overrides/mwdd
+if [ -f "$overrides" ]; then
+  prev=""
+  while IFS= read -r line; do
+    case "$line" in
+      '#'*|'') ;;
+      *)
+        tag=$(sed -E 's/^[^:]+: *//; s/[[:space:]].*//' <<<"$line")
+        severity=$(sed -n 's/^Severity: //p' /usr/share/lintian/tags/*/"$tag".tag 2>/dev/null | head -1)
+        [ "$severity" != error ] || { echo "FAIL override of an error ($tag): $line"; fail=1; }
+        [[ "$prev" == '#'* ]] || { echo "FAIL override without its reason in a comment above it: $line"; fail=1; }
+        ;;
+    esac
+    prev=$line
+  done <"$overrides"
+fi
 if printf '%s\n' "$report" | grep -q '^O: '; then
   echo "     overridden (reasons in /usr/share/lintian/overrides/mwdd):"
   printf '%s\n' "$report" | grep '^O: ' | sed 's/^/       /'
