@@ -143,16 +143,32 @@ def sh(*cmd):
 
 
 def fill(path):
-    """Fills the file system holding path with one file; returns the file."""
+    """Fills the file system holding path with one file; returns the file. Filled
+    twice: a fit write that fails while the first fill ends frees its pages."""
     filler = os.path.join(path, "filler")
-    with open(filler, "wb", buffering=0) as f:
-        try:
-            while True:
-                f.write(b"\0" * 4096)
-        except OSError as e:
-            if e.errno != errno.ENOSPC:
-                raise
+    with open(filler, "ab", buffering=0) as f:
+        for _ in range(2):
+            try:
+                while True:
+                    f.write(b"\0" * 4096)
+            except OSError as e:
+                if e.errno != errno.ENOSPC:
+                    raise
+            time.sleep(0.3)
     return filler
+
+
+def remove_tree(path):
+    """rm -r while mwdd may be writing a file into it (then rmdir finds it not empty)."""
+    for _ in range(20):
+        try:
+            shutil.rmtree(path)
+            return
+        except FileNotFoundError:
+            return
+        except OSError:
+            time.sleep(0.05)
+    shutil.rmtree(path)
 
 
 def check_keeps_serving(t, run, what, seconds=2.0 * RETRY_S + 2.0):
@@ -331,7 +347,7 @@ def fault_removed(t, mwdd):
         a = run.survey()
         t.check("removed: a survey before is logged", a is not None and a["logged"], str(a))
         run.set_mark()
-        shutil.rmtree(d.state)
+        remove_tree(d.state)
         t.check("removed: the directory is created again", run.wait_journal(5, "was removed while mwdd ran", 4.0)
                 and os.path.isdir(d.state), run.journal()[-600:])
         ids, clean = log_ids(d.state)
