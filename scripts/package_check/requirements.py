@@ -177,6 +177,21 @@ def scan_python_source(source: str, where: str, req: Requirements, local: set[st
             req.add("python", stmt, f"{where}:{node.lineno}")
         elif isinstance(node, ast.Call):
             scan_python_call(node, where, req)
+        elif isinstance(node, (ast.List, ast.Tuple)) and len(node.elts) >= 2:
+            # A command line built before it is run: ["prlimit", "--fsize=1", "--"] + cmd.
+            # Only lists that look like one: the second word is an option.
+            first, second = node.elts[0], node.elts[1]
+            if isinstance(second, ast.JoinedStr) and second.values:
+                second = second.values[0]
+            option_next = (isinstance(second, ast.Constant) and isinstance(second.value, str)
+                           and second.value.startswith("-"))
+            if isinstance(first, ast.Constant) and isinstance(first.value, str) and option_next:
+                add_program_word(first.value, f"{where}:{node.lineno}", req)
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+            # An absolute path to a file that a Debian package installs (a
+            # library to preload, a helper): it must be in the tree too.
+            if re.match(r"^/(usr|lib|bin|sbin|etc)/[\w.+/-]+$", node.value):
+                add_program_word(node.value, f"{where}:{node.lineno}", req)
 
 
 def scan_python_call(node: ast.Call, where: str, req: Requirements) -> None:
@@ -329,8 +344,8 @@ def debian_owner(path: str) -> str | None:
                 _owners.setdefault(line, pkg)
     candidates = [path, os.path.realpath(path)]
     for c in list(candidates):
-        for a, b in (("/usr/bin/", "/bin/"), ("/usr/sbin/", "/sbin/"),
-                     ("/bin/", "/usr/bin/"), ("/sbin/", "/usr/sbin/")):
+        for a, b in (("/usr/bin/", "/bin/"), ("/usr/sbin/", "/sbin/"), ("/usr/lib/", "/lib/"),
+                     ("/bin/", "/usr/bin/"), ("/sbin/", "/usr/sbin/"), ("/lib/", "/usr/lib/")):
             if c.startswith(a):
                 candidates.append(b + c[len(a):])
     for c in candidates:

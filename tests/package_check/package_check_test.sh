@@ -36,6 +36,9 @@ except ImportError:
     optional_fancy_module = None
 import subprocess
 subprocess.run(["socat", "-V"])
+wrapper = ["prlimit", f"--fsize={1024}", "--"]
+words = ["watch", "status"]
+preload = "/usr/lib/x86_64-linux-gnu/libc.so.6"
 PY
 cat >"$fake/tests/b_test.sh" <<'SH'
 #!/bin/bash
@@ -63,6 +66,9 @@ expect "program after a pipe" has program grep
 expect "program inside \$( )" has program tr
 expect "prefix command itself" has program timeout
 expect_not() { ! "$@"; }
+expect "command list built before it is run" has program prlimit
+expect "a list of words is no command" expect_not has program watch
+expect "absolute path of a Debian file" has path /usr/lib/x86_64-linux-gnu/libc.so.6
 expect "own module left out" expect_not has python 'from helper_mod import X'
 expect "ImportError-guarded import left out" expect_not has python 'import optional_fancy_module'
 expect "shell function left out" expect_not grep -q local_fn <<<"$out"
