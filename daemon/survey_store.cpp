@@ -52,7 +52,7 @@ bool SurveyStore::try_open(std::int64_t mono_ns, std::string& error) {
       if (fresh.size() == 0) {
         if (!fresh.carry_over(*log_, error)) return false;
         usable("the survey log " + log_->path() + " was removed while mwdd ran; created it again with the " +
-               std::to_string(log_->size()) + " bytes of surveys mwdd still held, the next is " +
+               "surveys mwdd still held (" + std::to_string(log_->size()) + " bytes), the next is " +
                std::to_string(fresh.next_id()));
       } else {
         usable("the survey log " + log_->path() + " was replaced while mwdd ran; appending to the new file (" +
@@ -112,22 +112,17 @@ bool SurveyStore::append(StationSurvey& s, std::int64_t mono_ns, std::string& er
 }
 
 void SurveyStore::failed(const std::string& error) {
-  if (failing_ && error == last_error_) return;  // said once
-  if (!failing_)
-    log::limited(log::Level::error, kCause,
-                 "survey log unusable: " + error +
-                     "; mwdd goes on surveying and serving, refuses each survey it cannot log "
-                     "(STATION \"logged\":false), and tries again every few seconds");
-  else
-    log::limited(log::Level::error, kCause, "survey log still unusable: " + error);
+  if (failing_) return;  // said once; each refused survey has its own line (the caller's)
   failing_ = true;
-  last_error_ = error;
+  log::limited(log::Level::error, kCause,
+               "survey log unusable: " + error +
+                   "; mwdd goes on surveying and serving, refuses each survey it cannot log "
+                   "(STATION \"logged\":false), and tries again every few seconds");
 }
 
 void SurveyStore::usable(const std::string& how) {
   log::limited(log::Level::notice, kCause, how);
   failing_ = false;
-  last_error_.clear();
 }
 
 }  // namespace mwd::daemon

@@ -57,7 +57,6 @@ class SurveyStore {
   std::uint64_t next_id_ = 1;  // kept when the log is not open, so ids are never reused
   std::int64_t last_try_ns_ = 0;
   bool failing_ = false;
-  std::string last_error_;
   std::uint64_t refused_ = 0;
 };
 

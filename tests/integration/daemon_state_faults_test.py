@@ -384,7 +384,7 @@ def fault_removed(t, mwdd):
         t.check("removed, cannot be created: saving the fit failing is said once",
                 len(run.lines_with(3, "cannot save the fit")) == 1, run.journal()[-800:])
         t.check("removed, cannot be created: the unusable log is said once",
-                len(run.lines_with(3, "survey log unusable")) + len(run.lines_with(3, "survey log still")) <= 2,
+                len(run.lines_with(3, "survey log unusable")) == 1,
                 run.journal()[-800:])
         os.unlink(d.state)
         t.check("removed, cannot be created: once it can, the log is created again",
