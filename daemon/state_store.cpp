@@ -1,7 +1,5 @@
 #include "daemon/state_store.hpp"
 
-#include "daemon/state_directory.hpp"
-
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -11,6 +9,8 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+
+#include "daemon/state_directory.hpp"
 
 namespace mwd::daemon {
 

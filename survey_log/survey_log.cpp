@@ -130,7 +130,7 @@ SurveyLog::SurveyLog(const std::string& directory)
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       if (errno == EWOULDBLOCK)
         throw SurveyLogInUse("survey log " + path_ +
-                                 " is in use by another process (another mwdd on this state directory?)");
+                             " is in use by another process (another mwdd on this state directory?)");
       throw_errno("cannot lock survey log", path_);
     }
     if (::fstat(fd_, &st) != 0) throw_errno("cannot stat survey log", path_);
