@@ -79,7 +79,17 @@ class Plc(threading.Thread):
     def __init__(self, port):
         super().__init__(daemon=True)
         self.port = port
-        self.s = connect_from("127.0.0.1", port)
+        # mwdd listens once it is up; if another test's socket took the free port
+        # meanwhile, it retries the bind every 5 s.
+        end = time.monotonic() + 12.0
+        while True:
+            try:
+                self.s = connect_from("127.0.0.1", port)
+                break
+            except ConnectionRefusedError:
+                if time.monotonic() > end:
+                    raise
+                time.sleep(0.1)
         self.lock = threading.Lock()
         self.running = True
         self.reset()
@@ -114,12 +124,11 @@ class Plc(threading.Thread):
     def run(self):
         next_t = time.monotonic()
         while self.running:
-            with self.lock:
-                self.asked += 1
             try:
                 took, regs = self.read_once()
                 ok = took <= REPLY_S
-                with self.lock:
+                with self.lock:  # a read is counted once it is over, answered or not
+                    self.asked += 1
                     self.answered += ok
                     self.worst = max(self.worst, took)
                     self.regs = regs
@@ -127,6 +136,7 @@ class Plc(threading.Thread):
                         self.misses.append(f"{took:.2f} s")
             except Exception as e:  # noqa: BLE001 - a miss, whatever the cause
                 with self.lock:
+                    self.asked += 1
                     self.misses.append(repr(e))
                 if self.s is not None:
                     self.s.close()
