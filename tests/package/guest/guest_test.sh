@@ -21,7 +21,7 @@ exec 7>"$share/trace.log"; BASH_XTRACEFD=7; PS4='+ [$SECONDS] '; set -x
   echo "FAIL the guest checks did not finish within ${MWD_GUEST_DEADLINE:-420} s" >>"$results"
   journalctl -b --no-pager -o short-monotonic >"$share/journal.txt" 2>&1
   echo 1 >"$share/guest_rc"; systemctl poweroff --force --force ) &
-say() { echo "$*" | tee -a "$results"; }
+say() { printf '%s\n' "$*" >>"$results"; printf '%s\n' "$*"; }
 ok() { say "ok   $*"; }
 bad() { say "FAIL $*"; fail=1; }
 check() { if [ "$2" -eq 0 ]; then ok "$1"; else bad "$1"; fi; }
@@ -198,23 +198,27 @@ check "the fit is saved in /var/lib/mwdd (StateDirectory=)" $?
 step "SIGSTOP: the watchdog"
 old=$(main_pid); restarts=$(prop mwdd.service NRestarts)
 kill -STOP "$old"; t=$SECONDS
-# Its last WATCHDOG=1 was at most WatchdogSec/2 = 5 s before the SIGSTOP.
-sleep 4
-[ "$(main_pid)" = "$old" ] && grep -q '^State:[[:space:]]*T' "/proc/$old/status"
-check "the daemon is stopped (state T), still PID $old after 4 s" $?
+sleep 0.5
+grep -q '^State:[[:space:]]*T' "/proc/$old/status"
+check "the daemon (PID $old) is stopped: $(grep '^State:' "/proc/$old/status")" $?
+# The fit it saved last (it writes no more while stopped): fit.json is JSON
+# and a final "#crc32=" line.
+saved=$(python3 -c 'import json,sys; t=open(sys.argv[1]).read(); print(json.loads(t[:t.rindex("#crc32=")])["fit"]["id"])' \
+        /var/lib/mwdd/fit.json)
 wait_for 40 sh -c "p=\$(systemctl show -P MainPID mwdd.service); [ \"\$p\" != 0 ] && [ \"\$p\" != $old ] && [ \"\$(systemctl show -P ActiveState mwdd.service)\" = active ]"
 new=$(main_pid)
 check "systemd killed and restarted it (PID $old -> $new, $((SECONDS - t)) s after the SIGSTOP)" $?
 [ "$(prop mwdd.service NRestarts)" -gt "$restarts" ]; check "NRestarts counts it ($(prop mwdd.service NRestarts))" $?
-mwdd_journal >/dev/null
-journalctl -b -u mwdd.service --no-pager -o cat | grep -m1 -i 'watchdog timeout' | tee -a "$results" | grep -q .
-check "the journal says why: a watchdog timeout" $?
+why=$(journalctl -b -u mwdd.service --no-pager -o cat | grep -E -m2 "Watchdog timeout|Killing process $old .*SIGABRT" | paste -sd' ')
+case $why in *"Watchdog timeout"*"Killing process $old"*) true ;; *) false ;; esac
+check "the journal says systemd did it: \"$why\"" $?
 [ ! -d "/proc/$old" ]; check "the stopped process is gone" $?
-wait_for 10 status_is 's["has_fit"]'
-restored=$(status_field 's["has_fit"], s["fits"]')
-status_is 's["has_fit"] and s["fits"] == 0'
-check "the fit is back at once, restored from the state directory, not refitted (has_fit, fits: $restored)" $?
-mwdd_journal | grep -q "restored fit"; check "the journal says: restored fit" $?
+restored_line() { journalctl -b _PID="$new" --no-pager -o cat | grep -m1 "restored fit"; }
+wait_for 10 restored_line >/dev/null
+line=$(restored_line)
+[ -n "$saved" ] && [ "$line" = "restored fit $saved from /var/lib/mwdd/fit.json" ]
+check "the new process restored the saved fit $saved: \"$line\"" $?
+wait_for 10 status_is 's["has_fit"]'; check "... and reports it (has_fit)" $?
 
 step "mwdd-plc.socket: activation on port 502"
 systemctl stop mwdd.service
