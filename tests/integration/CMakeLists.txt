@@ -45,11 +45,8 @@ add_test(NAME integration.daemon_state_faults
                  --mwdd $<TARGET_FILE:mwdd>)
 set_tests_properties(integration.daemon_state_faults PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
 
-# The wall clock stepped back an hour and forward a day for mwdd alone
-# (libfaketime by LD_PRELOAD, which the ASan runtime refuses to follow).
-if(NOT MWD_SANITIZE)
-  add_test(NAME integration.daemon_clock_jump
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_clock_jump_test.py
-                   --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl>)
-  set_tests_properties(integration.daemon_clock_jump PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
-endif()
+# The wall clock stepped back an hour and forward a day for mwdd alone (libfaketime).
+add_test(NAME integration.daemon_clock_jump
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_clock_jump_test.py
+                 --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl>)
+set_tests_properties(integration.daemon_clock_jump PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)

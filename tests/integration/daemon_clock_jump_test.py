@@ -74,7 +74,9 @@ def main():
     with open(stamp, "w") as f:
         f.write("+0\n")
     fake_env = {"LD_PRELOAD": lib, "FAKETIME_TIMESTAMP_FILE": stamp, "FAKETIME_NO_CACHE": "1",
-                "FAKETIME_DONT_FAKE_MONOTONIC": "1"}
+                "FAKETIME_DONT_FAKE_MONOTONIC": "1",
+                # An ASan build refuses to run with another library preloaded before its runtime.
+                "ASAN_OPTIONS": ":".join(filter(None, [os.environ.get("ASAN_OPTIONS"), "verify_asan_link_order=0"]))}
     saved_env = dict(os.environ)
     os.environ.update(fake_env)  # inherited by mwdd only: it is the one process started meanwhile
     try:
