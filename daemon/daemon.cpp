@@ -147,6 +147,9 @@ class Daemon {
     s.clients = display_.clients();
     s.clients_dropped = display_.clients_dropped();
     s.bad_commands = display_.bad_commands();
+    s.state_writable = !store_.failing() && !surveys_.failing();
+    s.fit_save_errors = store_.write_errors();
+    s.surveys_refused = surveys_.refused();
     return s;
   }
 
@@ -231,10 +234,11 @@ class Daemon {
     const std::size_t n = format_status(s, buf, sizeof buf);
     display_.broadcast(std::string_view(buf, n));
     display_.flush();
-    char st[160];
-    std::snprintf(st, sizeof st, "STATUS=link %s, %llu frames, fit %s", drivers::to_string(s.link_state),
+    char st[224];
+    std::snprintf(st, sizeof st, "STATUS=link %s, %llu frames, fit %s%s", drivers::to_string(s.link_state),
                   static_cast<unsigned long long>(s.frames_processed),
-                  !s.has_fit ? "none" : (s.fit_stale ? "stale" : "active"));
+                  !s.has_fit ? "none" : (s.fit_stale ? "stale" : "active"),
+                  s.state_writable ? "" : ", state directory NOT WRITABLE (see the journal)");
     sd_notify(0, st);
   }
 

@@ -194,6 +194,8 @@ std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noe
       .field("sectors_filled", s.sectors_filled).field("sectors", s.sectors)
       .field("clients", s.clients).field("clients_dropped", s.clients_dropped)
       .field("bad_commands", s.bad_commands);
+  w.object("state").field("writable", s.state_writable).field("fit_save_errors", s.fit_save_errors)
+      .field("surveys_refused", s.surveys_refused).end();
   w.end();
   return w.finish_line();
 }

@@ -49,6 +49,10 @@ struct StatusReport {
   bool fit_stale = false;
   int sectors_filled = 0;
   int sectors = 0;
+  // The state directory: false while saving the fit or the survey log fails.
+  bool state_writable = true;
+  std::uint64_t fit_save_errors = 0;  // failed attempts to save the fit
+  std::uint64_t surveys_refused = 0;  // station surveys not logged
 };
 
 // Extra survey flags decided outside the core.

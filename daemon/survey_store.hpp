@@ -44,6 +44,8 @@ class SurveyStore {
   bool is_open() const noexcept { return log_.has_value(); }
   std::uint64_t next_id() const noexcept { return log_ ? log_->next_id() : next_id_; }
   std::uint64_t refused() const noexcept { return refused_; }
+  // The log is not usable now (cleared by the next append or reopen that works).
+  bool failing() const noexcept { return failing_; }
   std::string path() const;
 
  private:

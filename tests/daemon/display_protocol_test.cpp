@@ -137,6 +137,13 @@ TEST(DisplayProtocol, StatusAndErrorLinesParse) {
   const json st = json::parse(std::string_view(buf, format_status(s, buf, sizeof buf)));
   EXPECT_EQ(st["class"], "STATUS");
   EXPECT_EQ(st["link"]["crc_errors"], 3);
+  EXPECT_EQ(st["state"]["writable"], true);
+  s.state_writable = false;
+  s.surveys_refused = 2;
+  s.link_error.assign(200, 'e');  // a long link error leaves room for the rest
+  const json bad = json::parse(std::string_view(buf, format_status(s, buf, sizeof buf)));
+  EXPECT_EQ(bad["state"]["writable"], false);
+  EXPECT_EQ(bad["state"]["surveys_refused"], 2);
   const json e = json::parse(std::string_view(buf, format_error("bad command", "not valid JSON", buf, sizeof buf)));
   EXPECT_EQ(e["class"], "ERROR");
 }

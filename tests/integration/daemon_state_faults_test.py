@@ -171,12 +171,21 @@ def remove_tree(path):
     shutil.rmtree(path)
 
 
-def check_keeps_serving(t, run, what, seconds=2.0 * RETRY_S + 2.0):
+def check_keeps_serving(t, run, what, seconds=2.0 * RETRY_S + 2.0, writable=False):
     surveys, fits, st = run.serve(seconds)
     t.check(f"{what}: mwdd keeps serving SURVEY lines ({surveys} in {seconds:.0f} s)", surveys >= 10 * seconds)
     t.check(f"{what}: and refitting ({fits} fits accepted)", fits >= 2)
     t.check(f"{what}: and answering status", st is not None and st["frames"] > 0, str(st))
+    t.check(f"{what}: STATUS says the state directory is {'' if writable else 'not '}writable",
+            st is not None and st["state"]["writable"] == writable, str(st and st.get("state")))
     return fits
+
+
+def check_writable_again(t, run, what):
+    run.c.send('{"cmd":"status"}\n')
+    st = run.c.first("STATUS", 5.0)
+    t.check(f"{what}: STATUS says the state directory is writable again",
+            st is not None and st["state"]["writable"], str(st and st.get("state")))
 
 
 def wait_fit_saved(run, state, seconds=10.0):
@@ -241,6 +250,7 @@ def fault_full(t, mwdd):
         ids, clean = log_ids(d.state)
         t.check("full: the log holds both logged surveys", clean and again and
                 ids == [first["survey"]["id"], again["survey"]["id"]], str(ids))
+        check_writable_again(t, run, "full")
         t.check("full: the log recovery is said at notice priority", bool(run.lines_with(5, "can be written again")),
                 run.journal()[-600:])
         t.check("full: mwdd stops cleanly", run.close() == 0)
@@ -297,6 +307,7 @@ def fault_read_only_at_start(t, mwdd):
         again = run.survey()
         t.check("read-only at start: a survey is logged again",
                 again is not None and again["logged"] and again["survey"]["id"] > first["survey"]["id"], str(again))
+        check_writable_again(t, run, "read-only at start")
         ids, clean = log_ids(d.state)
         t.check("read-only at start: the log holds the surveys logged", clean and again and
                 ids == [first["survey"]["id"], again["survey"]["id"]], str(ids))
@@ -330,6 +341,7 @@ def fault_read_only_running(t, mwdd):
         t.check("read-only while running: writable again, the fit is saved again",
                 run.wait_journal(5, "the fit is saved again", RETRY_S + 4.0) and (saved_fit_id(d.state) or 0) > (saved or 0),
                 run.journal()[-600:])
+        check_writable_again(t, run, "read-only while running")
         ids, clean = log_ids(d.state)
         t.check("read-only while running: the log holds both surveys",
                 clean and first and during and ids == [first["survey"]["id"], during["survey"]["id"]], str(ids))
@@ -358,7 +370,7 @@ def fault_removed(t, mwdd):
         ids, clean = log_ids(d.state)
         t.check("removed: and it is in the log file, not in the removed one (logged:true means on disk)",
                 clean and b is not None and ids == [a["survey"]["id"], b["survey"]["id"]], str(ids))
-        check_keeps_serving(t, run, "removed", 3.0)
+        check_keeps_serving(t, run, "removed", 3.0, writable=True)
         t.check("removed: the fit is saved again", saved_fit_id(d.state) is not None)
         t.check("removed: no error was logged for a directory that could be created again",
                 not run.lines_with(3, ""), run.journal()[-600:])
@@ -397,6 +409,7 @@ def fault_removed(t, mwdd):
                 c is not None and c["logged"] and c["survey"]["id"] > b["survey"]["id"], str(c))
         t.check("removed, cannot be created: the fit is saved again",
                 run.wait_journal(5, "the fit is saved again", RETRY_S + 4.0), run.journal()[-600:])
+        check_writable_again(t, run, "removed, cannot be created")
         t.check("removed: mwdd stops cleanly", run.close() == 0)
     finally:
         d.stop()

@@ -91,6 +91,10 @@ std::string status_text(const json& s) {
        ", CRC errors " + std::to_string(link.value("crc_errors", 0ULL)) + ", bus errors " +
        std::to_string(link.value("bus_errors", 0ULL)) + ", clients " + std::to_string(s.value("clients", 0ULL)) +
        " (dropped " + std::to_string(s.value("clients_dropped", 0ULL)) + ")";
+  const json state = s.value("state", json::object());
+  if (!state.value("writable", true))
+    t += "; STATE DIRECTORY NOT WRITABLE: fit not saved, " + std::to_string(state.value("surveys_refused", 0ULL)) +
+         " surveys refused (see the journal)";
   return t;
 }
 
