@@ -146,6 +146,9 @@ def main():
     jumps = [(i, b - a) for i, (a, b) in enumerate(zip(stamps, stamps[1:])) if not (0.0 <= b - a <= 0.5)]
     back = [j for j in jumps if -3610 < j[1] < -3590]
     fwd = [j for j in jumps if 89990 < j[1] < 90010]
+    for i, dt in jumps:
+        print(f"   SURVEY seq {surveys[i]['seq']} -> {surveys[i + 1]['seq']}: {surveys[i]['time']} -> "
+              f"{surveys[i + 1]['time']} ({dt:+.3f} s)")
     t.check("the SURVEY UTC stamps show the step back by an hour and forward by a day, and nothing else",
             len(back) == 1 and len(fwd) == 1 and len(jumps) == 2, str(jumps[:6]))
 
@@ -182,6 +185,8 @@ def main():
         t.check("their UTC stamps show the steps (B an hour before A, C a day after A)",
                 -3600 < ub - ua < -3590 + 10 and 86400 < uc - ua < 86400 + 20, f"{ub - ua:.0f} {uc - ua:.0f}")
         t.check("their ids are in the order taken", a["survey"]["id"] < b["survey"]["id"] < cc["survey"]["id"])
+        for name, x in (("A", a), ("B", b), ("C", cc)):
+            print(f"   survey {name}: id {x['survey']['id']}, utc {x['survey']['utc']}")
     records = [json.loads(l) for l in open(os.path.join(d.state, "surveys.jsonl"))]
     ids = [r["id"] for r in records]
     t.check(f"the survey log is in the order taken ({len(ids)} records)",
