@@ -25,7 +25,7 @@ std::string SurveyStore::path() const {
 
 void SurveyStore::open(std::int64_t mono_ns) {
   std::string error;
-  if (!try_open(mono_ns, error)) {
+  if (!try_open(mono_ns, error, true)) {
     // The ids of the surveys already in the log, if it can at least be read,
     // so that a refused survey does not claim an id that is taken.
     std::ifstream in(path(), std::ios::binary);
@@ -41,7 +41,7 @@ void SurveyStore::open(std::int64_t mono_ns) {
             std::to_string(log_->next_id()));
 }
 
-bool SurveyStore::try_open(std::int64_t mono_ns, std::string& error) {
+bool SurveyStore::try_open(std::int64_t mono_ns, std::string& error, bool at_start) {
   last_try_ns_ = mono_ns;
   if (!ensure_directory(dir_, error)) return false;
   try {
@@ -68,7 +68,7 @@ bool SurveyStore::try_open(std::int64_t mono_ns, std::string& error) {
     next_id_ = keep;
     return true;
   } catch (const survey_log::SurveyLogInUse&) {
-    if (!log_) throw;  // at start: another mwdd owns this directory
+    if (at_start) throw;  // another mwdd owns this directory
     error = "survey log " + path() + " is in use by another process";
     return false;
   } catch (const std::exception& e) {

@@ -49,7 +49,7 @@ class SurveyStore {
   std::string path() const;
 
  private:
-  bool try_open(std::int64_t mono_ns, std::string& error);
+  bool try_open(std::int64_t mono_ns, std::string& error, bool at_start = false);
   void failed(const std::string& error);
   void usable(const std::string& how);
 

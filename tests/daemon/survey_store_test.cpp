@@ -142,5 +142,21 @@ TEST_F(SurveyStoreTest, AnotherProcessHoldingTheLogAtStartIsFatal) {
   EXPECT_THROW(store.open(0), survey_log::SurveyLogInUse);
 }
 
+TEST_F(SurveyStoreTest, AnotherHolderLaterIsARefusalNotAThrow) {
+  std::filesystem::create_directories(dir_);
+  std::ofstream(state_) << "x";
+  SurveyStore store(state_.string());
+  store.open(0);
+  ASSERT_FALSE(store.is_open());
+  std::filesystem::remove(state_);
+  std::filesystem::create_directories(state_);
+  survey_log::SurveyLog holder(state_.string());
+  std::string error;
+  StationSurvey s = survey();
+  EXPECT_NO_THROW(store.check(10 * kS));
+  EXPECT_FALSE(store.append(s, 20 * kS, error));
+  EXPECT_NE(error.find("in use"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace mwd::daemon
