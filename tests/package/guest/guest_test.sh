@@ -53,7 +53,8 @@ unsupported() { journalctl -b --no-pager -o cat | grep -m1 -iE "$1"; }
 step "guest: up $(cut -d' ' -f1 /proc/uptime) s, $(uname -sr), $(systemctl --version | head -1), PID 1 is $(cat /proc/1/comm)"
 [ "$(cat /proc/1/comm)" = systemd ] || { bad "PID 1 is systemd"; finish; }
 findmnt -n -o SOURCE,FSTYPE / | grep -q '^/dev/ubda ext4$'
-check "the guest's root is its own image ($(findmnt -n -o SOURCE,FSTYPE /)), not the host's" $?
+r=$?
+check "the guest's root is its own image ($(findmnt -n -o SOURCE,FSTYPE /)), not the host's" $r
 
 step "install the package"
 deb=$share/mwdd.deb
@@ -147,7 +148,8 @@ pts=$(readlink -f /run/mwd-sim/tool.pty)
 chgrp dialout "$pts" && chmod 0660 "$pts"
 check "mwd-sim made its pty ($pts, now root:dialout 0660, as udev makes a serial adapter)" $?
 wait_for 30 status_is 's["link"]["state"] == "up" and s["frames"] > 0'
-check "the daemon opened the pty (DeviceAllow= lets pts through): link up, $(status_field 's["frames"]') frames" $?
+r=$?
+check "the daemon opened the pty (DeviceAllow= lets pts through): link up, $(status_field 's["frames"]') frames" $r
 
 step "a device outside DeviceAllow="
 wait_for 15 sh -c 'journalctl -b -u mwdd.service --no-pager -o cat | grep -q "plc_rtu: cannot open /dev/ttyp0"'
@@ -191,7 +193,8 @@ check "... but not one from 192.0.2.2 ($res; the same from 192.0.2.2 to a listen
 
 step "the fit, saved"
 wait_for 60 status_is 's["has_fit"] and s["fits"] > 0'
-check "the daemon refits after a full rotation ($(status_field 's["fits"]') fits)" $?
+r=$?
+check "the daemon refits after a full rotation ($(status_field 's["fits"]') fits)" $r
 wait_for 10 test -s /var/lib/mwdd/fit.json
 check "the fit is saved in /var/lib/mwdd (StateDirectory=)" $?
 
@@ -200,15 +203,16 @@ old=$(main_pid); restarts=$(prop mwdd.service NRestarts)
 kill -STOP "$old"; t=$SECONDS
 sleep 0.5
 grep -q '^State:[[:space:]]*T' "/proc/$old/status"
-check "the daemon (PID $old) is stopped: $(grep '^State:' "/proc/$old/status")" $?
+r=$?
+check "the daemon (PID $old) is stopped: $(grep '^State:' "/proc/$old/status")" $r
 # The fit it saved last (it writes no more while stopped): fit.json is JSON
 # and a final "#crc32=" line.
 saved=$(python3 -c 'import json,sys; t=open(sys.argv[1]).read(); print(json.loads(t[:t.rindex("#crc32=")])["fit"]["id"])' \
         /var/lib/mwdd/fit.json)
 wait_for 40 sh -c "p=\$(systemctl show -P MainPID mwdd.service); [ \"\$p\" != 0 ] && [ \"\$p\" != $old ] && [ \"\$(systemctl show -P ActiveState mwdd.service)\" = active ]"
-new=$(main_pid)
-check "systemd killed and restarted it (PID $old -> $new, $((SECONDS - t)) s after the SIGSTOP)" $?
-[ "$(prop mwdd.service NRestarts)" -gt "$restarts" ]; check "NRestarts counts it ($(prop mwdd.service NRestarts))" $?
+r=$?; new=$(main_pid)
+check "systemd killed and restarted it (PID $old -> $new, $((SECONDS - t)) s after the SIGSTOP)" $r
+[ "$(prop mwdd.service NRestarts)" -gt "$restarts" ]; r=$?; check "NRestarts counts it ($(prop mwdd.service NRestarts))" $r
 why=$(journalctl -b -u mwdd.service --no-pager -o cat | grep -E -m2 "Watchdog timeout|Killing process $old .*SIGABRT" | paste -sd' ')
 case $why in *"Watchdog timeout"*"Killing process $old"*) true ;; *) false ;; esac
 check "the journal says systemd did it: \"$why\"" $?

@@ -17,10 +17,13 @@ printf '/dev/ubda\t/\text4\tdefaults\t0\t1\n' > "$tree/etc/fstab"
 mkdir -p "$tree/etc/systemd/journald.conf.d"
 printf '[Journal]\nStorage=volatile\nRateLimitBurst=0\n' > "$tree/etc/systemd/journald.conf.d/mwdd-guest.conf"
 
-# Nothing to log in on, no timers: the guest runs one test and powers off.
+# Nothing to log in on, no timers, no kernel modules (UML's kernel has what the
+# test needs built in; the guest has no kmod): the guest runs one test and
+# powers off. Every unit started at boot costs seconds in UML.
 for unit in getty@tty1.service serial-getty@ttyS0.service console-getty.service \
             dpkg-db-backup.timer fstrim.timer e2scrub_all.timer e2scrub_reap.service \
-            systemd-pstore.service systemd-tmpfiles-clean.timer; do
+            systemd-pstore.service systemd-tmpfiles-clean.timer modprobe@.service \
+            systemd-update-utmp.service systemd-update-utmp-runlevel.service; do
   ln -sf /dev/null "$tree/etc/systemd/system/$unit"
 done
 
