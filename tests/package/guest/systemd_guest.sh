@@ -105,14 +105,15 @@ chmod -R a+rX "$scratch"
 echo "guest: booting User-Mode Linux ($uml $(dpkg-query -W -f='${Version}' user-mode-linux 2>/dev/null)), systemd as PID 1"
 t_boot=$SECONDS
 # Its root: the cached image under a copy-on-write file of this run's own
-# (ubd0=COW,BACKING). Its only view of the host: the share directory (hostfs,
-# mounted by the guest's entry unit). No network device: only loopback.
+# (ubd0=COW,BACKING). Its view of the host: the share directory (hostfs,
+# mounted by the guest's entry unit; hostfs= makes that directory the root of
+# every hostfs mount, so mwdd.share=/ names it). No network device: only loopback.
 # pty.legacy_count=1: one legacy pty pair (ptyp0/ttyp0) for the device test,
 # instead of 256 that udev would have to process at boot.
 timeout -k 10 "$boot_timeout" "$uml" mem=512M \
   ubd0="$scratch/root.cow,$image" root=/dev/ubda rw \
   con=null con0=null,fd:1 ssl=null pty.legacy_count=1 systemd.show_status=0 \
-  mwdd.share="$share" >"$scratch/console.log" 2>&1 </dev/null
+  hostfs="$share" mwdd.share=/ >"$scratch/console.log" 2>&1 </dev/null
 uml_rc=$?
 echo "guest: powered off after $((SECONDS - t_boot)) s (linux.uml exit $uml_rc)"
 if [ ! -f "$share/results.txt" ] && grep -q "ptrace set fp regs failed" "$scratch/console.log"; then
