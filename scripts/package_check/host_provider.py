@@ -9,23 +9,9 @@ import importlib.util
 import os
 import re
 import shutil
-import subprocess
 import sys
 
-
-def owner(path: str) -> str:
-    """dpkg's owner of path, trying both sides of the /usr merge."""
-    candidates = []
-    for p in (path, os.path.realpath(path)):
-        candidates.append(p)
-        for a, b in (("/usr/bin/", "/bin/"), ("/usr/sbin/", "/sbin/"), ("/usr/lib/", "/lib/")):
-            if p.startswith(a):
-                candidates.append(b + p[len(a):])
-    for p in candidates:
-        r = subprocess.run(["dpkg-query", "-S", p], capture_output=True, text=True)
-        if r.returncode == 0 and r.stdout and not r.stdout.startswith("diversion"):
-            return r.stdout.split(":")[0].split(",")[0].strip()
-    return ""
+from requirements import debian_owner  # dpkg's file lists, both sides of the /usr merge
 
 
 def main() -> int:
@@ -44,7 +30,7 @@ def main() -> int:
         except (ImportError, ValueError):
             spec = None
         path = spec.origin if spec and spec.origin and os.path.exists(spec.origin) else ""
-    pkg = owner(path) if path else ""
+    pkg = (debian_owner(path) or "") if path else ""
     if pkg:
         print(f"Debian package {pkg}")
     return 0
