@@ -33,6 +33,7 @@ add_subdirectory(tools/mwdctl)
 add_subdirectory(tools/mwd-sim)
 add_subdirectory(daemon)
 add_subdirectory(web)
+add_subdirectory(uplink)
 
 enable_testing()
 add_subdirectory(tests)

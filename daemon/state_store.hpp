@@ -21,9 +21,6 @@ struct StatePolicy {
   double retry_interval_s = 5.0;     // after a failed write, the next attempt no sooner than this
 };
 
-// Writes content to path atomically. Returns false with a reason.
-bool write_file_atomically(const std::string& path, const std::string& content, std::string& error);
-
 class StateStore {
  public:
   StateStore(std::string directory, StatePolicy policy);

@@ -1,7 +1,5 @@
 #include "web/web_config.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <arpa/inet.h>
@@ -12,6 +10,7 @@
 #include <cstring>
 
 #include "daemon/config_reader.hpp"
+#include "daemon/private_file.hpp"
 #include "tools/mwdctl/wellpath_options.hpp"
 
 namespace mwd::web {
@@ -38,35 +37,10 @@ bool is_host_name(const std::string& s) {
   return true;
 }
 
-// The token: one line, printable, at least 16 characters; the file readable
-// by the service alone (systemd's credential directory is, a hand-made file
-// must be too).
+// The token: one line, printable, 16 to 256 characters, in a file readable
+// by the service alone (daemon/private_file.hpp).
 std::string read_token(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
-  if (fd < 0) throw ConfigError("[commands] token file " + path + ": " + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw ConfigError("[commands] token file " + path + ": not a regular file");
-  }
-  if ((st.st_mode & 0077) != 0) {
-    ::close(fd);
-    char mode[8];
-    std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(st.st_mode & 0777));
-    throw ConfigError("[commands] token file " + path + ": readable by others (mode " + mode +
-                      "): make it 0600 or 0400, or give it through LoadCredential=");
-  }
-  std::string text;
-  char buf[512];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-    if (text.size() > 4096) break;
-  }
-  ::close(fd);
-  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  std::string text = daemon::read_private_file(path, "[commands] token file", 4096);
   if (text.size() < 16 || text.size() > 256)
     throw ConfigError("[commands] token file " + path + ": the token must be 16 to 256 characters on one line");
   for (const char c : text)

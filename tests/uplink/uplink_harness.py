@@ -1,0 +1,228 @@
+"""Test harness for mwd-uplink: Debian's mosquitto broker on a free loopback
+port with its own configuration (persistence on), mosquitto_sub as the
+independent QoS 1 subscriber with a persistent session, and mwd-uplink
+itself. mwdd comes from tests/integration/mwdd_harness.py."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
+from mwdd_harness import Checks, Client, Daemon, DEFAULT_SCALES, free_port, workdir  # noqa: E402,F401
+
+MWDD_CONFIG = """
+[link]
+kind = "sim"
+[sim]
+scenario = "demo"
+rate_hz = 200
+rpm = 30
+[field]
+total_nt = 50000.0
+dip_deg = 60.0
+[station_survey]
+command_window_s = 0.05
+[display]
+socket = "{socket}"
+[state]
+directory = "{state}"
+""" + DEFAULT_SCALES
+
+
+def wait_for(pred, seconds, step=0.05):
+    end = time.time() + seconds
+    while time.time() < end:
+        v = pred()
+        if v:
+            return v
+        time.sleep(step)
+    return pred()
+
+
+class Broker:
+    """mosquitto on 127.0.0.1:port. persistence and autosave_on_changes make
+    what it acknowledged survive its restart; max_queued_messages 0 lets a
+    persistent subscriber's queue hold a whole backlog (docs/uplink.md)."""
+
+    def __init__(self, wd, name="broker", port=None, listener_extra="", conf_extra=""):
+        self.wd = wd
+        self.port = port or free_port()
+        self.dir = os.path.join(wd, name)
+        os.makedirs(self.dir, exist_ok=True)
+        self.conf = os.path.join(self.dir, "mosquitto.conf")
+        self.log = os.path.join(self.dir, "mosquitto.log")
+        with open(self.conf, "w") as f:
+            f.write(f"""per_listener_settings false
+listener {self.port} 127.0.0.1
+{listener_extra}
+persistence true
+persistence_location {self.dir}/
+autosave_on_changes true
+autosave_interval 1
+max_queued_messages 0
+max_inflight_messages 100
+log_dest file {self.log}
+log_type error
+log_type warning
+log_type notice
+log_type information
+connection_messages true
+{conf_extra}
+""")
+        if "allow_anonymous" not in conf_extra:
+            with open(self.conf, "a") as f:
+                f.write("allow_anonymous true\n")
+        self.proc = None
+
+    def start(self):
+        self.proc = subprocess.Popen(["mosquitto", "-c", self.conf], stdout=subprocess.DEVNULL,
+                                     stderr=open(os.path.join(self.dir, "stderr.log"), "ab"))
+        import socket
+        end = time.time() + 10
+        while time.time() < end:
+            if self.proc.poll() is not None:
+                raise RuntimeError("mosquitto exited: " + open(os.path.join(self.dir, "stderr.log")).read())
+            try:
+                s = socket.create_connection(("127.0.0.1", self.port), timeout=0.5)
+                s.close()
+                return self
+            except OSError:
+                time.sleep(0.05)
+        raise RuntimeError("mosquitto did not listen on %d" % self.port)
+
+    def stop(self, sig=signal.SIGTERM):
+        if self.proc and self.proc.poll() is None:
+            self.proc.send_signal(sig)
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+
+    def restart(self, down_s=0.5):
+        self.stop()
+        time.sleep(down_s)
+        return self.start()
+
+
+class Subscriber:
+    """mosquitto_sub with a persistent session (clean session off) at QoS 1,
+    printing topic TAB payload per message to a file."""
+
+    def __init__(self, wd, port, client_id="centre", topic="mwd/v1/#", extra=()):
+        self.out = os.path.join(wd, client_id + ".txt")
+        self.err = os.path.join(wd, client_id + ".err")
+        self.args = ["mosquitto_sub", "-h", "127.0.0.1", "-p", str(port), "-i", client_id, "-c", "-q", "1",
+                     "-t", topic, "-F", "%t\t%p", *extra]
+        self.proc = None
+
+    def start(self):
+        self.proc = subprocess.Popen(self.args, stdout=open(self.out, "ab"), stderr=open(self.err, "ab"))
+        time.sleep(0.3)
+        return self
+
+    def stop(self):
+        if self.proc and self.proc.poll() is None:
+            self.proc.terminate()
+            self.proc.wait(5)
+
+    def messages(self):
+        res = []
+        try:
+            data = open(self.out, "rb").read()
+        except OSError:
+            return res
+        for line in data.split(b"\n"):
+            if b"\t" not in line:
+                continue
+            topic, payload = line.split(b"\t", 1)
+            res.append((topic.decode(), payload))
+        return res
+
+    def surveys(self):
+        """(log_id, id, survey) of every survey message, in arrival order."""
+        out = []
+        for topic, payload in self.messages():
+            if topic.endswith("/survey"):
+                try:
+                    o = json.loads(payload)
+                except ValueError:
+                    continue
+                out.append((o["log_id"], o["survey"]["id"], o))
+        return out
+
+
+class Uplink:
+    def __init__(self, binary, wd, config_body, name="mwd-uplink"):
+        self.binary = binary
+        self.config = os.path.join(wd, name + ".toml")
+        self.log = os.path.join(wd, name + ".log")
+        self.state = os.path.join(wd, name + "-state")
+        with open(self.config, "w") as f:
+            f.write(config_body.replace("{state}", self.state))
+        self.proc = None
+
+    def start(self):
+        self.proc = subprocess.Popen([self.binary, "--config", self.config], stdout=open(self.log, "ab"),
+                                     stderr=subprocess.STDOUT)
+        time.sleep(0.2)
+        if self.proc.poll() is not None:
+            raise RuntimeError("mwd-uplink exited: " + self.read_log())
+        return self
+
+    def stop(self, sig=signal.SIGTERM):
+        if self.proc and self.proc.poll() is None:
+            self.proc.send_signal(sig)
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+
+    def alive(self):
+        return self.proc is not None and self.proc.poll() is None
+
+    def read_log(self):
+        try:
+            return open(self.log, errors="replace").read()
+        except OSError:
+            return ""
+
+    def cursor(self):
+        try:
+            return json.loads(open(os.path.join(self.state, "cursor.json")).read())
+        except (OSError, ValueError):
+            return None
+
+
+def uplink_config(display_socket, port, rig="rig-1", well="well-1", extra=""):
+    return f"""
+[site]
+rig = "{rig}"
+well = "{well}"
+[broker]
+host = "127.0.0.1"
+port = {port}
+keepalive_s = 5
+reconnect_min_s = 0.2
+reconnect_max_s = 1.0
+[display]
+socket = "{display_socket}"
+[state]
+directory = "{{state}}"
+{extra}
+"""
+
+
+def take_surveys(client, first_md, count, timeout_each=5.0):
+    """Asks mwdd for `count` station surveys (force: the simulated tool
+    rotates) and waits for each STATION line; returns the logged ids."""
+    ids = []
+    for k in range(count):
+        client.send(json.dumps({"cmd": "survey", "md_m": first_md + k, "force": True}) + "\n")
+        st = client.first("STATION", timeout_each)
+        if st and st.get("logged"):
+            ids.append(st["survey"]["id"])
+    return ids

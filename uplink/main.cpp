@@ -1,0 +1,64 @@
+// mwd-uplink: mwdd's surveys, fits, QC and live values to an MQTT broker,
+// with store-and-forward (docs/uplink.md).
+#include <signal.h>
+
+#include <csignal>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "daemon/log.hpp"
+#include "uplink/uplink_config.hpp"
+#include "uplink/uplink_service.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: mwd-uplink [--config FILE] [--check-config] [--version]\n"
+    "  publishes mwdd's surveys to an MQTT broker (default configuration /etc/mwd-uplink/mwd-uplink.toml;\n"
+    "  docs/uplink.md). --check-config: validate the file, the TLS files and the password file, and exit\n"
+    "  (0 good, 1 not).\n";
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path = mwd::uplink::kDefaultConfigPath;
+  bool check = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc) path = argv[++i];
+    else if (a == "--check-config") check = true;
+    else if (a == "--version") {
+      std::cout << "mwd-uplink " MWD_RELEASE "\n";
+      return 0;
+    } else if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    } else {
+      std::cerr << "mwd-uplink: unknown argument '" << a << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  try {
+    const mwd::uplink::UplinkConfig config = mwd::uplink::load_uplink_config_file(path);
+    mwd::daemon::log::set_min_level(static_cast<mwd::daemon::log::Level>(config.log_level));
+    if (check) {
+      std::cout << path << ": ok\n";
+      return 0;
+    }
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGTERM, &sa, nullptr);
+    sigaction(SIGINT, &sa, nullptr);
+    signal(SIGPIPE, SIG_IGN);
+    mwd::uplink::UplinkService service(config);
+    return service.run(g_stop);
+  } catch (const std::exception& e) {
+    std::cerr << "mwd-uplink: " << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,47 @@
+#include "uplink/topics.hpp"
+
+namespace mwd::uplink {
+
+Topics::Topics(const std::string& rig, const std::string& well) {
+  const std::string base = std::string(kTopicRoot) + "/" + rig + "/" + well + "/";
+  survey = base + "survey";
+  survey_latest = base + "survey/latest";
+  fit = base + "fit";
+  vector = base + "vector";
+  qc = base + "qc";
+  link = base + "link";
+  live = base + "live/latest";
+  online = base + "online";
+}
+
+// Names hold only letters, digits, '.', '_' and '-': nothing to escape.
+Payloads::Payloads(const std::string& rig, const std::string& well)
+    : head_("{\"rig\":\"" + rig + "\",\"well\":\"" + well + "\",") {}
+
+std::string Payloads::survey(std::string_view log_id, std::string_view record) const {
+  std::string out;
+  out.reserve(head_.size() + log_id.size() + record.size() + 24);
+  out.append(head_).append("\"log_id\":\"").append(log_id).append("\",\"survey\":").append(record).append("}");
+  return out;
+}
+
+std::string Payloads::line(std::string_view display_line) const {
+  if (display_line.size() < 2 || display_line.front() != '{') return std::string(display_line);
+  std::string out(head_);
+  out.append(display_line.substr(1));
+  return out;
+}
+
+std::string Payloads::object(std::string_view members) const {
+  std::string out(head_);
+  out.append(members).append("}");
+  return out;
+}
+
+std::string_view survey_record_of(std::string_view line) {
+  constexpr std::string_view prefix = "{\"class\":\"SURVEY_RECORD\",\"survey\":{";
+  if (line.size() < prefix.size() + 2 || line.substr(0, prefix.size()) != prefix || line.back() != '}') return {};
+  return line.substr(prefix.size() - 1, line.size() - prefix.size());
+}
+
+}  // namespace mwd::uplink

@@ -1,0 +1,492 @@
+#include "uplink/uplink_service.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <systemd/sd-daemon.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "daemon/log.hpp"
+#include "survey_log/log_id.hpp"
+#include "survey_log/survey_record.hpp"
+
+namespace mwd::uplink {
+
+namespace log = daemon::log;
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kQueueLowWater = 1000;   // fetch more surveys while fewer are queued
+constexpr int kFetchLimit = 500;               // the protocol's largest "limit"
+constexpr double kAckTimeoutS = 30.0;          // in-flight surveys with no PUBACK for this long: reconnect
+constexpr double kCursorSaveIntervalS = 1.0;   // the flash matters: at most once a second
+constexpr double kRefetchIntervalS = 30.0;     // ask for surveys now and then even with no STATION line
+constexpr double kLinkIntervalS = 10.0;        // the backlog in `link`, at most this often
+constexpr double kLatestIntervalS = 1.0;       // survey/latest while a backlog drains
+
+double monotonic_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+std::string utc_now() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return survey_log::format_utc_iso8601_ms(static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec);
+}
+
+std::string_view member_text(std::string_view line, std::string_view key);
+
+}  // namespace
+
+UplinkService::UplinkService(const UplinkConfig& config)
+    : config_(config),
+      topics_(config.rig, config.well),
+      payloads_(config.rig, config.well),
+      cursor_file_(config.state_directory),
+      mqtt_(config, topics_.online,
+            {[this] { on_broker_connected(); }, [this](const std::string&) { on_broker_lost(); },
+             [this](int mid, bool ok, int reason) { on_ack(mid, ok, reason); }}),
+      display_(config.display_socket, {[this] { on_display_connected(); },
+                                       [this](const std::string&) { on_display_lost(); },
+                                       [this](std::string_view line) { on_line(line); }}) {
+  fit_.topic = topics_.fit;
+  vector_.topic = topics_.vector;
+  qc_.topic = topics_.qc;
+  link_.topic = topics_.link;
+  live_.topic = topics_.live;
+  live_.qos = 0;
+  survey_latest_.topic = topics_.survey_latest;
+
+  if (::mkdir(config_.state_directory.c_str(), 0750) != 0 && errno != EEXIST)
+    log::error("cannot create the state directory " + config_.state_directory + ": " + std::strerror(errno) +
+               " (the cursor cannot be kept: after a restart, surveys are published again from the first)");
+  std::string error;
+  cursor_ = cursor_file_.load(error);
+  if (!error.empty()) log::error(error);
+  window_.reset(cursor_.acked_id);
+  last_fetched_ = cursor_.acked_id;
+  if (!cursor_.log_id.empty())
+    log::info("cursor: survey log " + cursor_.log_id + ", acknowledged up to survey " +
+              std::to_string(cursor_.acked_id));
+}
+
+// ---- display socket -------------------------------------------------------
+
+void UplinkService::on_display_connected() {
+  // Live values at the configured rate (mwdd decimates); with live values off,
+  // one a second still carries the QC flags.
+  const double rate = config_.live_rate_hz > 0 ? config_.live_rate_hz : 1.0;
+  display_.send("{\"cmd\":\"watch\",\"rate_hz\":" + json(rate).dump() + "}\n");
+  display_.send("{\"cmd\":\"state\"}\n");
+  last_state_request_ = monotonic_s();
+  log_known_ = false;
+  awaiting_reply_ = false;
+  discard_reply_ = false;
+  reply_.clear();
+  update_link(true, monotonic_s());
+}
+
+void UplinkService::on_display_lost() {
+  awaiting_reply_ = false;
+  discard_reply_ = false;
+  reply_.clear();
+  log_known_ = false;
+  tool_state_.clear();
+  update_link(true, monotonic_s());
+}
+
+void UplinkService::on_line(std::string_view line) {
+  // The survey records come by the thousand while a backlog drains: they are
+  // recognised by their fixed start and kept as bytes, never re-serialised.
+  if (const std::string_view record = survey_record_of(line); !record.empty()) {
+    if (discard_reply_) return;
+    const auto id_text = member_text(record, "id");
+    std::uint64_t id = 0;
+    for (const char c : id_text) {
+      if (c < '0' || c > '9') {
+        id = 0;
+        break;
+      }
+      id = id * 10 + static_cast<std::uint64_t>(c - '0');
+    }
+    if (id == 0) {
+      log::limited(log::Level::error, "bad-record", "a SURVEY_RECORD from mwdd without a valid id: ignored");
+      return;
+    }
+    reply_.push_back({id, std::string(record)});
+    return;
+  }
+  const json j = json::parse(line, nullptr, false);
+  if (!j.is_object() || !j.contains("class") || !j["class"].is_string()) {
+    log::limited(log::Level::warning, "bad-line", "a line from mwdd that is not a JSON object with a class: ignored");
+    return;
+  }
+  const std::string cls = j["class"].get<std::string>();
+  const double now = monotonic_s();
+  if (cls == "SURVEY") {
+    if (j.value("valid", false)) {
+      json live = {{"pass", nullptr}, {"gravity", false}, {"field", false}, {"dip", false}};
+      if (j.contains("qc") && j["qc"].is_object() && j["qc"].contains("pass")) live["pass"] = j["qc"]["pass"];
+      if (j.contains("flags") && j["flags"].is_object()) {
+        const json& f = j["flags"];
+        live["gravity"] = f.value("qc_gravity", false);
+        live["field"] = f.value("qc_field", false);
+        live["dip"] = f.value("qc_dip", false);
+      }
+      const std::string text = live.dump();
+      if (text != qc_live_) {
+        qc_live_ = text;
+        set_retained(qc_, payloads_.object("\"class\":\"QC\",\"time\":\"" + utc_now() + "\",\"live\":" + qc_live_ +
+                                          ",\"station\":" + qc_station_));
+      }
+    }
+    if (config_.live_rate_hz > 0 && now - live_at_ >= 0.999 / config_.live_rate_hz) {
+      live_at_ = now;
+      set_retained(live_, payloads_.line(line));
+    }
+  } else if (cls == "STATION") {
+    if (j.value("logged", false)) {
+      want_fetch_ = true;
+      if (j.contains("survey") && j["survey"].is_object()) {
+        const json& s = j["survey"];
+        json st = {{"id", s.value("id", 0)}, {"pass", nullptr}};
+        if (s.contains("qc") && s["qc"].is_object() && s["qc"].contains("pass")) st["pass"] = s["qc"]["pass"];
+        const std::string text = st.dump();
+        if (text != qc_station_) {
+          qc_station_ = text;
+          set_retained(qc_, payloads_.object("\"class\":\"QC\",\"time\":\"" + utc_now() + "\",\"live\":" + qc_live_ +
+                                            ",\"station\":" + qc_station_));
+        }
+      }
+    }
+  } else if (cls == "FIT") {
+    set_retained(fit_, payloads_.line(line));
+  } else if (cls == "VECTOR") {
+    set_retained(vector_, payloads_.line(line));
+  } else if (cls == "STATUS") {
+    std::string state;
+    if (j.contains("link") && j["link"].is_object()) state = j["link"].value("state", "");
+    if (state != tool_state_) {
+      tool_state_ = state;
+      update_link(true, now);
+    }
+  } else if (cls == "STATE") {
+    const std::string log_id = j.value("log_id", "");
+    std::string fit, vec;
+    if (j.contains("fit") && j["fit"].is_object()) fit = j["fit"].dump();
+    if (j.contains("vector") && j["vector"].is_object()) vec = j["vector"].dump();
+    if (j.contains("status") && j["status"].is_object() && j["status"].contains("link") &&
+        j["status"]["link"].is_object())
+      tool_state_ = j["status"]["link"].value("state", "");
+    on_state(log_id, fit, vec);
+  } else if (cls == "SURVEYS") {
+    std::uint64_t next_id = 0;
+    if (j.contains("next_id") && j["next_id"].is_number_unsigned()) next_id = j["next_id"].get<std::uint64_t>();
+    on_surveys_end(j.value("log_id", ""), j.value("more", false), next_id);
+  } else if (cls == "ERROR") {
+    log::limited(log::Level::error, "mwdd-error", "mwdd refused a command: " + j.value("message", std::string("?")));
+    if (awaiting_reply_) {
+      awaiting_reply_ = false;
+      discard_reply_ = false;
+      reply_.clear();
+    }
+  }
+}
+
+// STATE's fit and vector are FIT and VECTOR lines as mwdd sent them.
+void UplinkService::on_state(const std::string& log_id, std::string_view fit, std::string_view vector) {
+  if (!fit.empty()) set_retained(fit_, payloads_.line(fit));
+  if (!vector.empty()) set_retained(vector_, payloads_.line(vector));
+  if (log_id.empty()) {
+    log::limited(log::Level::warning, "no-log-id",
+                 "mwdd has no survey log it can write (log id unknown): waiting; no survey is published meanwhile");
+    return;
+  }
+  if (!survey_log::is_log_id(log_id)) {
+    log::limited(log::Level::error, "bad-log-id", "mwdd named a log id that is not one: '" + log_id + "'");
+    return;
+  }
+  adopt_log(log_id);
+  log_known_ = true;
+  want_fetch_ = true;
+  update_link(true, monotonic_s());
+}
+
+void UplinkService::adopt_log(const std::string& log_id) {
+  if (log_id == cursor_.log_id) return;
+  if (!cursor_.log_id.empty()) {
+    log::warning("mwdd's survey log is a new one (log id " + log_id + "; the cursor was at survey " +
+                 std::to_string(cursor_.acked_id) + " of log " + cursor_.log_id +
+                 "): publishing the new log from its first survey");
+  } else {
+    log::notice("publishing survey log " + log_id + " from its first survey");
+  }
+  cursor_ = {log_id, 0};
+  window_.reset(0);
+  records_.clear();
+  next_to_publish_ = 0;
+  last_fetched_ = 0;
+  latest_acked_payload_.clear();
+  if (awaiting_reply_) discard_reply_ = true;  // that reply was asked for the old log's ids
+  reply_.clear();
+  save_cursor(monotonic_s(), true);
+}
+
+void UplinkService::on_surveys_end(const std::string& log_id, bool more, std::uint64_t next_id) {
+  awaiting_reply_ = false;
+  if (discard_reply_) {
+    discard_reply_ = false;
+    reply_.clear();
+    want_fetch_ = true;
+    return;
+  }
+  if (log_id.empty() || log_id != cursor_.log_id) {
+    // The log changed between STATE and this reply: its records were asked
+    // for with the old log's cursor. Ask for the new state.
+    reply_.clear();
+    log_known_ = false;
+    display_.send("{\"cmd\":\"state\"}\n");
+    last_state_request_ = monotonic_s();
+    return;
+  }
+  for (auto& r : reply_) {
+    if (r.id <= last_fetched_) continue;  // never twice, never backwards
+    last_fetched_ = r.id;
+    records_.push_back(std::move(r));
+  }
+  reply_.clear();
+  if (next_id > 0) next_id_ = next_id;
+  want_fetch_ = more;
+}
+
+void UplinkService::request_surveys(double now) {
+  if (!display_.connected()) return;
+  if (!log_known_) {
+    if (now - last_state_request_ >= 5.0) {
+      display_.send("{\"cmd\":\"state\"}\n");
+      last_state_request_ = now;
+    }
+    return;
+  }
+  if (awaiting_reply_) return;
+  if (!want_fetch_ && now - last_fetch_ < kRefetchIntervalS) return;
+  if (records_.size() >= kQueueLowWater) return;
+  display_.send("{\"cmd\":\"surveys\",\"since\":" + std::to_string(last_fetched_) +
+                ",\"limit\":" + std::to_string(kFetchLimit) + "}\n");
+  awaiting_reply_ = true;
+  want_fetch_ = false;
+  last_fetch_ = now;
+}
+
+// ---- broker ---------------------------------------------------------------
+
+void UplinkService::on_broker_connected() {
+  online_acked_ = false;
+  online_mid_ = mqtt_.publish(topics_.online, "true", 1, true);
+  for (Retained* r : {&fit_, &vector_, &qc_, &link_, &live_, &survey_latest_})
+    if (!r->payload.empty()) r->dirty = true;
+  update_link(true, monotonic_s());
+  ack_wait_since_ = monotonic_s();
+}
+
+void UplinkService::on_broker_lost() {
+  // What was published and not acknowledged goes again, from the cursor.
+  window_.reset(cursor_.acked_id);
+  next_to_publish_ = 0;
+  online_mid_ = -1;
+}
+
+void UplinkService::on_ack(int mid, bool accepted, int reason) {
+  if (mid == online_mid_) {
+    online_acked_ = accepted;
+    return;
+  }
+  if (!accepted) {
+    // MQTT 5: the broker did not take it (e.g. not authorised for the topic).
+    // The cursor must not pass it: drop the connection and publish it again
+    // after the usual delay.
+    ++refused_;
+    mqtt_.drop("the broker refused a message (reason " + std::to_string(reason) +
+               "; e.g. the user may not publish under " + std::string(kTopicRoot) + "/" + config_.rig + "/" +
+               config_.well + "/#)");
+    return;
+  }
+  const std::uint64_t before = window_.cursor();
+  if (!window_.acknowledged(mid)) return;
+  const double now = monotonic_s();
+  ack_wait_since_ = now;
+  const std::uint64_t after = window_.cursor();
+  (void)before;
+  cursor_.acked_id = after;
+  cursor_dirty_ = true;
+  // Drop what is now below the cursor; keep the latest for survey/latest.
+  while (!records_.empty() && records_.front().id <= after) {
+    if (records_.front().id == after) latest_acked_payload_ = payloads_.survey(cursor_.log_id, records_.front().text);
+    records_.pop_front();
+    if (next_to_publish_ > 0) --next_to_publish_;
+  }
+}
+
+void UplinkService::set_retained(Retained& slot, std::string payload) {
+  slot.payload = std::move(payload);
+  slot.dirty = true;
+}
+
+void UplinkService::update_link(bool force, double now) {
+  const std::uint64_t last_logged = next_id_ > 0 ? next_id_ - 1 : 0;
+  const std::uint64_t backlog = last_logged > cursor_.acked_id ? last_logged - cursor_.acked_id : 0;
+  if (!force && (cursor_.acked_id == link_cursor_ || now - link_published_at_ < kLinkIntervalS)) return;
+  link_published_at_ = now;
+  link_cursor_ = cursor_.acked_id;
+  std::string m = "\"class\":\"LINK\",\"time\":\"" + utc_now() + "\",\"mwdd\":\"" +
+                  (display_.connected() ? "connected" : "disconnected") + "\",\"tool\":" +
+                  (tool_state_.empty() ? std::string("null") : "\"" + tool_state_ + "\"") + ",\"log_id\":\"" +
+                  cursor_.log_id + "\",\"acked_id\":" + std::to_string(cursor_.acked_id) +
+                  ",\"backlog\":" + std::to_string(backlog);
+  set_retained(link_, payloads_.object(m));
+}
+
+void UplinkService::publish_pending(double now) {
+  if (!mqtt_.connected()) return;
+  // Surveys first, in id order, within the window.
+  while (next_to_publish_ < records_.size() && window_.in_flight() < static_cast<std::size_t>(config_.max_inflight)) {
+    const Record& r = records_[next_to_publish_];
+    if (window_.in_flight() == 0) ack_wait_since_ = now;
+    const int mid = mqtt_.publish(topics_.survey, payloads_.survey(cursor_.log_id, r.text), 1, false);
+    if (mid < 0) return;  // the connection is being dropped
+    window_.published(mid, r.id);
+    ++next_to_publish_;
+    ++published_;
+  }
+  if (!latest_acked_payload_.empty() &&
+      (next_to_publish_ >= records_.size() || now - survey_latest_at_ >= kLatestIntervalS)) {
+    set_retained(survey_latest_, std::move(latest_acked_payload_));
+    latest_acked_payload_.clear();
+    survey_latest_at_ = now;
+  }
+  for (Retained* r : {&fit_, &vector_, &qc_, &link_, &live_, &survey_latest_}) {
+    if (!r->dirty) continue;
+    if (mqtt_.publish(r->topic, r->payload, r->qos, true) < 0) return;
+    r->dirty = false;
+  }
+  if (window_.in_flight() > 0 && now - ack_wait_since_ > kAckTimeoutS)
+    mqtt_.drop("no PUBACK for survey " + std::to_string(window_.cursor() + 1) + " within " +
+               std::to_string(static_cast<int>(kAckTimeoutS)) + " s");
+}
+
+void UplinkService::save_cursor(double now, bool force) {
+  if (!force && (!cursor_dirty_ || now - cursor_saved_at_ < kCursorSaveIntervalS)) return;
+  std::string error;
+  cursor_saved_at_ = now;
+  if (cursor_file_.save(cursor_, error)) {
+    cursor_dirty_ = false;
+    if (cursor_save_failing_) log::notice("the cursor is saved again (" + cursor_file_.path() + ")");
+    cursor_save_failing_ = false;
+    return;
+  }
+  cursor_dirty_ = true;
+  if (!cursor_save_failing_)
+    log::error("cannot save the cursor: " + error +
+               " (retrying every second; a restart meanwhile publishes again from the last saved cursor)");
+  cursor_save_failing_ = true;
+}
+
+void UplinkService::notify_status(double now) {
+  if (now - status_at_ < 5.0) return;
+  status_at_ = now;
+  const std::string s = "STATUS=broker " + mqtt_.state_text() + ", mwdd " +
+                        (display_.connected() ? "connected" : "disconnected") + ", acknowledged up to survey " +
+                        std::to_string(cursor_.acked_id) + ", " + std::to_string(window_.in_flight()) + " in flight";
+  sd_notify(0, s.c_str());
+}
+
+void UplinkService::shutdown(volatile std::sig_atomic_t&) {
+  log::notice("stopping: saving the cursor and going offline");
+  if (mqtt_.connected()) {
+    // A planned stop: say offline ourselves (the broker sends the will only
+    // when a client vanishes), then wait briefly for the PUBACKs.
+    online_acked_ = false;
+    online_mid_ = mqtt_.publish(topics_.online, "false", 1, true);
+    const double until = monotonic_s() + 2.0;
+    while (mqtt_.connected() && monotonic_s() < until && (!online_acked_ || window_.in_flight() > 0)) {
+      pollfd p{mqtt_.fd(), static_cast<short>(POLLIN | (mqtt_.wants_write() ? POLLOUT : 0)), 0};
+      ::poll(&p, 1, 50);
+      mqtt_.service(p.revents & (POLLIN | POLLHUP | POLLERR), p.revents & POLLOUT, monotonic_s());
+    }
+  }
+  save_cursor(monotonic_s(), true);
+  mqtt_.disconnect();
+}
+
+int UplinkService::run(volatile std::sig_atomic_t& stop) {
+  sigset_t blocked, empty;
+  sigemptyset(&blocked);
+  sigaddset(&blocked, SIGTERM);
+  sigaddset(&blocked, SIGINT);
+  sigemptyset(&empty);
+  ::sigprocmask(SIG_BLOCK, &blocked, nullptr);  // delivered only inside ppoll: no lost wake-up
+
+  log::notice("mwd-uplink " MWD_RELEASE ": publishing " + std::string(kTopicRoot) + "/" + config_.rig + "/" +
+              config_.well + "/# to " + config_.host + ":" + std::to_string(config_.port) +
+              (config_.tls ? " over TLS" : "") + ", from mwdd's " + config_.display_socket);
+  sd_notify(0, "READY=1");
+  while (!stop) {
+    double now = monotonic_s();
+    request_surveys(now);
+    publish_pending(now);
+    update_link(false, now);
+    save_cursor(now, false);
+    notify_status(now);
+
+    pollfd fds[2];
+    nfds_t n = 0;
+    int display_index = -1, mqtt_index = -1;
+    if (display_.fd() >= 0) {
+      display_index = static_cast<int>(n);
+      fds[n++] = {display_.fd(), static_cast<short>(POLLIN | (display_.wants_write() ? POLLOUT : 0)), 0};
+    }
+    if (mqtt_.fd() >= 0) {
+      mqtt_index = static_cast<int>(n);
+      fds[n++] = {mqtt_.fd(), static_cast<short>(POLLIN | (mqtt_.wants_write() ? POLLOUT : 0)), 0};
+    }
+    double wait = std::min({mqtt_.timeout(now), display_.timeout(now), 1.0});
+    if (cursor_dirty_) wait = std::min(wait, std::max(0.0, cursor_saved_at_ + kCursorSaveIntervalS - now));
+    timespec ts{static_cast<time_t>(wait), static_cast<long>((wait - static_cast<double>(static_cast<time_t>(wait))) * 1e9)};
+    const int rc = ::ppoll(fds, n, &ts, &empty);
+    if (rc < 0 && errno != EINTR) {
+      log::error(std::string("poll: ") + std::strerror(errno));
+      break;
+    }
+    now = monotonic_s();
+    const auto ready = [&](int i, short what) { return i >= 0 && rc > 0 && (fds[i].revents & what) != 0; };
+    display_.service(ready(display_index, POLLIN | POLLHUP | POLLERR), ready(display_index, POLLOUT), now);
+    mqtt_.service(ready(mqtt_index, POLLIN | POLLHUP | POLLERR), ready(mqtt_index, POLLOUT), now);
+  }
+  shutdown(stop);
+  return 0;
+}
+
+namespace {
+
+// The text of a top-level number member of a JSON object ("id" of a survey
+// record, which mwdd writes third, after "format" and "version").
+std::string_view member_text(std::string_view object, std::string_view key) {
+  const std::string pattern = "\"" + std::string(key) + "\":";
+  const std::size_t at = object.find(pattern);
+  if (at == std::string_view::npos) return {};
+  std::size_t start = at + pattern.size(), end = start;
+  while (end < object.size() && object[end] >= '0' && object[end] <= '9') ++end;
+  return object.substr(start, end - start);
+}
+
+}  // namespace
+
+}  // namespace mwd::uplink
