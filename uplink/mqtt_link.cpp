@@ -51,9 +51,13 @@ std::string MqttLink::broker() const {
   return config_.host + ":" + std::to_string(config_.port) + (config_.tls ? " (TLS)" : "");
 }
 
-void MqttLink::on_connect(mosquitto*, void* self, int rc, int, const mosquitto_property*) {
+void MqttLink::on_connect(mosquitto*, void* self, int rc, int, const mosquitto_property* props) {
   auto* l = static_cast<MqttLink*>(self);
   if (rc == 0) {
+    std::uint16_t receive_max = 0;
+    l->receive_maximum_ = mosquitto_property_read_int16(props, MQTT_PROP_RECEIVE_MAXIMUM, &receive_max, false)
+                              ? std::max<int>(1, receive_max)
+                              : 65535;
     l->state_ = State::connected;
     l->delay_s_ = l->config_.reconnect_min_s;
     l->last_error_.clear();
@@ -77,6 +81,7 @@ void MqttLink::on_disconnect(mosquitto*, void* self, int rc, const mosquitto_pro
 
 void MqttLink::on_publish(mosquitto*, void* self, int mid, int reason, const mosquitto_property*) {
   auto* l = static_cast<MqttLink*>(self);
+  if (l->qos1_mids_.erase(mid) == 0) return;  // a QoS 0 message, written out
   // MQTT 5: a reason code of 0x80 or above means the broker did not take the message.
   if (l->cb_.acknowledged) l->cb_.acknowledged(mid, reason < 0x80, reason);
 }
@@ -170,7 +175,13 @@ void MqttLink::fail_attempt(const std::string& why, double now) {
   delay_s_ = std::min(config_.reconnect_max_s, delay_s_ * 2.0);
 }
 
+bool MqttLink::can_publish_qos1() const noexcept {
+  return state_ == State::connected && static_cast<int>(qos1_mids_.size()) < std::min(config_.max_inflight, receive_maximum_);
+}
+
 void MqttLink::teardown() {
+  qos1_mids_.clear();
+  receive_maximum_ = 65535;
   if (mosq_) {
     mosquitto_destroy(mosq_);
     mosq_ = nullptr;
@@ -232,6 +243,7 @@ int MqttLink::publish(std::string_view topic, std::string_view payload, int qos,
     lost_why_ = std::string("publish refused by the client library: ") + mosquitto_strerror(rc);
     return -1;
   }
+  if (qos == 1) qos1_mids_.insert(mid);
   return mid;
 }
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <functional>
+#include <unordered_set>
 #include <string>
 #include <string_view>
 
@@ -43,6 +44,12 @@ class MqttLink {
   double timeout(double now) const;
 
   bool connected() const noexcept { return state_ == State::connected; }
+  // Whether one more QoS 1 message may be published now: fewer are awaiting
+  // their PUBACK than both [broker] max_inflight and the broker's Receive
+  // Maximum (CONNACK; Mosquitto's max_inflight_messages, 20 by default)
+  // allow. Past that the library would queue in memory, which is never needed.
+  bool can_publish_qos1() const noexcept;
+  int qos1_in_flight() const noexcept { return static_cast<int>(qos1_mids_.size()); }
   // Hands one message to the library. The message id, or -1 (not connected,
   // or the library refused it: then the connection is dropped, so that what
   // follows is never published past a hole).
@@ -85,6 +92,8 @@ class MqttLink {
   std::string last_error_;
   int attempts_ = 0;
   int verify_result_ = 0;
+  int receive_maximum_ = 65535;          // the broker's, from CONNACK
+  std::unordered_set<int> qos1_mids_;    // published at QoS 1, no PUBACK yet
 };
 
 }  // namespace mwd::uplink

@@ -307,6 +307,7 @@ void UplinkService::on_broker_lost() {
 void UplinkService::on_ack(int mid, bool accepted, int reason) {
   if (mid == online_mid_) {
     online_acked_ = accepted;
+    online_mid_ = -1;  // message ids come round again after 65535
     return;
   }
   if (!accepted) {
@@ -356,8 +357,14 @@ void UplinkService::update_link(bool force, double now) {
 
 void UplinkService::publish_pending(double now) {
   if (!mqtt_.connected()) return;
-  // Surveys first, in id order, within the window.
-  while (next_to_publish_ < records_.size() && window_.in_flight() < static_cast<std::size_t>(config_.max_inflight)) {
+  // The latest state first (a handful of messages, and what a new
+  // subscriber sees), then the surveys in id order within the window.
+  for (Retained* r : {&fit_, &vector_, &qc_, &link_, &live_, &survey_latest_}) {
+    if (!r->dirty || (r->qos == 1 && !mqtt_.can_publish_qos1())) continue;
+    if (mqtt_.publish(r->topic, r->payload, r->qos, true) < 0) return;  // the connection is being dropped
+    r->dirty = false;
+  }
+  while (next_to_publish_ < records_.size() && mqtt_.can_publish_qos1()) {
     const Record& r = records_[next_to_publish_];
     if (window_.in_flight() == 0) ack_wait_since_ = now;
     const int mid = mqtt_.publish(topics_.survey, payloads_.survey(cursor_.log_id, r.text), 1, false);
@@ -371,11 +378,6 @@ void UplinkService::publish_pending(double now) {
     set_retained(survey_latest_, std::move(latest_acked_payload_));
     latest_acked_payload_.clear();
     survey_latest_at_ = now;
-  }
-  for (Retained* r : {&fit_, &vector_, &qc_, &link_, &live_, &survey_latest_}) {
-    if (!r->dirty) continue;
-    if (mqtt_.publish(r->topic, r->payload, r->qos, true) < 0) return;
-    r->dirty = false;
   }
   if (window_.in_flight() > 0 && now - ack_wait_since_ > kAckTimeoutS)
     mqtt_.drop("no PUBACK for survey " + std::to_string(window_.cursor() + 1) + " within " +

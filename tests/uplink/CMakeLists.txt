@@ -5,3 +5,19 @@ set(uplink_args --mwdd $<TARGET_FILE:mwdd> --mwd-uplink $<TARGET_FILE:mwd-uplink
 # 500 surveys through 5 broker restarts, 2 SIGKILLs of mwd-uplink and 1 of mwdd.
 add_test(NAME uplink.faults COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_faults_test.py ${uplink_args})
 set_tests_properties(uplink.faults PROPERTIES LABELS integration TIMEOUT 240)
+
+# mwdctl uplink-watch's table (tests/cli/uplink_watch_test.cpp: folding messages, rows, JSON; no broker).
+add_executable(uplink_watch_tests ${PROJECT_SOURCE_DIR}/tests/cli/uplink_watch_test.cpp)
+target_link_libraries(uplink_watch_tests PRIVATE mwdctl_uplink_watch GTest::gtest_main)
+gtest_discover_tests(uplink_watch_tests TEST_PREFIX cli.uplink_watch. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Three rigs (mwdd + mwd-uplink each) on one broker, seen with mwdctl uplink-watch: --once --json, the
+# table, and the live view in tmux, where a SIGKILLed mwd-uplink's row turns OFFLINE by the last will.
+add_test(NAME uplink.three_rigs COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_three_rigs_test.py
+         --mwdctl $<TARGET_FILE:mwdctl> ${uplink_args})
+set_tests_properties(uplink.three_rigs PROPERTIES LABELS integration TIMEOUT 90)
+
+# 100,000 records in mwdd's log while the broker is down; the whole backlog
+# arrives once it is up (message ids wrap past 65535 on the way); prints the drain rate.
+add_test(NAME uplink.backlog COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_backlog_test.py ${uplink_args})
+set_tests_properties(uplink.backlog PROPERTIES LABELS integration TIMEOUT 300)

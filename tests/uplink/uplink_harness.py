@@ -43,7 +43,8 @@ def wait_for(pred, seconds, step=0.05):
 
 class Broker:
     """mosquitto on 127.0.0.1:port. persistence and autosave_on_changes make
-    what it acknowledged survive its restart; max_queued_messages 0 lets a
+    what it acknowledged survive its restart (saved on SIGTERM, and after
+    every 1000 changes); max_queued_messages 0 lets a
     persistent subscriber's queue hold a whole backlog (docs/uplink.md)."""
 
     def __init__(self, wd, name="broker", port=None, listener_extra="", conf_extra=""):
@@ -54,13 +55,17 @@ class Broker:
         self.conf = os.path.join(self.dir, "mosquitto.conf")
         self.log = os.path.join(self.dir, "mosquitto.log")
         with open(self.conf, "w") as f:
+            # user root: the test's work directory is root's (0700); as
+            # root, mosquitto would otherwise drop to user mosquitto and could
+            # neither log nor save its persistence there.
             f.write(f"""per_listener_settings false
+user root
 listener {self.port} 127.0.0.1
 {listener_extra}
 persistence true
 persistence_location {self.dir}/
 autosave_on_changes true
-autosave_interval 1
+autosave_interval 1000
 max_queued_messages 0
 max_inflight_messages 100
 log_dest file {self.log}
