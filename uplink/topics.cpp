@@ -40,7 +40,10 @@ std::string Payloads::object(std::string_view members) const {
 
 std::string_view survey_record_of(std::string_view line) {
   constexpr std::string_view prefix = "{\"class\":\"SURVEY_RECORD\",\"survey\":{";
-  if (line.size() < prefix.size() + 2 || line.substr(0, prefix.size()) != prefix || line.back() != '}') return {};
+  // The line ends with the record's '}' and then the line's own.
+  if (line.size() < prefix.size() + 2 || line.substr(0, prefix.size()) != prefix ||
+      line.substr(line.size() - 2) != "}}")
+    return {};
   return line.substr(prefix.size() - 1, line.size() - prefix.size());
 }
 
