@@ -29,7 +29,9 @@ std::string seconds_text(double s) {
 std::string refusal_text(int rc) {
   std::string s = mosquitto_reason_string(rc);
   if (rc == MQTT_RC_BAD_USERNAME_OR_PASSWORD) s += " (check [auth] username and the password file)";
-  else if (rc == MQTT_RC_NOT_AUTHORIZED) s += " (the broker does not let this user or client id connect)";
+  // Mosquitto answers a wrong password with "not authorized" too.
+  else if (rc == MQTT_RC_NOT_AUTHORIZED)
+    s += " (check [auth] username and the password file; or the broker does not let this user or client id connect)";
   else if (rc == MQTT_RC_CLIENTID_NOT_VALID) s += " (check [broker] client_id)";
   else if (rc == MQTT_RC_UNSUPPORTED_PROTOCOL_VERSION) s += " (the broker does not speak MQTT 5)";
   return s;
@@ -95,7 +97,8 @@ void MqttLink::on_log(mosquitto* m, void* self, int level, const char* text) {
     const long v = SSL_get_verify_result(static_cast<SSL*>(ssl));
     if (v != X509_V_OK) l->verify_result_ = static_cast<int>(v);
   }
-  l->library_error_ = text;
+  // Kept whole for the attempt: the first line often says more than the last.
+  if (l->library_error_.size() < 2048) l->library_error_ += (l->library_error_.empty() ? "" : "; ") + std::string(text);
   log::write(log::Level::debug, std::string("libmosquitto: ") + text);
 }
 

@@ -26,3 +26,9 @@ set_tests_properties(uplink.backlog PROPERTIES LABELS integration TIMEOUT 300)
 add_executable(uplink_unit_tests uplink_unit_test.cpp)
 target_link_libraries(uplink_unit_tests PRIVATE mwd_uplink_lib GTest::gtest_main)
 gtest_discover_tests(uplink_unit_tests TEST_PREFIX "uplink." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# TLS with a CA and certificates made by openssl in the test: the good
+# configuration publishes; a wrong CA, an expired certificate, a wrong server
+# name and a wrong password are refused with one clear line per attempt.
+add_test(NAME uplink.tls COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_tls_test.py ${uplink_args})
+set_tests_properties(uplink.tls PROPERTIES LABELS integration TIMEOUT 120)
