@@ -32,3 +32,8 @@ gtest_discover_tests(uplink_unit_tests TEST_PREFIX "uplink." PROPERTIES LABELS u
 # name and a wrong password are refused with one clear line per attempt.
 add_test(NAME uplink.tls COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_tls_test.py ${uplink_args})
 set_tests_properties(uplink.tls PROPERTIES LABELS integration TIMEOUT 120)
+
+# mwdctl uplink-watch's table (tests/cli/uplink_watch_test.cpp: folding messages, rows, JSON; no broker).
+add_executable(uplink_watch_tests ${PROJECT_SOURCE_DIR}/tests/cli/uplink_watch_test.cpp)
+target_link_libraries(uplink_watch_tests PRIVATE mwdctl_uplink_watch GTest::gtest_main)
+gtest_discover_tests(uplink_watch_tests TEST_PREFIX cli.uplink_watch. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -17,7 +17,13 @@ target_link_libraries(mwdctl_lib PUBLIC mwdd_lib mwd_record)
 # record-import decodes candump logs with the CAN link's own codec and pairing
 target_link_libraries(mwdctl_lib PUBLIC mwd_can_wire)
 
+# uplink-watch: mwd-uplink's topics on an MQTT broker, with Debian's libmosquitto.
+pkg_check_modules(libmosquitto REQUIRED IMPORTED_TARGET libmosquitto)
+add_library(mwdctl_uplink_watch STATIC uplink_watch_command.cpp)
+target_include_directories(mwdctl_uplink_watch PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mwdctl_uplink_watch PUBLIC nlohmann_json::nlohmann_json PkgConfig::libmosquitto)
+
 add_executable(mwdctl main.cpp)
-target_link_libraries(mwdctl PRIVATE mwdctl_lib)
+target_link_libraries(mwdctl PRIVATE mwdctl_lib mwdctl_uplink_watch)
 target_compile_definitions(mwdctl PRIVATE MWD_RELEASE="${PROJECT_VERSION}")  # the same release as mwdd's
 install(TARGETS mwdctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,6 +8,7 @@
 #include "tools/mwdctl/replay_command.hpp"
 #include "tools/mwdctl/survey_request_command.hpp"
 #include "tools/mwdctl/surveys_command.hpp"
+#include "tools/mwdctl/uplink_watch_command.hpp"
 #include "tools/mwdctl/vector_command.hpp"
 #include "tools/mwdctl/watch_command.hpp"
 
@@ -23,7 +24,8 @@ constexpr const char* kUsage =
     "  surveys        the station surveys in mwdd's survey log, as a table or CSV (mwdctl surveys --help)\n"
     "  survey         take a station survey now, optionally with its depth (mwdctl survey --help)\n"
     "  replay FILE... run a recording through mwdd's processing again (mwdctl replay --help)\n"
-    "  record-import  a recording from a candump -L log or a CSV of raw samples (mwdctl record-import --help)\n";
+    "  record-import  a recording from a candump -L log or a CSV of raw samples (mwdctl record-import --help)\n"
+    "  uplink-watch   every rig on an MQTT broker fed by mwd-uplink, one row each (mwdctl uplink-watch --help)\n";
 }
 
 int main(int argc, char** argv) {
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
   if (command == "survey") return mwd::tools::survey_request_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "replay") return mwd::tools::replay_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "record-import") return mwd::tools::record_import_main(argc - 2, argv + 2, std::cout, std::cerr);
+  if (command == "uplink-watch") return mwd::tools::uplink_watch_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "status") return mwd::tools::status_main(argc - 2, argv + 2, std::cout, std::cerr);
   std::cerr << "mwdctl: unknown command '" << command << "'\n" << kUsage;
   return 2;
