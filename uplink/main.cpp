@@ -14,6 +14,7 @@
 #include "daemon/log.hpp"
 #include "uplink/uplink_config.hpp"
 #include "uplink/uplink_service.hpp"
+#include "uplink/worker_supervisor.hpp"
 
 namespace {
 
@@ -85,14 +86,25 @@ int main(int argc, char** argv) {
       std::cout << path << ": ok\n";
       return 0;
     }
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGTERM, &sa, nullptr);
-    sigaction(SIGINT, &sa, nullptr);
     signal(SIGPIPE, SIG_IGN);
-    mwd::uplink::UplinkService service(config);
-    return service.run(g_stop);
+    // The work runs in a child that is started again if the MQTT library
+    // aborts on a hostile broker's packet (uplink/worker_supervisor.hpp).
+    return mwd::uplink::run_supervised(
+        [&config] {
+          struct sigaction sa {};
+          sa.sa_handler = on_signal;
+          sigemptyset(&sa.sa_mask);
+          sigaction(SIGTERM, &sa, nullptr);
+          sigaction(SIGINT, &sa, nullptr);
+          try {
+            mwd::uplink::UplinkService service(config);
+            return service.run(g_stop);
+          } catch (const std::exception& e) {
+            std::cerr << "mwd-uplink: " << e.what() << '\n';
+            return 1;
+          }
+        },
+        config.reconnect_min_s, config.reconnect_max_s);
   } catch (const std::exception& e) {
     std::cerr << "mwd-uplink: " << e.what() << '\n';
     return 1;

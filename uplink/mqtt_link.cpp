@@ -19,6 +19,8 @@ namespace log = daemon::log;
 
 namespace {
 
+constexpr double kStableConnectionS = 10.0;  // a connection this long starts the delay again from the minimum
+
 std::string seconds_text(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, s < 10 ? "%.1f s" : "%.0f s", s);
@@ -61,7 +63,7 @@ void MqttLink::on_connect(mosquitto*, void* self, int rc, int, const mosquitto_p
                               ? std::max<int>(1, receive_max)
                               : 65535;
     l->state_ = State::connected;
-    l->delay_s_ = l->config_.reconnect_min_s;
+    l->connected_at_ = l->attempt_started_;
     l->last_error_.clear();
     log::notice("connected to the MQTT broker " + l->broker() + " as '" + l->config_.client_id + "'");
     if (l->cb_.connected) l->cb_.connected();
@@ -77,6 +79,7 @@ void MqttLink::on_disconnect(mosquitto*, void* self, int rc, const mosquitto_pro
   l->lost_ = true;
   if (rc == 0) l->lost_why_ = "disconnected";
   else if (rc == MOSQ_ERR_KEEPALIVE) l->lost_why_ = "the broker stopped answering (keep-alive timed out)";
+  else if (rc == MOSQ_ERR_ERRNO && errno == 0) l->lost_why_ = "the broker closed the connection";
   else if (rc > 0 && rc < 128) l->lost_why_ = std::string("connection lost: ") + mosquitto_strerror(rc);
   else l->lost_why_ = std::string("the broker closed the session: ") + mosquitto_reason_string(rc);
 }
@@ -164,6 +167,7 @@ void MqttLink::attempt(double now) {
 
 void MqttLink::fail_attempt(const std::string& why, double now) {
   const bool was_connected = state_ == State::connected;
+  if (was_connected && now - connected_at_ >= kStableConnectionS) delay_s_ = config_.reconnect_min_s;
   teardown();
   last_error_ = why;
   next_attempt_ = now + delay_s_;
@@ -210,7 +214,7 @@ void MqttLink::service(bool readable, bool writable, double now) {
   if (!lost_ && rc != MOSQ_ERR_SUCCESS) {
     lost_ = true;
     if (rc == MOSQ_ERR_TLS || rc == MOSQ_ERR_TLS_HANDSHAKE) lost_why_ = "TLS failed: " + tls_detail();
-    else if (rc == MOSQ_ERR_ERRNO) lost_why_ = std::strerror(errno);
+    else if (rc == MOSQ_ERR_ERRNO) lost_why_ = errno == 0 ? "the broker closed the connection" : std::strerror(errno);
     else lost_why_ = mosquitto_strerror(rc);
   }
   if (!lost_ && handshake && fd() < 0) {

@@ -4,8 +4,9 @@
 // ends, so nothing survives in the library's memory-only queue: what was not
 // acknowledged is published again from the cursor (survey_cursor.hpp).
 // Attempts are spaced by a delay that doubles from reconnect_min_s to
-// reconnect_max_s and starts again from the minimum after a connection that
-// the broker accepted.
+// reconnect_max_s and starts again from the minimum only after a connection
+// that lasted 10 s or more: a broker that accepts and then misbehaves at once
+// gets the growing delay too, not a reconnect (and a log line) every 0.1 s.
 #pragma once
 
 #include <functional>
@@ -86,6 +87,7 @@ class MqttLink {
   double next_attempt_ = 0.0;
   double delay_s_;
   double attempt_started_ = 0.0;
+  double connected_at_ = 0.0;
   bool lost_ = false;           // set in a callback; acted on after the library returns
   std::string lost_why_;
   std::string library_error_;   // the library's last error line during this attempt

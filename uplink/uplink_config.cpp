@@ -64,6 +64,7 @@ UplinkConfig read(ConfigReader& r) {
   if (c.reconnect_max_s < c.reconnect_min_s)
     r.fail("broker", "reconnect_max_s", "must not be below reconnect_min_s (" + std::to_string(c.reconnect_min_s) + ")");
   c.max_inflight = static_cast<int>(r.integer("broker", "max_inflight", c.max_inflight, 1, 10000));
+  c.ack_timeout_s = r.number("broker", "ack_timeout_s", c.ack_timeout_s, 1.0, 3600.0);
 
   c.ca_file = r.string("tls", "ca_file", "");
   c.certificate = r.string("tls", "certificate", "");

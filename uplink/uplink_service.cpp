@@ -24,7 +24,6 @@ namespace {
 
 constexpr std::size_t kQueueLowWater = 1000;   // fetch more surveys while fewer are queued
 constexpr int kFetchLimit = 500;               // the protocol's largest "limit"
-constexpr double kAckTimeoutS = 30.0;          // in-flight surveys with no PUBACK for this long: reconnect
 constexpr double kCursorSaveIntervalS = 1.0;   // the flash matters: at most once a second
 constexpr double kRefetchIntervalS = 30.0;     // ask for surveys now and then even with no STATION line
 constexpr double kLinkIntervalS = 10.0;        // the backlog in `link`, at most this often
@@ -379,9 +378,9 @@ void UplinkService::publish_pending(double now) {
     latest_acked_payload_.clear();
     survey_latest_at_ = now;
   }
-  if (window_.in_flight() > 0 && now - ack_wait_since_ > kAckTimeoutS)
+  if (window_.in_flight() > 0 && now - ack_wait_since_ > config_.ack_timeout_s)
     mqtt_.drop("no PUBACK for survey " + std::to_string(window_.cursor() + 1) + " within " +
-               std::to_string(static_cast<int>(kAckTimeoutS)) + " s");
+               std::to_string(static_cast<int>(config_.ack_timeout_s)) + " s ([broker] ack_timeout_s)");
 }
 
 void UplinkService::save_cursor(double now, bool force) {

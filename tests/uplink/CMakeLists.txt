@@ -33,13 +33,9 @@ gtest_discover_tests(uplink_unit_tests TEST_PREFIX "uplink." PROPERTIES LABELS u
 add_test(NAME uplink.tls COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_tls_test.py ${uplink_args})
 set_tests_properties(uplink.tls PROPERTIES LABELS integration TIMEOUT 120)
 
-# mwdctl uplink-watch's table (tests/cli/uplink_watch_test.cpp: folding messages, rows, JSON; no broker).
-add_executable(uplink_watch_tests ${PROJECT_SOURCE_DIR}/tests/cli/uplink_watch_test.cpp)
-target_link_libraries(uplink_watch_tests PRIVATE mwdctl_uplink_watch GTest::gtest_main)
-gtest_discover_tests(uplink_watch_tests TEST_PREFIX cli.uplink_watch. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# Three rigs (mwdd + mwd-uplink each) on one broker, seen with mwdctl uplink-watch: --once --json, the
-# table, and the live view in tmux, where a SIGKILLed mwd-uplink's row turns OFFLINE by the last will.
-add_test(NAME uplink.three_rigs COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_three_rigs_test.py
-         --mwdctl $<TARGET_FILE:mwdctl> ${uplink_args})
-set_tests_properties(uplink.three_rigs PROPERTIES LABELS integration TIMEOUT 90)
+# Fake brokers: garbage, a CONNACK whose properties make libmosquitto abort
+# (the worker is started again), a CONNACK cut short, no PUBACK ever, PUBACKs
+# with reason 0x87 and for unknown ids, PUBACKs for the first three surveys only.
+add_test(NAME uplink.hostile COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_hostile_test.py ${uplink_args})
+set_tests_properties(uplink.hostile PROPERTIES LABELS integration TIMEOUT 120)

@@ -1,0 +1,104 @@
+#include "uplink/worker_supervisor.hpp"
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "daemon/log.hpp"
+
+namespace mwd::uplink {
+
+namespace log = daemon::log;
+
+namespace {
+
+double monotonic_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+timespec to_timespec(double s) {
+  s = std::max(0.0, s);
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(s);
+  ts.tv_nsec = static_cast<long>((s - static_cast<double>(ts.tv_sec)) * 1e9);
+  return ts;
+}
+
+constexpr double kHealthyRunS = 60.0;
+
+}  // namespace
+
+int run_supervised(const std::function<int()>& work, double min_delay_s, double max_delay_s) {
+  sigset_t watched, old;
+  sigemptyset(&watched);
+  sigaddset(&watched, SIGTERM);
+  sigaddset(&watched, SIGINT);
+  sigaddset(&watched, SIGCHLD);
+  ::sigprocmask(SIG_BLOCK, &watched, &old);
+  const pid_t parent = ::getpid();
+  double delay = min_delay_s;
+  for (;;) {
+    const double started = monotonic_s();
+    const pid_t child = ::fork();
+    if (child < 0) {
+      log::error(std::string("cannot start the worker: fork: ") + std::strerror(errno));
+      return 1;
+    }
+    if (child == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(1);  // the parent died before prctl
+      ::sigprocmask(SIG_SETMASK, &old, nullptr);
+      ::_exit(work());
+    }
+    // Wait for the worker, passing a stop request on.
+    int status = 0;
+    bool stopping = false;
+    for (;;) {
+      siginfo_t info{};
+      const int sig = ::sigwaitinfo(&watched, &info);
+      if (sig < 0) continue;  // EINTR
+      if (sig == SIGTERM || sig == SIGINT) {
+        stopping = true;
+        ::kill(child, sig);
+        continue;
+      }
+      const pid_t done = ::waitpid(child, &status, WNOHANG);
+      if (done == child) break;
+    }
+    if (WIFEXITED(status)) return stopping ? 0 : WEXITSTATUS(status);
+    if (stopping) return 0;
+    const int sig = WTERMSIG(status);
+    if (monotonic_s() - started >= kHealthyRunS) delay = min_delay_s;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "the worker died of signal %d (%s)%s; starting it again in %.1f s (the cursor is on disk: "
+                  "nothing acknowledged is lost, nothing unacknowledged is skipped)",
+                  sig, ::strsignal(sig),
+                  sig == SIGABRT ? ", most likely the MQTT library's assertion on a malformed packet from the broker"
+                                 : "",
+                  delay);
+    log::error(line);
+    // Wait out the delay, but stop at once when asked to.
+    const double until = monotonic_s() + delay;
+    for (;;) {
+      timespec left = to_timespec(until - monotonic_s());
+      siginfo_t info{};
+      const int s = ::sigtimedwait(&watched, &info, &left);
+      if (s == SIGTERM || s == SIGINT) return 0;
+      if (s < 0 && errno == EAGAIN) break;
+    }
+    delay = std::min(max_delay_s, delay * 2.0);
+  }
+}
+
+}  // namespace mwd::uplink
