@@ -39,3 +39,8 @@ set_tests_properties(uplink.tls PROPERTIES LABELS integration TIMEOUT 120)
 # with reason 0x87 and for unknown ids, PUBACKs for the first three surveys only.
 add_test(NAME uplink.hostile COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_hostile_test.py ${uplink_args})
 set_tests_properties(uplink.hostile PROPERTIES LABELS integration TIMEOUT 120)
+
+# --check-config names the key and the reason for each bad configuration.
+add_test(NAME uplink.bad_config COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_bad_config_test.py
+         --mwd-uplink $<TARGET_FILE:mwd-uplink>)
+set_tests_properties(uplink.bad_config PROPERTIES LABELS integration TIMEOUT 60)
