@@ -109,6 +109,9 @@ TEST(UplinkWatchFold, OneRowPerRigAndWellWithEveryTopic) {
   EXPECT_EQ(lines[0].rfind("RIG/WELL", 0), 0u);
   EXPECT_NE(lines[2].find("rig-b/w9"), std::string::npos);
   EXPECT_NE(lines[2].find("OFFLINE"), std::string::npos);
+  // The link of an uplink gone offline is only the last known: in parentheses.
+  t.fold("mwd/v1/rig-a/w1/online", "false", false, now);
+  EXPECT_NE(row_line(t.rows().begin()->second, now).find(" OFFLINE (up)  "), std::string::npos);
   for (const auto& l : lines) EXPECT_LE(l.size(), 117u) << l;
 }
 
@@ -154,6 +157,8 @@ TEST(UplinkWatchFold, WithoutAFitLineTheLiveFramesNameTheFit) {
   t.fold("mwd/v1/r/w/live/latest", R"({"rig":"r","well":"w","class":"SURVEY","time":"2026-07-02T14:03:22Z","fit_id":null})",
          true, kT0);
   EXPECT_FALSE(t.rows().begin()->second.fit_in_force());
+  t.fold("mwd/v1/r/w/link", R"({"rig":"r","well":"w","class":"LINK","mwdd":"connected","tool":null})", true, kT0);
+  EXPECT_NE(row_line(t.rows().begin()->second, kT0).find(" no status "), std::string::npos);
   EXPECT_NE(row_line(t.rows().begin()->second, kT0).find("none"), std::string::npos);
 }
 

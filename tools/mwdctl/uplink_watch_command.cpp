@@ -362,8 +362,10 @@ std::string row_line(const RigRow& r, double now) {
   std::string link = "-", backlog = "-";
   if (r.link) {
     if (r.link->mwdd != "connected") link = "NO MWDD";
-    else link = r.link->tool.empty() ? "mwdd, no tool" : r.link->tool;
+    else link = r.link->tool.empty() ? "no status" : r.link->tool;
     if (r.link->backlog) backlog = std::to_string(*r.link->backlog);
+    // An uplink that is offline publishes nothing more: its link is only the last known.
+    if (r.online && !*r.online) link = "(" + link + ")";
   }
   std::string id = "-", md = "-", inc = "-", azi = "-", qc = "-", sage = "-";
   if (r.survey) {
@@ -763,6 +765,9 @@ std::string summary_text(const Table& t) {
 void print_table(const Table& t, double now, std::ostream& out) {
   for (const auto& line : table_lines(t, now)) out << line << '\n';
   if (t.rows().empty()) out << "(no rig has published under mwd/v1/ yet)\n";
+  const auto& rows = t.rows();
+  if (std::any_of(rows.begin(), rows.end(), [](const auto& kv) { return kv.second.online == false; }))
+    out << "LINK in parentheses: the last known state of an uplink that is OFFLINE\n";
 }
 
 std::string read_password(const std::string& path) {
