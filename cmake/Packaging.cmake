@@ -1,11 +1,12 @@
 # Install rules for the service around the binaries (systemd units, sysusers,
 # udev rule, default configuration, documentation) and the Debian package:
 #     cpack -G DEB --config build/release/CPackConfig.cmake -B build/release/package
-# The binaries' own install(TARGETS) rules are in daemon/, tools/ and web/.
+# The binaries' own install(TARGETS) rules are in daemon/, tools/, web/ and uplink/.
 #
 # The package is laid out for Debian 12: binaries under /usr (the packaging
 # prefix), systemd and udev files in the directories Debian's systemd and udev
-# read, the configuration in /etc/mwdd (mwdd) and /etc/mwd-web (mwd-web). These system directories are absolute,
+# read, the configuration in /etc/mwdd (mwdd), /etc/mwd-web (mwd-web) and
+# /etc/mwd-uplink (mwd-uplink). These system directories are absolute,
 # so `cmake --install` with a non-system prefix still needs DESTDIR to stage them.
 include(GNUInstallDirs)
 
@@ -15,6 +16,7 @@ set(MWD_MODULES_LOAD_DIR "/usr/lib/modules-load.d" CACHE PATH "modules-load.d di
 set(MWD_UDEV_RULES_DIR "/lib/udev/rules.d" CACHE PATH "udev rules directory")
 set(MWD_CONFIG_DIR "/etc/mwdd" CACHE PATH "mwdd configuration directory")
 set(MWD_WEB_CONFIG_DIR "/etc/mwd-web" CACHE PATH "mwd-web configuration directory")
+set(MWD_UPLINK_CONFIG_DIR "/etc/mwd-uplink" CACHE PATH "mwd-uplink configuration directory")
 # The project's own address (the one its commits carry). lintian refuses a
 # host that is no domain name (bogus-mail-host: "localhost" was one).
 set(_mwd_maintainer "mwdd maintainers <maintainers@users.noreply.mwdd.example>")
@@ -52,6 +54,7 @@ endif()
 
 # systemd, udev, kernel modules.
 install(FILES ${_mwd_systemd}/mwdd.service ${_mwd_systemd}/mwdd-plc.socket ${_mwd_systemd}/mwd-web.service
+              ${_mwd_systemd}/mwd-uplink.service
         DESTINATION ${MWD_SYSTEMD_UNIT_DIR})
 install(FILES ${_mwd_systemd}/mwdd.sysusers DESTINATION ${MWD_SYSUSERS_DIR} RENAME mwdd.conf)
 install(FILES ${_mwd_systemd}/mwdd-modules.conf DESTINATION ${MWD_MODULES_LOAD_DIR} RENAME mwdd.conf)
@@ -59,8 +62,13 @@ install(FILES ${_mwd_systemd}/60-mwdd-serial.rules DESTINATION ${MWD_UDEV_RULES_
 
 # Configuration (conffiles in the package). mwd-web's is the file as written;
 # its command token (/etc/mwd-web/token) is made by postinst, not shipped.
+# mwd-uplink's is the file as written too, with [site] rig and well commented
+# out: the technician sets them before enabling the service. Its broker
+# password file (/etc/mwd-uplink/password) is made empty by postinst, not
+# shipped: the technician writes the password into it.
 install(FILES ${_mwd_pkg}/mwdd.toml DESTINATION ${MWD_CONFIG_DIR})
 install(FILES ${PROJECT_SOURCE_DIR}/config/mwd-web.toml DESTINATION ${MWD_WEB_CONFIG_DIR})
+install(FILES ${PROJECT_SOURCE_DIR}/config/mwd-uplink.toml DESTINATION ${MWD_UPLINK_CONFIG_DIR})
 
 # Documentation and examples: /usr/share/doc/mwdd (every docs/*.md, and the
 # pictures they show, docs/*.png, such as mwd-web's screenshots).
@@ -121,9 +129,11 @@ string(CONCAT CPACK_PACKAGE_DESCRIPTION
     "rotation of the tool.\n"
     ".\n"
     "This package contains the mwdd service (systemd, hardened), the mwdctl\n"
-    "display and offline-fit client, the mwd-sim simulated tool, and mwd-web,\n"
-    "the rig-floor display page served over HTTP or HTTPS and a WebSocket\n"
-    "(its own hardened service, not enabled on installation).")
+    "display and offline-fit client, the mwd-sim simulated tool, mwd-web,\n"
+    "the rig-floor display page served over HTTP or HTTPS and a WebSocket,\n"
+    "and mwd-uplink, which publishes the station surveys, fits and QC to an\n"
+    "MQTT broker with store-and-forward (each its own hardened service, not\n"
+    "enabled on installation).")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES TRUE)
 set(CPACK_GENERATOR DEB)
@@ -141,18 +151,19 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd | systemd-standalone-sysusers | system
 find_program(MWD_DPKG_SHLIBDEPS dpkg-shlibdeps)
 find_program(MWD_FILE_PROGRAM file)
 if(MWD_DPKG_SHLIBDEPS AND MWD_FILE_PROGRAM)
-  # libc6, libstdc++6, libmodbus5, libsystemd0, libssl3 ... with their versions (dpkg-dev, file).
+  # libc6, libstdc++6, libmodbus5, libsystemd0, libssl3, libmosquitto1 ... with their versions (dpkg-dev, file).
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 else()
   message(STATUS "Packaging: dpkg-shlibdeps or file not found; the .deb lists its library dependencies by hand")
   string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
-         ", libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libmodbus5 (>= 3.1.6), libsystemd0, libgeographiclib23, libssl3")
+         ", libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libmodbus5 (>= 3.1.6), libsystemd0, libgeographiclib23, libssl3, libmosquitto1")
 endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils")
 
-# conffiles: dpkg keeps the technician's edits of /etc/mwdd/mwdd.toml and
-# /etc/mwd-web/mwd-web.toml on upgrade.
-file(WRITE ${_mwd_pkg}/debian/conffiles "${MWD_CONFIG_DIR}/mwdd.toml\n${MWD_WEB_CONFIG_DIR}/mwd-web.toml\n")
+# conffiles: dpkg keeps the technician's edits of /etc/mwdd/mwdd.toml,
+# /etc/mwd-web/mwd-web.toml and /etc/mwd-uplink/mwd-uplink.toml on upgrade.
+file(WRITE ${_mwd_pkg}/debian/conffiles
+     "${MWD_CONFIG_DIR}/mwdd.toml\n${MWD_WEB_CONFIG_DIR}/mwd-web.toml\n${MWD_UPLINK_CONFIG_DIR}/mwd-uplink.toml\n")
 file(COPY ${_mwd_debian}/postinst ${_mwd_debian}/prerm ${_mwd_debian}/postrm DESTINATION ${_mwd_pkg}/debian)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${_mwd_debian}/postinst ${_mwd_debian}/prerm ${_mwd_debian}/postrm)

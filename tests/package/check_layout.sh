@@ -10,10 +10,11 @@ check() { if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fail=1; f
 has() { [ -e "$root$1" ]; check "ships $1" $?; }
 
 # Find a file in either the /lib or the /usr/lib form (usr-merged or not).
-for f in /usr/sbin/mwdd /usr/bin/mwdctl /usr/bin/mwd-sim /usr/bin/mwd-web \
-         /etc/mwdd/mwdd.toml /etc/mwd-web/mwd-web.toml \
+for f in /usr/sbin/mwdd /usr/bin/mwdctl /usr/bin/mwd-sim /usr/bin/mwd-web /usr/bin/mwd-uplink \
+         /etc/mwdd/mwdd.toml /etc/mwd-web/mwd-web.toml /etc/mwd-uplink/mwd-uplink.toml \
          /lib/systemd/system/mwdd.service /lib/systemd/system/mwdd-plc.socket \
          /lib/systemd/system/mwd-web.service /usr/share/doc/mwdd/mwd-web.md \
+         /lib/systemd/system/mwd-uplink.service /usr/share/man/man1/mwd-uplink.1.gz \
          /usr/lib/sysusers.d/mwdd.conf /usr/lib/modules-load.d/mwdd.conf \
          /lib/udev/rules.d/60-mwdd-serial.rules \
          /usr/share/doc/mwdd/README.md \
@@ -28,12 +29,12 @@ for f in "$src"/docs/*.md "$src"/docs/*.png; do
   [ -e "$f" ] && has "/usr/share/doc/mwdd/$(basename "$f")"
 done
 for f in "$src"/config/examples/*.toml; do has "/usr/share/doc/mwdd/examples/$(basename "$f")"; done
-for f in usr/sbin/mwdd usr/bin/mwdctl usr/bin/mwd-sim usr/bin/mwd-web; do
+for f in usr/sbin/mwdd usr/bin/mwdctl usr/bin/mwd-sim usr/bin/mwd-web usr/bin/mwd-uplink; do
   [ -x "$root/$f" ] && file -b "$root/$f" | grep -q 'ELF.*stripped' && ! file -b "$root/$f" | grep -q 'not stripped'
   check "/$f is a stripped executable" $?
 done
 # Nothing outside the expected trees (a stray /usr/local, /usr/etc or /bin/mwdd).
-stray=$(cd "$root" && find . -type f | grep -Ev '^\./(usr/(s?bin|lib/(sysusers|modules-load)\.d|share/(doc/mwdd|man/man[18]|lintian/overrides))|etc/mwdd|etc/mwd-web|lib/(systemd/system|udev/rules\.d))/' || true)
+stray=$(cd "$root" && find . -type f | grep -Ev '^\./(usr/(s?bin|lib/(sysusers|modules-load)\.d|share/(doc/mwdd|man/man[18]|lintian/overrides))|etc/mwdd|etc/mwd-web|etc/mwd-uplink|lib/(systemd/system|udev/rules\.d))/' || true)
 [ -z "$stray" ]; check "no file outside the expected directories ${stray:+(found: $stray)}" $?
 
 # A manual page for every program (section 8 for /usr/sbin, 1 for /usr/bin),
@@ -69,6 +70,7 @@ check "the changelog entry is signed by the Maintainer ($maint)" $?
 # Control data.
 grep -qx '/etc/mwdd/mwdd.toml' "$control/conffiles" 2>/dev/null; check "/etc/mwdd/mwdd.toml is a conffile" $?
 grep -qx '/etc/mwd-web/mwd-web.toml' "$control/conffiles" 2>/dev/null; check "/etc/mwd-web/mwd-web.toml is a conffile" $?
+grep -qx '/etc/mwd-uplink/mwd-uplink.toml' "$control/conffiles" 2>/dev/null; check "/etc/mwd-uplink/mwd-uplink.toml is a conffile" $?
 n_conf=$(grep -c . "$control/conffiles" 2>/dev/null)
 n_etc=$(cd "$root" && find etc -type f | wc -l)
 [ "$n_conf" -eq "$n_etc" ]; check "every file in /etc is a conffile ($n_conf conffiles, $n_etc files)" $?
@@ -77,10 +79,15 @@ n_etc=$(cd "$root" && find etc -type f | wc -l)
 modes=$(dpkg-deb -c "$out/mwdd.deb" | awk '{ print $1, $2, $6 }')
 for e in "-rwxr-xr-x root/root ./usr/bin/mwd-web" "-rw-r--r-- root/root ./etc/mwd-web/mwd-web.toml" \
          "-rw-r--r-- root/root ./lib/systemd/system/mwd-web.service" "drwxr-xr-x root/root ./etc/mwd-web/" \
-         "-rw-r--r-- root/root ./usr/share/doc/mwdd/mwd-web.md"; do
+         "-rw-r--r-- root/root ./usr/share/doc/mwdd/mwd-web.md" \
+         "-rwxr-xr-x root/root ./usr/bin/mwd-uplink" "-rw-r--r-- root/root ./etc/mwd-uplink/mwd-uplink.toml" \
+         "-rw-r--r-- root/root ./lib/systemd/system/mwd-uplink.service" "drwxr-xr-x root/root ./etc/mwd-uplink/" \
+         "-rw-r--r-- root/root ./usr/share/man/man1/mwd-uplink.1.gz"; do
   grep -qxF -- "$e" <<<"$modes"; check "in the .deb: $e" $?
 done
 ! grep -q '/etc/mwd-web/token' <<<"$modes"; check "the .deb ships no /etc/mwd-web/token (postinst makes a random one)" $?
+! grep -q '/etc/mwd-uplink/password' <<<"$modes"; check "the .deb ships no /etc/mwd-uplink/password (postinst makes it empty)" $?
+! grep -q '/var/lib/mwd-uplink' <<<"$modes"; check "the .deb ships no /var/lib/mwd-uplink (StateDirectory= makes it)" $?
 for s in postinst prerm postrm; do
   [ -x "$control/$s" ] && sh -n "$control/$s"; check "$s is an executable, valid shell script" $?
 done
@@ -89,15 +96,21 @@ grep -q '\[ -d /run/systemd/system \]' "$control/postinst"; check "postinst guar
 # As Debian's helpers write them: units through deb-systemd-helper and
 # deb-systemd-invoke, systemctl only for daemon-reload, the user from sysusers.d.
 grep -q 'deb-systemd-helper update-state' "$control/postinst"; check "postinst records the units with deb-systemd-helper" $?
-grep -q 'deb-systemd-invoke try-restart mwdd.service mwd-web.service' "$control/postinst"
-check "postinst restarts a running mwdd and mwd-web on upgrade (deb-systemd-invoke)" $?
-grep -q '^[[:space:]]*for unit in mwdd.service mwdd-plc.socket mwd-web.service; do' "$control/postinst"
-check "postinst records all three units (mwdd.service, mwdd-plc.socket, mwd-web.service)" $?
-grep -q 'deb-systemd-invoke stop mwd-web.service mwdd.service mwdd-plc.socket' "$control/prerm"; check "prerm stops the units (deb-systemd-invoke)" $?
+grep -q 'deb-systemd-invoke try-restart mwdd.service mwd-web.service mwd-uplink.service' "$control/postinst"
+check "postinst restarts a running mwdd, mwd-web and mwd-uplink on upgrade (deb-systemd-invoke try-restart)" $?
+grep -q '^[[:space:]]*for unit in mwdd.service mwdd-plc.socket mwd-web.service mwd-uplink.service; do' "$control/postinst"
+check "postinst records all four units (mwdd.service, mwdd-plc.socket, mwd-web.service, mwd-uplink.service)" $?
+grep -q 'deb-systemd-invoke stop mwd-uplink.service mwd-web.service mwdd.service mwdd-plc.socket' "$control/prerm"
+check "prerm stops the units, mwdd's clients first (deb-systemd-invoke)" $?
 for verb in mask purge unmask; do
-  grep -q "deb-systemd-helper $verb mwdd.service mwdd-plc.socket mwd-web.service" "$control/postrm"
-  check "postrm: deb-systemd-helper $verb of all three units" $?
+  grep -q "deb-systemd-helper $verb mwdd.service mwdd-plc.socket mwd-web.service mwd-uplink.service" "$control/postrm"
+  check "postrm: deb-systemd-helper $verb of all four units" $?
 done
+# mwd-uplink.service is neither enabled nor started by the installation (its
+# configuration lacks [site] rig and well): deb-systemd-helper enables a unit
+# only when the administrator had it enabled (was-enabled).
+! grep -Eq '^[^#]*deb-systemd-helper (--quiet )?enable mwd-uplink' "$control/postinst"
+check "postinst does not enable mwd-uplink.service (only renews an administrator's enablement)" $?
 ! grep -Eq '^[^#]*deb-systemd-invoke (start|restart) ' "$control/postinst"
 check "postinst starts nothing (only try-restart after an upgrade)" $?
 grep -q 'rm -f "${DPKG_ROOT:-}/etc/mwd-web/token"' "$control/postrm"; check "postrm purge removes /etc/mwd-web/token" $?
@@ -121,23 +134,40 @@ if [ "$(id -u)" -eq 0 ]; then
   DPKG_ROOT=$troot sh -e "$tok_script" configure '' && [ -n "$first" ] && rm -f "$tok" &&
     DPKG_ROOT=$troot sh -e "$tok_script" configure '' && [ "$(cat "$tok")" != "$first" ]
   check "a new installation makes a different token" $?
+  # mwd-uplink's password file, the same way: empty, 0600 root, and what the
+  # technician wrote into it is kept on an upgrade.
+  mkdir -p "$troot/etc/mwd-uplink"
+  pw_script=$(mktemp)
+  sed -n '/^# The package.s own: mwd-uplink.s broker password file/,/^fi$/p' "$control/postinst" >"$pw_script"
+  pwf=$troot/etc/mwd-uplink/password
+  [ -s "$pw_script" ] && DPKG_ROOT=$troot sh -e "$pw_script" configure '' &&
+    [ -f "$pwf" ] && [ ! -s "$pwf" ] && [ "$(stat -c '%a %U %G' "$pwf")" = "600 root root" ]
+  check "postinst makes /etc/mwd-uplink/password: empty, 0600 root:root ($(stat -c '%s bytes, %a %U %G' "$pwf" 2>/dev/null))" $?
+  echo 'technician-secret' >"$pwf"
+  DPKG_ROOT=$troot sh -e "$pw_script" configure 0.1.0-1
+  [ "$(cat "$pwf" 2>/dev/null)" = technician-secret ]; check "an upgrade keeps the password written into it" $?
   # postrm purge with deb-systemd-helper and systemctl replaced by stubs on
   # PATH, so that it touches nothing of this machine's own systemd state.
   stubs=$(mktemp -d)
   for t in deb-systemd-helper deb-systemd-invoke systemctl; do
     printf '#!/bin/sh\necho "%s $*" >>"%s/calls"\n' "$t" "$stubs" >"$stubs/$t"; chmod +x "$stubs/$t"
   done
+  mkdir -p "$troot/var/lib/mwd-uplink" && echo '{}' >"$troot/var/lib/mwd-uplink/cursor.json"
   DPKG_ROOT=$troot PATH=$stubs:$PATH sh -e "$control/postrm" purge
   [ ! -e "$tok" ] && [ ! -e "$troot/etc/mwd-web" ]; check "postrm purge removes the token and the empty /etc/mwd-web" $?
-  mkdir -p "$troot/etc/mwd-web/tls" && touch "$tok" "$troot/etc/mwd-web/tls/key.pem"
+  [ ! -e "$pwf" ] && [ ! -e "$troot/etc/mwd-uplink" ] && [ ! -e "$troot/var/lib/mwd-uplink" ]
+  check "... the password file, the empty /etc/mwd-uplink and mwd-uplink's cursor in /var/lib/mwd-uplink" $?
+  mkdir -p "$troot/etc/mwd-web/tls" "$troot/etc/mwd-uplink/tls" &&
+    touch "$tok" "$pwf" "$troot/etc/mwd-web/tls/key.pem" "$troot/etc/mwd-uplink/tls/client.key"
   DPKG_ROOT=$troot PATH=$stubs:$PATH sh -e "$control/postrm" purge
-  [ ! -e "$tok" ] && [ -e "$troot/etc/mwd-web/tls/key.pem" ]
-  check "... and keeps /etc/mwd-web with what the technician put there (tls/key.pem)" $?
-  rm -rf "$troot" "$tok_script" "$stubs"
+  [ ! -e "$tok" ] && [ -e "$troot/etc/mwd-web/tls/key.pem" ] && [ ! -e "$pwf" ] &&
+    [ -e "$troot/etc/mwd-uplink/tls/client.key" ]
+  check "... and keeps /etc/mwd-web and /etc/mwd-uplink with what the technician put there (tls/)" $?
+  rm -rf "$troot" "$tok_script" "$pw_script" "$stubs"
 fi
 depends=$(sed -n 's/^Depends: //p' "$control/control")
 echo "     Depends: $depends"
-for d in libmodbus5 libsystemd0 libssl3 libc6 libstdc++6 systemd; do
+for d in libmodbus5 libsystemd0 libssl3 libmosquitto1 libc6 libstdc++6 systemd; do
   grep -q "\b$d\b" <<<"$depends"; check "depends on $d" $?
 done
 grep -q '^Package: mwdd$' "$control/control"; check "package name mwdd" $?
@@ -174,6 +204,13 @@ if command -v systemd-sysusers >/dev/null; then
   [[ ",${mwdd_gr#*:}," == *,mwd-web,* ]]; check "... mwd-web is a member of the group mwdd (members: ${mwdd_gr#*:})" $?
   [ "$(awk -F: '$1 == "mwd-web" { print $7 }' "$sroot/etc/passwd")" = /usr/sbin/nologin ]
   check "... mwd-web cannot log in" $?
+  up_pw=$(pw mwd-uplink); up_gr=$(gr mwd-uplink)
+  [ -n "$up_pw" ] && [ "${up_pw#*:}" = "${up_gr%%:*}" ] && [ "${up_pw%%:*}" != "${mwdd_pw%%:*}" ] &&
+    [ "${up_pw%%:*}" != "${web_pw%%:*}" ]
+  check "... user mwd-uplink with its own group (passwd $up_pw, group ${up_gr%%:*})" $?
+  [[ ",${mwdd_gr#*:}," == *,mwd-uplink,* ]]; check "... mwd-uplink is a member of the group mwdd (members: ${mwdd_gr#*:})" $?
+  [ "$(awk -F: '$1 == "mwd-uplink" { print $7 }' "$sroot/etc/passwd")" = /usr/sbin/nologin ]
+  check "... mwd-uplink cannot log in" $?
   rm -rf "$sroot"
 fi
 unit=$root/lib/systemd/system/mwdd.service
@@ -206,6 +243,38 @@ wconf=$root/etc/mwd-web/mwd-web.toml
 grep -q '^socket = "/run/mwdd/display.sock"' "$wconf"; check "mwd-web.toml: [display] socket is mwdd's" $?
 grep -q '^bind = "127.0.0.1"' "$wconf"; check "mwd-web.toml: [web] bind is loopback" $?
 sed -n '/^\[commands\]/,/^\[/p' "$wconf" | grep -Eq '^enabled = false'; check "mwd-web.toml: [commands] off" $?
+# mwd-uplink.service: as hardened as mwd-web.service, with its own state
+# directory and no watchdog (mwd-uplink sends none).
+up=$root/lib/systemd/system/mwd-uplink.service
+for l in 'Type=notify' 'User=mwd-uplink' 'Group=mwd-uplink' 'SupplementaryGroups=mwdd' \
+         'ExecStartPre=/usr/bin/mwd-uplink --check-config --config /etc/mwd-uplink/mwd-uplink.toml' \
+         'ExecStart=/usr/bin/mwd-uplink --config /etc/mwd-uplink/mwd-uplink.toml' \
+         'LoadCredential=mwd-uplink-password:/etc/mwd-uplink/password' 'ConfigurationDirectory=mwd-uplink' \
+         'StateDirectory=mwd-uplink' 'StateDirectoryMode=0750' 'UMask=0077' 'Restart=on-failure' \
+         'ProtectSystem=strict' 'CapabilityBoundingSet=' 'NoNewPrivileges=yes' \
+         'RestrictAddressFamilies=AF_UNIX AF_INET AF_INET6' 'IPAddressDeny=any' 'IPAddressAllow=localhost' \
+         'WantedBy=multi-user.target'; do
+  grep -qx "$l" "$up"; check "mwd-uplink.service: $l" $?
+done
+! grep -q '^WatchdogSec' "$up"; check "mwd-uplink.service: no WatchdogSec (mwd-uplink sends no watchdog pings)" $?
+grep -Eq '^After=.*\bmwdd\.service\b' "$up"; check "mwd-uplink.service: After=mwdd.service" $?
+grep -q '^DynamicUser' "$up"; [ $? -ne 0 ]; check "mwd-uplink.service: no DynamicUser (the static user is in the group mwdd)" $?
+grep -q 'mwd-uplink --ip-allow' "$up"; check "mwd-uplink.service: its comments show the --ip-allow drop-in" $?
+# mwd-uplink's packaged configuration: refused as shipped, because [site] rig
+# and well must be set first (with the reason), accepted once they are; the
+# display socket and the state directory are the package's.
+uconf=$root/etc/mwd-uplink/mwd-uplink.toml
+msg=$("$root/usr/bin/mwd-uplink" --check-config --config "$uconf" 2>&1); rc=$?
+[ $rc -eq 1 ] && grep -Eq 'site\.rig: is required|\[site\] rig:? is required' <<<"$msg"
+check "the packaged mwd-uplink --check-config refuses the shipped file (exit $rc: $msg)" $?
+uset=$(mktemp)
+sed -e 's/^#rig = /rig = /' -e 's/^#well = /well = /' "$uconf" >"$uset"
+msg=$("$root/usr/bin/mwd-uplink" --check-config --config "$uset" 2>&1); rc=$?
+[ $rc -eq 0 ]; check "... and accepts it with rig and well set (exit $rc: $msg)" $?
+rm -f "$uset"
+grep -q '^socket = "/run/mwdd/display.sock"' "$uconf"; check "mwd-uplink.toml: [display] socket is mwdd's" $?
+grep -q '^directory = "/var/lib/mwd-uplink"' "$uconf"; check "mwd-uplink.toml: [state] directory is /var/lib/mwd-uplink (StateDirectory)" $?
+grep -q '^host = "127.0.0.1"' "$uconf"; check "mwd-uplink.toml: [broker] host is loopback (what IPAddressAllow=localhost admits)" $?
 grep -q 'latency_timer}="1"' "$root/lib/udev/rules.d/60-mwdd-serial.rules"; check "udev rule sets the FTDI latency_timer to 1 ms" $?
 net=$root/usr/share/doc/mwdd/examples/80-mwdd-can.network
 grep -qx 'BitRate=500K' "$net" && grep -qx 'RestartSec=100ms' "$net"; check "networkd example: BitRate=500K, RestartSec=100ms" $?

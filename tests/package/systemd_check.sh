@@ -4,13 +4,15 @@
 #     systemd_check.sh verify OUT_DIR
 #         systemd-analyze verify, with the unpacked package as the root (so the
 #         ExecStart= binaries it checks are the packaged ones): no output at all.
-#     systemd_check.sh security OUT_DIR MAX [WEB_MAX]
+#     systemd_check.sh security OUT_DIR MAX [WEB_MAX [UPLINK_MAX]]
 #         systemd-analyze security --offline=true: mwdd.service's overall
-#         exposure <= MAX, mwd-web.service's <= WEB_MAX (default 2.0); both
-#         scores are printed.
+#         exposure <= MAX, mwd-web.service's <= WEB_MAX (default 2.0),
+#         mwd-uplink.service's <= UPLINK_MAX (default 2.0); every score is
+#         printed.
 set -u
 mode=$1; out=$2; root=$out/root
-units=(lib/systemd/system/mwdd.service lib/systemd/system/mwdd-plc.socket lib/systemd/system/mwd-web.service)
+units=(lib/systemd/system/mwdd.service lib/systemd/system/mwdd-plc.socket lib/systemd/system/mwd-web.service
+       lib/systemd/system/mwd-uplink.service)
 command -v systemd-analyze >/dev/null || { echo "FAIL systemd-analyze not installed (package systemd)"; exit 1; }
 
 case $mode in
@@ -34,9 +36,9 @@ verify)
   echo "ok   systemd-analyze verify: clean on ${units[*]}"
   ;;
 security)
-  max=$3; web_max=${4:-2.0}
+  max=$3; web_max=${4:-2.0}; uplink_max=${5:-2.0}
   fail=0
-  for pair in "mwdd.service $max" "mwd-web.service $web_max"; do
+  for pair in "mwdd.service $max" "mwd-web.service $web_max" "mwd-uplink.service $uplink_max"; do
     read -r name limit <<<"$pair"
     log=$out/security-$name.log
     systemd-analyze security --offline=true --root="$root" "$root/lib/systemd/system/$name" >"$log" 2>&1
@@ -55,5 +57,5 @@ security)
   done
   exit $fail
   ;;
-*) echo "usage: $0 verify|security OUT_DIR [MAX [WEB_MAX]]"; exit 2 ;;
+*) echo "usage: $0 verify|security OUT_DIR [MAX [WEB_MAX [UPLINK_MAX]]]"; exit 2 ;;
 esac
