@@ -6,7 +6,9 @@
 # pty, and reads it with the installed mwdctl: as a member of the mwdd group
 # (allowed) and as a user outside it (refused), as on a rig; and runs the
 # installed mwd-web as the mwd-web user against that daemon's display socket,
-# fetching the page and /healthz (python3's urllib) as a browser would.
+# fetching the page and /healthz (python3's urllib) as a browser would; and
+# the installed mwd-uplink as the mwd-uplink user against that socket, with
+# no broker there (it must say so and keep going).
 #     tests/package/installed_package_test.sh BUILD_DIR
 # Re-runnable: dpkg -i over an existing install is a reinstall; nothing is
 # purged afterwards.
@@ -22,8 +24,9 @@ fail=0
 check() { if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
 tmp=$(mktemp -d /tmp/mwdd-installed.XXXXXX)
 chmod 0755 "$tmp"
-sim_pid=""; mwdd_pid=""; web_pid=""
+sim_pid=""; mwdd_pid=""; web_pid=""; uplink_pid=""
 cleanup() {
+  [ -n "$uplink_pid" ] && kill "$uplink_pid" 2>/dev/null && wait "$uplink_pid" 2>/dev/null
   [ -n "$web_pid" ] && kill "$web_pid" 2>/dev/null && wait "$web_pid" 2>/dev/null
   [ -n "$mwdd_pid" ] && kill "$mwdd_pid" 2>/dev/null && wait "$mwdd_pid" 2>/dev/null
   [ -n "$sim_pid" ] && kill "$sim_pid" 2>/dev/null && wait "$sim_pid" 2>/dev/null
@@ -45,6 +48,8 @@ dpkg-query -W -f='${Conffiles}\n' mwdd | grep -q '^ /etc/mwdd/mwdd.toml '
 check "dpkg knows /etc/mwdd/mwdd.toml as a conffile" $?
 dpkg-query -W -f='${Conffiles}\n' mwdd | grep -q '^ /etc/mwd-web/mwd-web.toml '
 check "dpkg knows /etc/mwd-web/mwd-web.toml as a conffile" $?
+dpkg-query -W -f='${Conffiles}\n' mwdd | grep -q '^ /etc/mwd-uplink/mwd-uplink.toml '
+check "dpkg knows /etc/mwd-uplink/mwd-uplink.toml as a conffile" $?
 
 # What postinst set up.
 getent passwd mwdd >/dev/null; check "postinst created the user mwdd" $?
@@ -57,6 +62,17 @@ getent passwd mwd-web >/dev/null; check "postinst created the user mwd-web" $?
 id -nG mwd-web 2>/dev/null | tr ' ' '\n' | grep -qx mwdd; check "mwd-web is in the group mwdd ($(id -nG mwd-web 2>/dev/null))" $?
 case "$(getent passwd mwd-web | cut -d: -f7)" in */nologin|*/false) true ;; *) false ;; esac
 check "mwd-web cannot log in" $?
+getent passwd mwd-uplink >/dev/null; check "postinst created the user mwd-uplink" $?
+id -nG mwd-uplink 2>/dev/null | tr ' ' '\n' | grep -qx mwdd; check "mwd-uplink is in the group mwdd ($(id -nG mwd-uplink 2>/dev/null))" $?
+case "$(getent passwd mwd-uplink | cut -d: -f7)" in */nologin|*/false) true ;; *) false ;; esac
+check "mwd-uplink cannot log in" $?
+pwf=/etc/mwd-uplink/password
+[ -f "$pwf" ] && [ "$(stat -c '%a %U %G' "$pwf")" = "600 root root" ]
+check "postinst made $pwf for LoadCredential= ($(stat -c '%s bytes, %a %U:%G' "$pwf" 2>/dev/null); 0600 root:root)" $?
+if command -v systemctl >/dev/null && [ -d /run/systemd/system ]; then
+  e=$(systemctl is-enabled mwd-uplink.service 2>/dev/null); a=$(systemctl is-active mwd-uplink.service 2>/dev/null)
+  [ "$e" != enabled ] && [ "$a" != active ]; check "mwd-uplink.service is neither enabled nor started ($e, $a)" $?
+fi
 tok=/etc/mwd-web/token
 [ -f "$tok" ] && [ "$(stat -c '%a %U %G' "$tok")" = "600 root root" ] && grep -Eqx '[0-9a-f]{48}' "$tok"
 check "postinst made $tok: 48 hex digits, $(stat -c '%a %U:%G' "$tok" 2>/dev/null) (0600 root:root)" $?
@@ -70,9 +86,15 @@ check "the installed /etc/mwdd/mwdd.toml passes --check-config" $?
 /usr/bin/mwd-web --version | grep -q '^mwd-web [0-9]'; check "/usr/bin/mwd-web --version" $?
 /usr/bin/mwd-web --check-config --config /etc/mwd-web/mwd-web.toml >/dev/null
 check "the installed /etc/mwd-web/mwd-web.toml passes mwd-web --check-config" $?
+/usr/bin/mwd-uplink --version | grep -q '^mwd-uplink [0-9]'; check "/usr/bin/mwd-uplink --version ($(/usr/bin/mwd-uplink --version))" $?
+# As shipped, [site] rig and well are commented out: refused, with the reason.
+msg=$(setpriv --reuid=mwd-uplink --regid=mwd-uplink --init-groups -- \
+      /usr/bin/mwd-uplink --check-config --config /etc/mwd-uplink/mwd-uplink.toml 2>&1); rc=$?
+[ $rc -eq 1 ] && grep -Eq 'site\.rig: is required|\[site\] rig:? is required' <<<"$msg"
+check "mwd-uplink --check-config refuses the installed /etc/mwd-uplink/mwd-uplink.toml (exit $rc: $msg)" $?
 if command -v systemd-analyze >/dev/null; then
   out=$(systemd-analyze verify --man=no /lib/systemd/system/mwdd.service /lib/systemd/system/mwdd-plc.socket \
-        /lib/systemd/system/mwd-web.service 2>&1)
+        /lib/systemd/system/mwd-web.service /lib/systemd/system/mwd-uplink.service 2>&1)
   rc=$?; [ -n "$out" ] && echo "$out"
   [ $rc -eq 0 ] && [ -z "$out" ]; check "systemd-analyze verify is clean on the installed units" $?
 fi
@@ -191,6 +213,38 @@ check "GET /: the page ($(wc -c <"$tmp/index.html" 2>/dev/null) bytes of HTML, l
 [ "$(awk '/^Uid:/ { print $2 }' "/proc/$web_pid/status" 2>/dev/null)" = "$(id -u mwd-web)" ]
 check "it runs as the user mwd-web (uid $(id -u mwd-web))" $?
 
+# The installed mwd-uplink, run as the service would run it: user
+# mwd-uplink (in the group mwdd), umask 0077, a state directory 0750 of its
+# own like StateDirectory=; the installed configuration with rig and well set,
+# the test's display socket, and a broker on a loopback port where nothing
+# listens.
+install -d -o mwd-uplink -g mwd-uplink -m 0750 "$run/uplink-state"
+broker_port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+sed -e 's/^#rig = .*/rig = "test-rig"/' -e 's/^#well = .*/well = "test-well"/' \
+    -e "s/^#port = 1883 .*/port = $broker_port/" -e 's/^reconnect_max_s = .*/reconnect_max_s = 2.0/' \
+    -e 's|^socket = .*|socket = "'"$run"'/display.sock"|' -e 's|^directory = .*|directory = "'"$run"'/uplink-state"|' \
+    /etc/mwd-uplink/mwd-uplink.toml >"$run/mwd-uplink.toml"
+chmod 0644 "$run/mwd-uplink.toml"
+as_uplink=(setpriv --reuid=mwd-uplink --regid=mwd-uplink --init-groups --)
+msg=$("${as_uplink[@]}" /usr/bin/mwd-uplink --check-config --config "$run/mwd-uplink.toml" 2>&1)
+check "mwd-uplink --check-config accepts the installed configuration with rig and well set ($msg)" $?
+(umask 0077; exec "${as_uplink[@]}" /usr/bin/mwd-uplink --config "$run/mwd-uplink.toml") >"$tmp/uplink.log" 2>&1 &
+uplink_pid=$!
+in_uplink_log() { grep -q -- "$1" "$tmp/uplink.log"; }
+wait_for_log() { for _ in $(seq 100); do in_uplink_log "$1" && return 0; kill -0 "$uplink_pid" 2>/dev/null || return 1; sleep 0.1; done; return 1; }
+wait_for_log "connected to mwdd's display socket"
+check "the installed mwd-uplink (user mwd-uplink) connects to mwdd's display socket" $?
+wait_for_log "cannot connect to the MQTT broker 127.0.0.1:$broker_port: .*; next attempt in"
+check "... and says the broker is not there ($(grep -m1 -o 'cannot connect to the MQTT broker.*' "$tmp/uplink.log"))" $?
+for _ in $(seq 50); do [ -s "$run/uplink-state/cursor.json" ] && break; sleep 0.1; done
+[ "$(stat -c '%a %U' "$run/uplink-state/cursor.json" 2>/dev/null)" = "600 mwd-uplink" ]
+check "it keeps its cursor in its state directory, 0600 mwd-uplink ($(stat -c '%a %U' "$run/uplink-state/cursor.json" 2>/dev/null))" $?
+[ "$(awk '/^Uid:/ { print $2 }' "/proc/$uplink_pid/status" 2>/dev/null)" = "$(id -u mwd-uplink)" ]
+check "it runs as the user mwd-uplink (uid $(id -u mwd-uplink))" $?
+kill -TERM "$uplink_pid"; wait "$uplink_pid"; rc=$?; uplink_pid=""
+[ $rc -eq 0 ] && in_uplink_log 'stopping: saving the cursor'
+check "SIGTERM stops mwd-uplink cleanly (exit $rc)" $?
+
 kill -TERM "$mwdd_pid"; wait "$mwdd_pid"; rc=$?; mwdd_pid=""
 check "SIGTERM stops it cleanly (exit $rc)" $rc
 if [ -n "$web_pid" ]; then
@@ -208,7 +262,8 @@ fi
 [ -s "$run/state/fit.json" ] && [ "$(stat -c %U "$run/state/fit.json")" = mwdd ]
 check "the fit is saved in the state directory, owned by mwdd" $?
 [ $fail -eq 0 ] || { echo "--- mwdd log"; cat "$tmp/mwdd.log"; echo "--- mwd-sim log"; cat "$tmp/sim.log"
-                     [ -f "$tmp/web.log" ] && { echo "--- mwd-web log"; cat "$tmp/web.log"; }; }
+                     [ -f "$tmp/web.log" ] && { echo "--- mwd-web log"; cat "$tmp/web.log"; }
+                     [ -f "$tmp/uplink.log" ] && { echo "--- mwd-uplink log"; cat "$tmp/uplink.log"; }; }
 
 [ $fail -eq 0 ] && echo "installed package: all checks passed"
 exit $fail
