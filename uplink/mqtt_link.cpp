@@ -86,7 +86,11 @@ void MqttLink::on_disconnect(mosquitto*, void* self, int rc, const mosquitto_pro
 
 void MqttLink::on_publish(mosquitto*, void* self, int mid, int reason, const mosquitto_property*) {
   auto* l = static_cast<MqttLink*>(self);
-  if (l->qos1_mids_.erase(mid) == 0) return;  // a QoS 0 message, written out
+  // The library calls this also when it has written a QoS 0 message, with an
+  // id from the same 16-bit counter: only a PUBACK, read from the socket,
+  // may settle a QoS 1 message.
+  if (!l->in_read_) return;
+  if (l->qos1_mids_.erase(mid) == 0) return;
   // MQTT 5: a reason code of 0x80 or above means the broker did not take the message.
   if (l->cb_.acknowledged) l->cb_.acknowledged(mid, reason < 0x80, reason);
 }
@@ -206,11 +210,20 @@ void MqttLink::service(bool readable, bool writable, double now) {
     return;
   }
   int rc = MOSQ_ERR_SUCCESS;
-  if (readable) rc = mosquitto_loop_read(mosq_, 1);
-  if (rc == MOSQ_ERR_SUCCESS && mosq_ && !lost_ && (writable || mosquitto_want_write(mosq_)))
-    rc = mosquitto_loop_write(mosq_, 1);
-  if (rc == MOSQ_ERR_SUCCESS && mosq_ && !lost_) rc = mosquitto_loop_misc(mosq_);
   const bool handshake = state_ == State::connecting;
+  if (handshake) {
+    // Until CONNACK, the library's own loop (with a zero timeout: it only
+    // looks at the socket): it alone resumes a TLS handshake that a
+    // non-blocking TCP connect left half done, whichever way it waits.
+    if (!lost_) rc = mosquitto_loop(mosq_, 0, 1);
+  } else {
+    in_read_ = true;  // PUBACKs arrive here; QoS 0 completions do not
+    if (readable) rc = mosquitto_loop_read(mosq_, 1);
+    in_read_ = false;
+    if (rc == MOSQ_ERR_SUCCESS && mosq_ && !lost_ && (writable || mosquitto_want_write(mosq_)))
+      rc = mosquitto_loop_write(mosq_, 1);
+    if (rc == MOSQ_ERR_SUCCESS && mosq_ && !lost_) rc = mosquitto_loop_misc(mosq_);
+  }
   if (!lost_ && rc != MOSQ_ERR_SUCCESS) {
     lost_ = true;
     if (rc == MOSQ_ERR_TLS || rc == MOSQ_ERR_TLS_HANDSHAKE) lost_why_ = "TLS failed: " + tls_detail();
@@ -248,6 +261,13 @@ int MqttLink::publish(std::string_view topic, std::string_view payload, int qos,
   if (rc != MOSQ_ERR_SUCCESS) {
     lost_ = true;
     lost_why_ = std::string("publish refused by the client library: ") + mosquitto_strerror(rc);
+    return -1;
+  }
+  // Ids come round after 65535 messages. One still awaiting its PUBACK must
+  // never share an id with a new one, or the new one's PUBACK would settle it.
+  if (qos == 1 && qos1_mids_.count(mid) != 0) {
+    lost_ = true;
+    lost_why_ = "message id " + std::to_string(mid) + " came round while still awaiting its PUBACK";
     return -1;
   }
   if (qos == 1) qos1_mids_.insert(mid);

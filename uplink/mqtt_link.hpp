@@ -89,6 +89,7 @@ class MqttLink {
   double attempt_started_ = 0.0;
   double connected_at_ = 0.0;
   bool lost_ = false;           // set in a callback; acted on after the library returns
+  bool in_read_ = false;        // inside mosquitto_loop_read (where PUBACKs are handled)
   std::string lost_why_;
   std::string library_error_;   // the library's last error line during this attempt
   std::string last_error_;

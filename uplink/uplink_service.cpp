@@ -96,6 +96,7 @@ void UplinkService::on_display_connected() {
 void UplinkService::on_display_lost() {
   awaiting_reply_ = false;
   discard_reply_ = false;
+  reply_poisoned_ = false;
   reply_.clear();
   log_known_ = false;
   tool_state_.clear();
@@ -116,13 +117,27 @@ void UplinkService::on_line(std::string_view line) {
       }
       id = id * 10 + static_cast<std::uint64_t>(c - '0');
     }
-    if (id == 0) {
-      log::limited(log::Level::error, "bad-record", "a SURVEY_RECORD from mwdd without a valid id: ignored");
+    if (id == 0 || reply_poisoned_) {
+      // Never skip a survey: the records after it wait until it reads.
+      if (!reply_poisoned_)
+        log::limited(log::Level::error, "bad-record",
+                     "a SURVEY_RECORD from mwdd without a valid id: the surveys from it on are asked for again in 30 s");
+      reply_poisoned_ = true;
       return;
     }
     reply_.push_back({id, std::string(record)});
     return;
   }
+  try {
+    on_other_line(line);
+  } catch (const nlohmann::json::exception& e) {
+    // A member of an unexpected type: the line is counted out, never the service.
+    log::limited(log::Level::warning, "bad-member", std::string("a line from mwdd with a member of the wrong type: ") +
+                                                        e.what());
+  }
+}
+
+void UplinkService::on_other_line(std::string_view line) {
   const json j = json::parse(line, nullptr, false);
   if (!j.is_object() || !j.contains("class") || !j["class"].is_string()) {
     log::limited(log::Level::warning, "bad-line", "a line from mwdd that is not a JSON object with a class: ignored");
@@ -130,7 +145,12 @@ void UplinkService::on_line(std::string_view line) {
   }
   const std::string cls = j["class"].get<std::string>();
   const double now = monotonic_s();
-  if (cls == "SURVEY") {
+  if (cls == "SURVEY_RECORD") {  // not in mwdd's exact form: as unreadable as a bad id
+    if (!discard_reply_ && !reply_poisoned_)
+      log::limited(log::Level::error, "bad-record",
+                   "a SURVEY_RECORD from mwdd not in its exact form: the surveys from it on are asked for again in 30 s");
+    reply_poisoned_ = true;
+  } else if (cls == "SURVEY") {
     if (j.value("valid", false)) {
       json live = {{"pass", nullptr}, {"gravity", false}, {"field", false}, {"dip", false}};
       if (j.contains("qc") && j["qc"].is_object() && j["qc"].contains("pass")) live["pass"] = j["qc"]["pass"];
@@ -195,7 +215,9 @@ void UplinkService::on_line(std::string_view line) {
     if (awaiting_reply_) {
       awaiting_reply_ = false;
       discard_reply_ = false;
+      reply_poisoned_ = false;
       reply_.clear();
+      want_fetch_ = true;
     }
   }
 }
@@ -243,6 +265,7 @@ void UplinkService::on_surveys_end(const std::string& log_id, bool more, std::ui
   awaiting_reply_ = false;
   if (discard_reply_) {
     discard_reply_ = false;
+    reply_poisoned_ = false;
     reply_.clear();
     want_fetch_ = true;
     return;
@@ -256,6 +279,8 @@ void UplinkService::on_surveys_end(const std::string& log_id, bool more, std::ui
     last_state_request_ = monotonic_s();
     return;
   }
+  const bool poisoned = reply_poisoned_;
+  reply_poisoned_ = false;
   for (auto& r : reply_) {
     if (r.id <= last_fetched_) continue;  // never twice, never backwards
     last_fetched_ = r.id;
@@ -263,7 +288,7 @@ void UplinkService::on_surveys_end(const std::string& log_id, bool more, std::ui
   }
   reply_.clear();
   if (next_id > 0) next_id_ = next_id;
-  want_fetch_ = more;
+  want_fetch_ = more && !poisoned;  // after a bad record, the periodic fetch asks again
 }
 
 void UplinkService::request_surveys(double now) {
@@ -438,7 +463,6 @@ int UplinkService::run(volatile std::sig_atomic_t& stop) {
   log::notice("mwd-uplink " MWD_RELEASE ": publishing " + std::string(kTopicRoot) + "/" + config_.rig + "/" +
               config_.well + "/# to " + config_.host + ":" + std::to_string(config_.port) +
               (config_.tls ? " over TLS" : "") + ", from mwdd's " + config_.display_socket);
-  sd_notify(0, "READY=1");
   while (!stop) {
     double now = monotonic_s();
     request_surveys(now);
@@ -464,7 +488,8 @@ int UplinkService::run(volatile std::sig_atomic_t& stop) {
     const int rc = ::ppoll(fds, n, &ts, &empty);
     if (rc < 0 && errno != EINTR) {
       log::error(std::string("poll: ") + std::strerror(errno));
-      break;
+      save_cursor(monotonic_s(), true);
+      return 1;
     }
     now = monotonic_s();
     const auto ready = [&](int i, short what) { return i >= 0 && rc > 0 && (fds[i].revents & what) != 0; };

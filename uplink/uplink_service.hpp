@@ -47,6 +47,7 @@ class UplinkService {
   void on_display_connected();
   void on_display_lost();
   void on_line(std::string_view line);
+  void on_other_line(std::string_view line);  // every class but a well-formed SURVEY_RECORD
   void on_state(const std::string& log_id, std::string_view fit, std::string_view vector);
   void on_surveys_end(const std::string& log_id, bool more, std::uint64_t next_id);
   void adopt_log(const std::string& log_id);
@@ -80,6 +81,7 @@ class UplinkService {
   std::vector<Record> reply_;    // the records of the reply being read, until its SURVEYS line
   bool awaiting_reply_ = false;
   bool discard_reply_ = false;   // the reply in flight was asked for another log
+  bool reply_poisoned_ = false;  // a record of this reply could not be read: keep none after it
   bool want_fetch_ = false;
   bool log_known_ = false;       // mwdd named its log (STATE)
   std::uint64_t next_id_ = 0;    // the id mwdd's next survey gets

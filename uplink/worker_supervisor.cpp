@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <sys/prctl.h>
+#include <systemd/sd-daemon.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -60,6 +61,9 @@ int run_supervised(const std::function<int()>& work, double min_delay_s, double 
       ::sigprocmask(SIG_SETMASK, &old, nullptr);
       ::_exit(work());
     }
+    // The service is up once its worker runs (the worker's STATUS= needs
+    // NotifyAccess=all in the unit).
+    sd_notify(0, "READY=1");
     // Wait for the worker, passing a stop request on.
     int status = 0;
     bool stopping = false;
@@ -75,18 +79,25 @@ int run_supervised(const std::function<int()>& work, double min_delay_s, double 
       const pid_t done = ::waitpid(child, &status, WNOHANG);
       if (done == child) break;
     }
-    if (WIFEXITED(status)) return stopping ? 0 : WEXITSTATUS(status);
     if (stopping) return 0;
-    const int sig = WTERMSIG(status);
+    // Any end that was not asked for is a fault: start the worker again.
     if (monotonic_s() - started >= kHealthyRunS) delay = min_delay_s;
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "the worker died of signal %d (%s)%s; starting it again in %.1f s (the cursor is on disk: "
-                  "nothing acknowledged is lost, nothing unacknowledged is skipped)",
-                  sig, ::strsignal(sig),
-                  sig == SIGABRT ? ", most likely the MQTT library's assertion on a malformed packet from the broker"
-                                 : "",
-                  delay);
+    char line[320];
+    if (WIFEXITED(status)) {
+      std::snprintf(line, sizeof line,
+                    "the worker exited with status %d; starting it again in %.1f s (the cursor is on disk: "
+                    "nothing acknowledged is lost, nothing unacknowledged is skipped)",
+                    WEXITSTATUS(status), delay);
+    } else {
+      const int sig = WTERMSIG(status);
+      std::snprintf(line, sizeof line,
+                    "the worker died of signal %d (%s)%s; starting it again in %.1f s (the cursor is on disk: "
+                    "nothing acknowledged is lost, nothing unacknowledged is skipped)",
+                    sig, ::strsignal(sig),
+                    sig == SIGABRT ? ", most likely the MQTT library's assertion on a malformed packet from the broker"
+                                   : "",
+                    delay);
+    }
     log::error(line);
     // Wait out the delay, but stop at once when asked to.
     const double until = monotonic_s() + delay;

@@ -11,11 +11,11 @@
 
 namespace mwd::uplink {
 
-// Returns the worker's exit status once it exits normally (0 after SIGTERM or
-// SIGINT, which are passed on to it; 1 on a start-up error). A worker killed
-// by a signal is logged and started again after a delay doubling from
-// min_delay_s to max_delay_s (from the minimum again after a worker that ran
-// a minute or more).
+// Returns 0 once the worker has stopped after SIGTERM or SIGINT (passed on
+// to it), 1 when it cannot be started. A worker that ends otherwise (killed
+// by a signal, or exiting on its own) is logged and started again after a
+// delay doubling from min_delay_s to max_delay_s (from the minimum again
+// after a worker that ran a minute or more). Sends READY=1 to systemd.
 int run_supervised(const std::function<int()>& work, double min_delay_s, double max_delay_s);
 
 }  // namespace mwd::uplink

@@ -44,7 +44,7 @@ def main():
 
     started = time.time()
     broker.start()
-    count = lambda: open(sub.out, "rb").read().count(b"/survey\t")  # noqa: E731
+    count = lambda: open(sub.out, "rb").read().count(b"/rig-1/well-1/survey\t")  # noqa: E731
     done = wait_for(lambda: count() >= n, 240, step=0.5)
     elapsed = time.time() - started
     t.check(f"{n} survey messages arrived after the broker came up", done, f"{count()} arrived")

@@ -116,34 +116,51 @@ class Subscriber:
     """mosquitto_sub with a persistent session (clean session off) at QoS 1,
     printing topic TAB payload per message to a file."""
 
-    def __init__(self, wd, port, client_id="centre", topic="mwd/v1/#", extra=()):
+    PROBE = "mwd/v1/test-probe/subscriber/probe"
+
+    def __init__(self, wd, port, client_id="centre", topic="mwd/v1/#", extra=(), probe_args=None):
         self.out = os.path.join(wd, client_id + ".txt")
         self.err = os.path.join(wd, client_id + ".err")
+        self.port = port
+        self.topic = topic
+        # %r: 1 for a retained message delivered on subscribing, 0 for one forwarded live.
         self.args = ["mosquitto_sub", "-h", "127.0.0.1", "-p", str(port), "-i", client_id, "-c", "-q", "1",
-                     "-t", topic, "-F", "%t\t%p", *extra]
+                     "-t", topic, "-t", self.PROBE, "-F", "%r\t%t\t%p", *extra]
+        self.probe_args = probe_args if probe_args is not None else ["-h", "127.0.0.1", "-p", str(port)]
         self.proc = None
 
     def start(self):
+        """Starts mosquitto_sub and returns once it is subscribed: a probe
+        message published to it has arrived."""
         self.proc = subprocess.Popen(self.args, stdout=open(self.out, "ab"), stderr=open(self.err, "ab"))
-        time.sleep(0.3)
-        return self
+        end = time.time() + 10
+        while time.time() < end:
+            subprocess.run(["mosquitto_pub", *self.probe_args, "-q", "1", "-t", self.PROBE, "-m", "probe"],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            if b"\t" + self.PROBE.encode() + b"\t" in open(self.out, "rb").read():
+                return self
+            time.sleep(0.1)
+        raise RuntimeError("mosquitto_sub did not subscribe: " + open(self.err, errors="replace").read())
 
     def stop(self):
         if self.proc and self.proc.poll() is None:
             self.proc.terminate()
             self.proc.wait(5)
 
-    def messages(self):
+    def messages(self, with_retain=False):
+        """(topic, payload) of every message but the probes, in arrival order;
+        with_retain: (retained, topic, payload)."""
         res = []
         try:
             data = open(self.out, "rb").read()
         except OSError:
             return res
         for line in data.split(b"\n"):
-            if b"\t" not in line:
+            parts = line.split(b"\t", 2)
+            if len(parts) != 3 or parts[1] == self.PROBE.encode():
                 continue
-            topic, payload = line.split(b"\t", 1)
-            res.append((topic.decode(), payload))
+            retained, topic, payload = parts[0] == b"1", parts[1].decode(), parts[2]
+            res.append((retained, topic, payload) if with_retain else (topic, payload))
         return res
 
     def surveys(self):

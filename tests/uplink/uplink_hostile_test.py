@@ -179,6 +179,8 @@ def main():
                     b.acked_ids == ids[:3] and cur == ids[2], f"acked {b.acked_ids}, cursor {cur}")
         else:
             t.check(f"{m}: the cursor never moves (nothing was acknowledged)", cur == 0, f"cursor {cur}")
+        if m in ("never-ack", "refuse", "ack-three"):
+            t.check(f"{m}: surveys were published to it", b.publishes >= len(ids), f"{b.publishes} publishes")
         lines = [l for l in log.splitlines() if ("MQTT broker" in l and ("next attempt" in l or "reconnecting" in l))
                  or "the worker died" in l]
         # 7 s with the delay doubling from 0.2 s to 1 s, or ack_timeout_s 2 s: about 10 attempts at most.

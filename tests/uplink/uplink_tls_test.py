@@ -113,9 +113,10 @@ def main():
     good = tls_broker(wd, "good", ca, good_cert, good_key, passwd)
     old = tls_broker(wd, "expired", ca, old_cert, old_key, passwd)
     other = tls_broker(wd, "wrongname", ca, wrong_cert, wrong_key, passwd)
-    sub = Subscriber(wd, good.port, client_id="centre",
-                     extra=("--cafile", ca, "--cert", client_cert, "--key", client_key, "-u", "centre", "-P",
-                            "Centre-Pass-9", "-h", "localhost")).start()
+    tls_args = ("--cafile", ca, "--cert", client_cert, "--key", client_key, "-u", "centre", "-P", "Centre-Pass-9",
+                "-h", "localhost")
+    sub = Subscriber(wd, good.port, client_id="centre", extra=tls_args,
+                     probe_args=["-p", str(good.port), *tls_args]).start()
     d = Daemon(args.mwdd, wd, MWDD_CONFIG).start()
     sock = d.socket
 
