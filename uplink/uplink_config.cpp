@@ -1,12 +1,12 @@
 #include "uplink/uplink_config.hpp"
 
-#include <arpa/inet.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 
 #include "daemon/config_reader.hpp"
+#include "daemon/host_address.hpp"
 #include "daemon/private_file.hpp"
 
 namespace mwd::uplink {
@@ -16,16 +16,7 @@ namespace {
 using daemon::ConfigError;
 using daemon::ConfigReader;
 
-bool is_host(const std::string& s) {
-  in_addr a4{};
-  in6_addr a6{};
-  if (::inet_pton(AF_INET, s.c_str(), &a4) == 1 || ::inet_pton(AF_INET6, s.c_str(), &a6) == 1) return true;
-  if (s.empty() || s.size() > 253 || s.front() == '-' || s.front() == '.') return false;
-  for (const char c : s)
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '.'))
-      return false;
-  return true;
-}
+bool is_host(const std::string& s) { return daemon::is_ip_literal(s) || daemon::is_host_name(s); }
 
 // An MQTT client id: printable ASCII, 1 to 64 bytes (brokers must take 23;
 // Mosquitto, EMQX and HiveMQ take far longer ones).
@@ -134,12 +125,7 @@ std::string check_topic_name(const std::string& name) {
   return "";
 }
 
-bool UplinkConfig::loopback_broker() const {
-  if (host == "localhost") return true;
-  in_addr a4{};
-  if (::inet_pton(AF_INET, host.c_str(), &a4) == 1) return (ntohl(a4.s_addr) >> 24) == 127;
-  return host == "::1";
-}
+bool UplinkConfig::loopback_broker() const { return daemon::is_loopback_host(host); }
 
 UplinkConfig load_uplink_config_file(const std::string& path) {
   ConfigReader r = ConfigReader::from_file(path);

@@ -2,14 +2,13 @@
 
 #include <unistd.h>
 
-#include <arpa/inet.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
 #include "daemon/config_reader.hpp"
+#include "daemon/host_address.hpp"
 #include "daemon/private_file.hpp"
 #include "tools/mwdctl/wellpath_options.hpp"
 
@@ -22,20 +21,8 @@ using daemon::ConfigReader;
 
 constexpr std::size_t kTableRowBytes = 1536;  // a survey record with its wellpath, with room to spare
 
-bool is_ip_literal(const std::string& s) {
-  in_addr a4{};
-  in6_addr a6{};
-  return ::inet_pton(AF_INET, s.c_str(), &a4) == 1 || ::inet_pton(AF_INET6, s.c_str(), &a6) == 1;
-}
-
-// A host name as Host carries it: letters, digits, '-' and '.'.
-bool is_host_name(const std::string& s) {
-  if (s.empty() || s.size() > 253 || s.front() == '-' || s.front() == '.') return false;
-  for (const char c : s)
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '.'))
-      return false;
-  return true;
-}
+using daemon::is_host_name;
+using daemon::is_ip_literal;
 
 // The token: one line, printable, 16 to 256 characters, in a file readable
 // by the service alone (daemon/private_file.hpp).
@@ -125,11 +112,7 @@ WebConfig read(ConfigReader& r) {
 
 }  // namespace
 
-bool WebConfig::loopback_bind() const {
-  in_addr a4{};
-  if (::inet_pton(AF_INET, bind.c_str(), &a4) == 1) return (ntohl(a4.s_addr) >> 24) == 127;
-  return bind == "::1";
-}
+bool WebConfig::loopback_bind() const { return bind != "localhost" && daemon::is_loopback_host(bind); }
 
 WebConfig load_web_config_file(const std::string& path) {
   ConfigReader r = ConfigReader::from_file(path);
