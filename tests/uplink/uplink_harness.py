@@ -31,6 +31,17 @@ directory = "{state}"
 """ + DEFAULT_SCALES
 
 
+def stop_process(proc, sig=signal.SIGTERM, timeout=10):
+    """Sends sig and waits; kills what does not stop in time."""
+    if proc and proc.poll() is None:
+        proc.send_signal(sig)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
 def wait_for(pred, seconds, step=0.05):
     end = time.time() + seconds
     while time.time() < end:
@@ -98,13 +109,7 @@ connection_messages true
         raise RuntimeError("mosquitto did not listen on %d" % self.port)
 
     def stop(self, sig=signal.SIGTERM):
-        if self.proc and self.proc.poll() is None:
-            self.proc.send_signal(sig)
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        stop_process(self.proc, sig)
 
     def restart(self, down_s=0.5):
         self.stop()
@@ -195,13 +200,7 @@ class Uplink:
         return self
 
     def stop(self, sig=signal.SIGTERM):
-        if self.proc and self.proc.poll() is None:
-            self.proc.send_signal(sig)
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
+        stop_process(self.proc, sig)
 
     def alive(self):
         return self.proc is not None and self.proc.poll() is None
