@@ -78,7 +78,11 @@ void MqttLink::on_disconnect(mosquitto*, void* self, int rc, const mosquitto_pro
   if (l->lost_) return;
   l->lost_ = true;
   if (rc == 0) l->lost_why_ = "disconnected";
-  else if (rc == MOSQ_ERR_KEEPALIVE) l->lost_why_ = "the broker stopped answering (keep-alive timed out)";
+  else if (rc == MOSQ_ERR_KEEPALIVE)
+    l->lost_why_ = l->state_ == State::connected
+                       ? "the broker stopped answering (keep-alive timed out)"
+                       : "the broker stopped answering (keep-alive timed out; nothing answered at all: a firewall that "
+                         "drops the traffic, or the service's IPAddressAllow= without the broker: `mwd-uplink --ip-allow`)";
   else if (rc == MOSQ_ERR_ERRNO && errno == 0) l->lost_why_ = "the broker closed the connection";
   else if (rc > 0 && rc < 128) l->lost_why_ = std::string("connection lost: ") + mosquitto_strerror(rc);
   else l->lost_why_ = std::string("the broker closed the session: ") + mosquitto_reason_string(rc);
@@ -237,7 +241,9 @@ void MqttLink::service(bool readable, bool writable, double now) {
   // A broker that accepts TCP but never answers CONNECT.
   if (!lost_ && handshake && now - attempt_started_ > std::max(10.0, 1.5 * config_.keepalive_s)) {
     lost_ = true;
-    lost_why_ = "no CONNACK from the broker within " + seconds_text(now - attempt_started_);
+    lost_why_ = "no CONNACK from the broker within " + seconds_text(now - attempt_started_) +
+                " (nothing answers: a firewall that drops the traffic, or the service's IPAddressAllow= without the "
+                "broker: `mwd-uplink --ip-allow`)";
   }
   if (lost_) {
     if (handshake && (lost_why_ == "connection closed" || lost_why_.find("lost") != std::string::npos) &&
