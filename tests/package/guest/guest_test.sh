@@ -3,7 +3,7 @@
 # starts this as root once multi-user.target is reached). Installs the .deb the
 # host put in SHARE and proves the units' settings by their effect on the
 # running services (mwdd.service and mwdd-plc.socket, then mwd-web.service
-# against that mwdd, and an upgrade that restarts both). Writes one line per check to SHARE/results.txt ("ok ...",
+# and mwd-uplink.service against that mwdd, and an upgrade that restarts them). Writes one line per check to SHARE/results.txt ("ok ...",
 # "FAIL ...", "not applied here: ..."), the journal to SHARE/journal.txt, and
 # the exit status to SHARE/guest_rc; the guest then powers off.
 #     guest_test.sh SHARE
@@ -61,6 +61,8 @@ PY
 # web_health_is STATE: true when mwd-web's /healthz says upstream STATE.
 web_health_is() { web_get /healthz | python3 -c "import json,sys; sys.exit(0 if json.load(sys.stdin)['upstream'] == '$1' else 1)" 2>/dev/null; }
 web_pid() { prop mwd-web.service MainPID; }
+uplink_pid() { prop mwd-uplink.service MainPID; }
+uplink_journal() { journalctl -b -u mwd-uplink.service --no-pager -o cat 2>/dev/null; }
 
 step "guest: up $(cut -d' ' -f1 /proc/uptime) s, $(uname -sr), $(systemctl --version | head -1), PID 1 is $(cat /proc/1/comm)"
 [ "$(cat /proc/1/comm)" = systemd ] || { bad "PID 1 is systemd"; finish; }
@@ -80,7 +82,7 @@ getent passwd mwd-web >/dev/null; check "postinst created the user mwd-web" $?
 token=$(cat /etc/mwd-web/token 2>/dev/null)
 [ "$(stat -c '%a %U' /etc/mwd-web/token 2>/dev/null)" = "600 root" ] && [[ "$token" =~ ^[0-9a-f]{48}$ ]]
 check "postinst made /etc/mwd-web/token (48 hex digits, $(stat -c '%a %U' /etc/mwd-web/token 2>/dev/null))" $?
-for u in mwdd.service mwd-web.service; do
+for u in mwdd.service mwd-web.service mwd-uplink.service; do
   e=$(systemctl is-enabled "$u" 2>/dev/null); a=$(systemctl is-active "$u" 2>/dev/null)
   [ "$e" = disabled ] && [ "$a" = inactive ]
   check "$u is neither enabled nor started by the installation ($e, $a)" $?
@@ -336,11 +338,80 @@ check "systemd-analyze security mwd-web.service on the running system: ${score:-
 journalctl -b -u mwd-web.service --no-pager -o cat | grep -q 'serving http://127.0.0.1:8080/ .*; commands on'
 check "commands on: mwd-web read the token from its credential (journal: $(journalctl -b -u mwd-web.service --no-pager -o cat | grep -m1 'serving'))" $?
 
+step "mwd-uplink.service with mwdd.service (no broker it may reach)"
+# As installed, [site] rig and well are not set: the start fails in
+# ExecStartPre (--check-config), with the reason in the journal.
+timeout 30 systemctl start mwd-uplink.service
+rc=$?
+[ $rc -ne 0 ] && uplink_journal | grep -Eq 'site\.rig: is required|\[site\] rig:? is required'
+check "systemctl start mwd-uplink with the shipped configuration fails (exit $rc; journal: $(uplink_journal | grep -m1 -Eo '(site\.rig|\[site\] rig):? is required.{0,20}'))" $?
+timeout 30 systemctl stop mwd-uplink.service; systemctl reset-failed mwd-uplink.service 2>/dev/null
+# Set as a technician would, with the broker on 192.0.2.1: the probe's
+# listener (port 10002) answers there outside the unit, but the unit admits
+# loopback only (no --ip-allow drop-in). keepalive_s = 5: the CONNACK wait
+# is then 10 s.
+sed -i -e 's/^#rig = .*/rig = "guest-rig"/' -e 's/^#well = .*/well = "guest-well"/' \
+       -e 's/^host = .*/host = "192.0.2.1"/' -e 's/^#port = 1883 .*/port = 10002/' \
+       -e 's/^keepalive_s = .*/keepalive_s = 5/' /etc/mwd-uplink/mwd-uplink.toml
+setpriv --reuid=mwd-uplink --regid=mwd-uplink --init-groups -- \
+  mwd-uplink --check-config --config /etc/mwd-uplink/mwd-uplink.toml >/dev/null
+check "mwd-uplink --check-config (as mwd-uplink) accepts it with rig and well set" $?
+[ -f /etc/mwd-uplink/password ] && [ ! -s /etc/mwd-uplink/password ] &&
+  [ "$(stat -c '%a %U' /etc/mwd-uplink/password)" = "600 root" ]
+check "postinst made /etc/mwd-uplink/password empty, $(stat -c '%a %U' /etc/mwd-uplink/password 2>/dev/null) (for LoadCredential=)" $?
+timeout 30 systemctl start mwd-uplink.service
+rc=$?
+[ $rc -eq 0 ] && [ "$(prop mwd-uplink.service ActiveState)" = active ]; r=$?
+check "systemctl start mwd-uplink (exit $rc): active (Type=notify: it said READY=1)" $r
+[ $r -eq 0 ] || systemctl status mwd-uplink --no-pager | sed 's/^/     /' | tee -a "$results"
+upid=$(uplink_pid); ust=/proc/$upid/status
+res=$($probe connect 192.0.2.1 10002 --timeout 2)
+[ "$res" = connected ]; check "control: outside the unit, 192.0.2.1:10002 accepts a connection ($res)" $?
+# (held by mwd-uplink's worker, a child of the main process: matched by name)
+syn_sent() { ss -Htnp state syn-sent dst 192.0.2.1 2>/dev/null | grep -q '(("mwd-uplink",'; }
+wait_for 5 syn_sent
+check "in the unit, mwd-uplink's connection to 192.0.2.1:10002 stays in SYN-SENT (IPAddressDeny= drops the SYN: $(ss -Htn state syn-sent dst 192.0.2.1 2>/dev/null | head -1 | tr -s ' '))" $?
+uplink_uid=$(id -u mwd-uplink); uplink_gid=$(id -g mwd-uplink)
+awk -v u="$uplink_uid" '/^Uid:/ { exit !($2 == u && $3 == u && $4 == u && $5 == u) }' "$ust" &&
+  awk -v g="$uplink_gid" '/^Gid:/ { exit !($2 == g && $3 == g) }' "$ust"
+check "mwd-uplink (PID $upid) runs as user and group mwd-uplink (uid $uplink_uid, gid $uplink_gid)" $?
+awk -v g="$mwdd_gid" '/^Groups:/ { for (i = 2; i <= NF; i++) if ($i == g) f = 1 } END { exit !f }' "$ust"
+check "its supplementary groups include mwdd ($mwdd_gid), for the display socket" $?
+grep -q '^Seccomp:[[:space:]]*2$' "$ust" && grep -q '^NoNewPrivs:[[:space:]]*1$' "$ust" &&
+  grep -q '^CapEff:[[:space:]]*0*$' "$ust" && grep -q '^CapBnd:[[:space:]]*0*$' "$ust"
+check "a seccomp filter, NoNewPrivs, no capabilities" $?
+cred=/run/credentials/mwd-uplink.service/mwd-uplink-password
+[ -f "$cred" ] && [ ! -s "$cred" ]
+check "its credential mwd-uplink-password is there, empty ($(stat -c '%s bytes, %a %U' "$cred" 2>/dev/null))" $?
+wait_for 10 sh -c 'journalctl -b -u mwd-uplink.service --no-pager -o cat | grep -q "connected to mwdd.s display socket"'
+check "it connects to mwdd's display socket (journal: $(uplink_journal | grep -m1 "connected to mwdd's display socket"))" $?
+[ "$(stat -c '%a %U %G' /var/lib/mwd-uplink 2>/dev/null)" = "750 mwd-uplink mwd-uplink" ]
+check "its state directory /var/lib/mwd-uplink (StateDirectory=, $(stat -c '%a %U:%G' /var/lib/mwd-uplink 2>/dev/null))" $?
+wait_for 10 test -s /var/lib/mwd-uplink/cursor.json
+[ $? -eq 0 ] && [ "$(stat -c '%a %U' /var/lib/mwd-uplink/cursor.json)" = "600 mwd-uplink" ]
+check "it keeps its cursor there ($(stat -c '%a %U' /var/lib/mwd-uplink/cursor.json 2>/dev/null): $(head -c 100 /var/lib/mwd-uplink/cursor.json 2>/dev/null))" $?
+score=$(systemd-analyze security mwd-uplink.service --no-pager 2>/dev/null | sed -n 's/.*Overall exposure level for mwd-uplink\.service: \([0-9.]*\).*/\1/p')
+[ -n "$score" ] && awk -v s="$score" 'BEGIN { exit !(s <= 2.0) }'
+check "systemd-analyze security mwd-uplink.service on the running system: ${score:-none} <= 2.0" $?
+fail_line() { uplink_journal | grep -m1 'cannot connect to the MQTT broker 192.0.2.1:10002'; }
+wait_for 15 fail_line >/dev/null
+line=$(fail_line)
+case $line in *"; next attempt in "*) true ;; *) false ;; esac
+check "the broker is not reached and mwd-uplink says so: \"$line\"" $?
+# The kernel drops the SYN silently (connect() never fails with EPERM here),
+# so the hint must come with the attempt that nothing answered.
+case $line in *"IPAddressAllow="*"--ip-allow"*) true ;; *) false ;; esac
+check "... naming IPAddressAllow= and mwd-uplink --ip-allow (no EPERM from connect() on $(uname -r): the SYN is dropped)" $?
+[ "$(uplink_pid)" = "$upid" ] && [ "$(prop mwd-uplink.service ActiveState)" = active ]
+check "mwd-uplink keeps running meanwhile (PID $upid), and retries" $?
+# A password for the upgrade's restart to load (LoadCredential=).
+(umask 0077; echo 'guest-password' >/etc/mwd-uplink/password)
+
 step "an upgrade restarts the running services"
 # What dpkg runs at the end of an upgrade from 0.1.0-1: postinst configure
 # with the old version (a second dpkg -i would do the same, at a minute of
 # unpacking in this guest).
-mpid=$(main_pid); wpid=$(web_pid)
+mpid=$(main_pid); wpid=$(web_pid); upid=$(uplink_pid)
 t=$SECONDS
 /var/lib/dpkg/info/mwdd.postinst configure 0.1.0-1 >"$share/postinst-upgrade.log" 2>&1
 rc=$?; [ $rc -eq 0 ] || cat "$share/postinst-upgrade.log"
@@ -349,6 +420,10 @@ check "postinst configure 0.1.0-1, as on an upgrade (exit $rc, $((SECONDS - t)) 
 [ "$(prop mwd-web.service ActiveState)" = active ] && [ "$(web_pid)" != "$wpid" ] &&
   [ "$(prop mwdd.service ActiveState)" = active ] && [ "$(main_pid)" != "$mpid" ]
 check "mwdd.service (PID $mpid -> $(main_pid)) and mwd-web.service (PID $wpid -> $(web_pid)) were restarted" $?
+[ "$(prop mwd-uplink.service ActiveState)" = active ] && [ "$(uplink_pid)" != "$upid" ]
+check "mwd-uplink.service was restarted too (PID $upid -> $(uplink_pid))" $?
+[ "$(cat /run/credentials/mwd-uplink.service/mwd-uplink-password 2>/dev/null)" = guest-password ]
+check "... and now has /etc/mwd-uplink/password as its credential (LoadCredential=, not the empty fallback)" $?
 wait_for 15 web_health_is connected
 check "mwd-web is connected to the new mwdd (/healthz)" $?
 
@@ -381,6 +456,9 @@ else
 fi
 
 step "stop"
+timeout 60 systemctl stop mwd-uplink.service
+[ "$(prop mwd-uplink.service ActiveState)" = inactive ] && uplink_journal | grep -q 'stopping: saving the cursor'
+check "systemctl stop mwd-uplink (journal: stopping: saving the cursor)" $?
 timeout 60 systemctl stop mwd-web.service
 [ "$(prop mwd-web.service ActiveState)" = inactive ] &&
   journalctl -b -u mwd-web.service --no-pager -o cat | grep -q 'stopping (SIGTERM)'
