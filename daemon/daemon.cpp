@@ -398,9 +398,10 @@ class Daemon {
     }
   }
 
-  // SIGHUP: what can change without restarting the pipeline (log level and
-  // the state-write policy). Everything else needs a restart; a bad file
-  // changes nothing.
+  // SIGHUP: re-reads the file and applies [log] level, the one setting that
+  // changes without restarting the pipeline. Everything else (the state-write
+  // policy included) takes effect at the next restart; a bad file changes
+  // nothing.
   void reload() {
     sd_notify(0, "RELOADING=1");
     try {
