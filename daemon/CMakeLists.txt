@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 
 # The pieces mwdd shares with its client programs (mwd-web): the validated
 # configuration reader and the journal log.
-add_library(mwd_daemon_base STATIC config_reader.cpp log.cpp private_file.cpp atomic_file.cpp host_address.cpp)
+add_library(mwd_daemon_base STATIC config_reader.cpp log.cpp private_file.cpp atomic_file.cpp host_address.cpp log_level_config.cpp)
 target_include_directories(mwd_daemon_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mwd_daemon_base PUBLIC tomlplusplus::tomlplusplus)
 

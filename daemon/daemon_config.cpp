@@ -8,6 +8,7 @@
 
 #include "core/angles.hpp"
 #include "daemon/config_reader.hpp"
+#include "daemon/log_level_config.hpp"
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
 
@@ -311,13 +312,7 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
   read_wits_config(r, c.wits);
   plc::read_plc_config(r, c.plc);
 
-  const std::string level = r.string("log", "level", "info");
-  if (level == "error") c.log_level = log::Level::error;
-  else if (level == "warning") c.log_level = log::Level::warning;
-  else if (level == "notice") c.log_level = log::Level::notice;
-  else if (level == "info") c.log_level = log::Level::info;
-  else if (level == "debug") c.log_level = log::Level::debug;
-  else r.fail("log", "level", "must be error, warning, notice, info or debug");
+  c.log_level = read_log_level(r);
 
   read_record_config(r, c.record);
   if (c.link == LinkKind::replay) apply_replay_rules(r, c, state_given);

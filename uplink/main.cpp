@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   }
   try {
     const mwd::uplink::UplinkConfig config = mwd::uplink::load_uplink_config_file(path);
-    mwd::daemon::log::set_min_level(static_cast<mwd::daemon::log::Level>(config.log_level));
+    mwd::daemon::log::set_min_level(config.log_level);
     if (ip_allow) return print_ip_allow(config);
     if (check) {
       std::cout << path << ": ok\n";

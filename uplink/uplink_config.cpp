@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "daemon/config_reader.hpp"
+#include "daemon/log_level_config.hpp"
 #include "daemon/host_address.hpp"
 #include "daemon/private_file.hpp"
 
@@ -88,13 +89,7 @@ UplinkConfig read(ConfigReader& r) {
     r.fail("state", "directory", "must be an absolute path");
   c.live_rate_hz = r.number("live", "rate_hz", c.live_rate_hz, 0.0, 10.0);
 
-  const std::string level = r.string("log", "level", "info");
-  if (level == "error") c.log_level = 3;
-  else if (level == "warning") c.log_level = 4;
-  else if (level == "notice") c.log_level = 5;
-  else if (level == "info") c.log_level = 6;
-  else if (level == "debug") c.log_level = 7;
-  else r.fail("log", "level", "must be error, warning, notice, info or debug");
+  c.log_level = daemon::read_log_level(r);
   r.finish();
 
   if (!c.username.empty()) {

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "daemon/log.hpp"
+
 namespace mwd::uplink {
 
 inline constexpr const char* kDefaultConfigPath = "/etc/mwd-uplink/mwd-uplink.toml";
@@ -53,7 +55,7 @@ struct UplinkConfig {
   double live_rate_hz = 1.0;  // 0: no live values
 
   // [log]
-  int log_level = 6;  // sd-daemon priority: 3 error ... 7 debug
+  daemon::log::Level log_level = daemon::log::Level::info;
 
   bool loopback_broker() const;
 };

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   }
   try {
     const mwd::web::WebConfig config = mwd::web::load_web_config_file(path);
-    mwd::daemon::log::set_min_level(static_cast<mwd::daemon::log::Level>(config.log_level));
+    mwd::daemon::log::set_min_level(config.log_level);
     if (check) {
       std::cout << path << ": ok\n";
       return 0;

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "daemon/config_reader.hpp"
+#include "daemon/log_level_config.hpp"
 #include "daemon/host_address.hpp"
 #include "daemon/private_file.hpp"
 #include "tools/mwdctl/wellpath_options.hpp"
@@ -87,13 +88,7 @@ WebConfig read(ConfigReader& r) {
   // `mwdctl surveys --wellpath` reads it: one setting, not two that can disagree.
   c.wellpath = tools::read_wellpath_table(r);
 
-  const std::string level = r.string("log", "level", "info");
-  if (level == "error") c.log_level = 3;
-  else if (level == "warning") c.log_level = 4;
-  else if (level == "notice") c.log_level = 5;
-  else if (level == "info") c.log_level = 6;
-  else if (level == "debug") c.log_level = 7;
-  else r.fail("log", "level", "must be error, warning, notice, info or debug");
+  c.log_level = daemon::read_log_level(r);
   r.finish();
 
   if (c.commands_enabled) {

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+
+#include "daemon/log.hpp"
 #include <vector>
 
 #include "survey_log/survey_listing.hpp"
@@ -46,7 +48,7 @@ struct WebConfig {
   survey_log::WellpathSettings wellpath;
 
   // [log]
-  int log_level = 6;  // sd-daemon priority: 3 error ... 7 debug
+  daemon::log::Level log_level = daemon::log::Level::info;
 
   bool loopback_bind() const;
   bool tls() const { return !tls_certificate.empty(); }

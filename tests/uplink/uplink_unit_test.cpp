@@ -172,6 +172,9 @@ TEST(UplinkConfig, RefusalsNameTheKeyAndTheReason) {
   EXPECT_NE(ca.find("No such file"), std::string::npos) << ca;
   EXPECT_NE(refusal(std::string(kSite) + "[tls]\nenabled = true\n").find("is required"), std::string::npos);
   EXPECT_NE(refusal(std::string(kSite) + "[broker]\nhostname = \"x\"\n").find("hostname"), std::string::npos);
+  EXPECT_NE(refusal(std::string(kSite) + "[log]\nlevel = \"loud\"\n").find("log.level"), std::string::npos);
+  EXPECT_EQ(load_uplink_config_string(std::string(kSite) + "[log]\nlevel = \"debug\"\n", "t").log_level,
+            daemon::log::Level::debug);
 }
 
 TEST(UplinkConfig, PasswordFileMustBePrivateAndIsNeverInTheMessage) {
