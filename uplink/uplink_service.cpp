@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/log.hpp"
+#include "drivers/clock.hpp"
 #include "survey_log/log_id.hpp"
 #include "survey_log/survey_record.hpp"
 
@@ -29,17 +30,7 @@ constexpr double kRefetchIntervalS = 30.0;     // ask for surveys now and then e
 constexpr double kLinkIntervalS = 10.0;        // the backlog in `link`, at most this often
 constexpr double kLatestIntervalS = 1.0;       // survey/latest while a backlog drains
 
-double monotonic_s() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-std::string utc_now() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return survey_log::format_utc_iso8601_ms(static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec);
-}
+std::string utc_now() { return survey_log::format_utc_iso8601_ms(realtime_ns()); }
 
 std::string_view member_text(std::string_view line, std::string_view key);
 
@@ -163,8 +154,7 @@ void UplinkService::on_other_line(std::string_view line) {
       const std::string text = live.dump();
       if (text != qc_live_) {
         qc_live_ = text;
-        set_retained(qc_, payloads_.object("\"class\":\"QC\",\"time\":\"" + utc_now() + "\",\"live\":" + qc_live_ +
-                                          ",\"station\":" + qc_station_));
+        publish_qc();
       }
     }
     if (config_.live_rate_hz > 0 && now - live_at_ >= 0.999 / config_.live_rate_hz) {
@@ -181,8 +171,7 @@ void UplinkService::on_other_line(std::string_view line) {
         const std::string text = st.dump();
         if (text != qc_station_) {
           qc_station_ = text;
-          set_retained(qc_, payloads_.object("\"class\":\"QC\",\"time\":\"" + utc_now() + "\",\"live\":" + qc_live_ +
-                                            ",\"station\":" + qc_station_));
+          publish_qc();
         }
       }
     }
@@ -360,6 +349,12 @@ void UplinkService::on_ack(int mid, bool accepted, int reason) {
   }
 }
 
+// The QC topic holds the live QC and the latest station survey's together.
+void UplinkService::publish_qc() {
+  set_retained(qc_, payloads_.object("\"class\":\"QC\",\"time\":\"" + utc_now() + "\",\"live\":" + qc_live_ +
+                                    ",\"station\":" + qc_station_));
+}
+
 void UplinkService::set_retained(Retained& slot, std::string payload) {
   slot.payload = std::move(payload);
   slot.dirty = true;
@@ -484,7 +479,7 @@ int UplinkService::run(volatile std::sig_atomic_t& stop) {
     }
     double wait = std::min({mqtt_.timeout(now), display_.timeout(now), 1.0});
     if (cursor_dirty_) wait = std::min(wait, std::max(0.0, cursor_saved_at_ + kCursorSaveIntervalS - now));
-    timespec ts{static_cast<time_t>(wait), static_cast<long>((wait - static_cast<double>(static_cast<time_t>(wait))) * 1e9)};
+    const timespec ts = timespec_of_seconds(wait);
     const int rc = ::ppoll(fds, n, &ts, &empty);
     if (rc < 0 && errno != EINTR) {
       log::error(std::string("poll: ") + std::strerror(errno));

@@ -59,6 +59,7 @@ class UplinkService {
   void on_ack(int mid, bool accepted, int reason);
   void publish_pending(double now);
   void set_retained(Retained& slot, std::string payload);
+  void publish_qc();
   void update_link(bool force, double now);
   void save_cursor(double now, bool force);
   void shutdown(volatile std::sig_atomic_t& stop);

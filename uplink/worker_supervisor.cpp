@@ -14,26 +14,13 @@
 #include <string>
 
 #include "daemon/log.hpp"
+#include "drivers/clock.hpp"
 
 namespace mwd::uplink {
 
 namespace log = daemon::log;
 
 namespace {
-
-double monotonic_s() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-timespec to_timespec(double s) {
-  s = std::max(0.0, s);
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(s);
-  ts.tv_nsec = static_cast<long>((s - static_cast<double>(ts.tv_sec)) * 1e9);
-  return ts;
-}
 
 constexpr double kHealthyRunS = 60.0;
 
@@ -102,7 +89,7 @@ int run_supervised(const std::function<int()>& work, double min_delay_s, double 
     // Wait out the delay, but stop at once when asked to.
     const double until = monotonic_s() + delay;
     for (;;) {
-      timespec left = to_timespec(until - monotonic_s());
+      timespec left = timespec_of_seconds(until - monotonic_s());
       siginfo_t info{};
       const int s = ::sigtimedwait(&watched, &info, &left);
       if (s == SIGTERM || s == SIGINT) return 0;
