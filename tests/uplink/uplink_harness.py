@@ -218,17 +218,21 @@ class Uplink:
             return None
 
 
-def uplink_config(display_socket, port, rig="rig-1", well="well-1", extra=""):
+def uplink_config(display_socket, port, rig="rig-1", well="well-1", extra="", host="127.0.0.1",
+                  reconnect=(0.2, 1.0), broker_extra=""):
+    """A test's mwd-uplink.toml: short keep-alive and reconnect delays;
+    broker_extra goes into [broker], extra (whole tables) at the end."""
     return f"""
 [site]
 rig = "{rig}"
 well = "{well}"
 [broker]
-host = "127.0.0.1"
+host = "{host}"
 port = {port}
 keepalive_s = 5
-reconnect_min_s = 0.2
-reconnect_max_s = 1.0
+reconnect_min_s = {reconnect[0]}
+reconnect_max_s = {reconnect[1]}
+{broker_extra}
 [display]
 socket = "{display_socket}"
 [state]

@@ -18,7 +18,8 @@ import struct
 import threading
 import time
 
-from uplink_harness import MWDD_CONFIG, Checks, Client, Daemon, Uplink, free_port, take_surveys, wait_for, workdir
+from uplink_harness import (MWDD_CONFIG, Checks, Client, Daemon, Uplink, free_port, take_surveys, uplink_config,
+                            wait_for, workdir)
 from mwdd_harness import status_of
 
 
@@ -128,22 +129,8 @@ class FakeBroker(threading.Thread):
 
 
 def config(sock, port, rig):
-    return f"""
-[site]
-rig = "{rig}"
-well = "w1"
-[broker]
-host = "127.0.0.1"
-port = {port}
-keepalive_s = 5
-reconnect_min_s = 0.2
-reconnect_max_s = 1.0
-ack_timeout_s = 2.0
-[display]
-socket = "{sock}"
-[state]
-directory = "{{state}}"
-"""
+    # ack_timeout_s 2 s, so that the broker that never acknowledges is noticed within the test.
+    return uplink_config(sock, port, rig, "w1", broker_extra="ack_timeout_s = 2.0")
 
 
 def main():

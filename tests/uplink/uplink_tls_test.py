@@ -14,7 +14,7 @@ import subprocess
 import time
 
 from uplink_harness import (MWDD_CONFIG, Broker, Checks, Client, Daemon, Subscriber, Uplink, take_surveys,
-                            wait_for, workdir)
+                            uplink_config, wait_for, workdir)
 
 
 def sh(*args, **kw):
@@ -59,16 +59,7 @@ def tls_broker(wd, name, pki_ca, cert, key, passwd):
 
 
 def config(sock, port, rig, ca, cert, key, pwfile, user="rig", host="localhost"):
-    return f"""
-[site]
-rig = "{rig}"
-well = "w1"
-[broker]
-host = "{host}"
-port = {port}
-keepalive_s = 5
-reconnect_min_s = 0.5
-reconnect_max_s = 2.0
+    return uplink_config(sock, port, rig, "w1", host=host, reconnect=(0.5, 2.0), extra=f"""
 [tls]
 enabled = true
 ca_file = "{ca}"
@@ -77,11 +68,7 @@ key = "{key}"
 [auth]
 username = "{user}"
 password_file = "{pwfile}"
-[display]
-socket = "{sock}"
-[state]
-directory = "{{state}}"
-"""
+""")
 
 
 def main():
