@@ -27,7 +27,6 @@ class AckWindow {
   bool acknowledged(int mid);
 
   std::uint64_t cursor() const noexcept { return cursor_; }
-  std::uint64_t last_published() const noexcept { return last_published_; }
   std::size_t in_flight() const noexcept { return order_.size(); }
 
  private:

@@ -25,7 +25,6 @@ DisplayLink::~DisplayLink() {
 void DisplayLink::connect(double now) {
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) {
-    error_ = std::string("socket: ") + std::strerror(errno);
     next_attempt_ = now + delay_s_;
     return;
   }
@@ -36,9 +35,9 @@ void DisplayLink::connect(double now) {
   if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
     const int e = errno;
     ::close(fd);
-    error_ = path_ + ": " + std::strerror(e);
     if (!reported_) {
-      log::warning("cannot reach mwdd's display socket " + error_ + "; retrying (surveys wait in mwdd's log)");
+      log::warning("cannot reach mwdd's display socket " + path_ + ": " + std::strerror(e) +
+                   "; retrying (surveys wait in mwdd's log)");
       reported_ = true;
     }
     next_attempt_ = now + delay_s_;
@@ -48,7 +47,6 @@ void DisplayLink::connect(double now) {
   fd_ = fd;
   delay_s_ = 0.5;
   reported_ = false;
-  error_.clear();
   in_.clear();
   out_.clear();
   log::info("connected to mwdd's display socket " + path_);
@@ -61,7 +59,6 @@ void DisplayLink::drop(const std::string& why, double now) {
   fd_ = -1;
   in_.clear();
   out_.clear();
-  error_ = why;
   next_attempt_ = now + delay_s_;
   log::warning("lost mwdd's display socket: " + why + "; reconnecting");
   reported_ = true;

@@ -31,7 +31,6 @@ class DisplayLink {
   bool connected() const noexcept { return fd_ >= 0; }
   // Queues one command line (ending in '\n'); false when not connected.
   bool send(std::string_view line);
-  const std::string& error() const noexcept { return error_; }
 
   static constexpr std::size_t kMaxLine = 1 << 20;  // a longer line means the stream is not mwdd's
 
@@ -49,7 +48,6 @@ class DisplayLink {
   double next_attempt_ = 0.0;
   double delay_s_ = 0.5;
   bool reported_ = false;  // the current outage has been logged
-  std::string error_ = "not connected yet";
 };
 
 }  // namespace mwd::uplink

@@ -64,7 +64,6 @@ void MqttLink::on_connect(mosquitto*, void* self, int rc, int, const mosquitto_p
                               : 65535;
     l->state_ = State::connected;
     l->connected_at_ = l->attempt_started_;
-    l->last_error_.clear();
     log::notice("connected to the MQTT broker " + l->broker() + " as '" + l->config_.client_id + "'");
     if (l->cb_.connected) l->cb_.connected();
     return;
@@ -128,7 +127,6 @@ std::string MqttLink::tls_detail() const {
 
 void MqttLink::attempt(double now) {
   teardown();
-  ++attempts_;
   lost_ = false;
   lost_why_.clear();
   library_error_.clear();
@@ -177,7 +175,6 @@ void MqttLink::fail_attempt(const std::string& why, double now) {
   const bool was_connected = state_ == State::connected;
   if (was_connected && now - connected_at_ >= kStableConnectionS) delay_s_ = config_.reconnect_min_s;
   teardown();
-  last_error_ = why;
   next_attempt_ = now + delay_s_;
   // One line per attempt: with the growing delay that is never a flood.
   if (was_connected) {

@@ -50,7 +50,6 @@ class MqttLink {
   // Maximum (CONNACK; Mosquitto's max_inflight_messages, 20 by default)
   // allow. Past that the library would queue in memory, which is never needed.
   bool can_publish_qos1() const noexcept;
-  int qos1_in_flight() const noexcept { return static_cast<int>(qos1_mids_.size()); }
   // Hands one message to the library. The message id, or -1 (not connected,
   // or the library refused it: then the connection is dropped, so that what
   // follows is never published past a hole).
@@ -63,8 +62,6 @@ class MqttLink {
   void disconnect();
 
   std::string state_text() const;
-  const std::string& last_error() const noexcept { return last_error_; }
-  int attempts() const noexcept { return attempts_; }
 
  private:
   enum class State { waiting, connecting, connected };
@@ -91,9 +88,7 @@ class MqttLink {
   bool lost_ = false;           // set in a callback; acted on after the library returns
   bool in_read_ = false;        // inside mosquitto_loop_read (where PUBACKs are handled)
   std::string lost_why_;
-  std::string library_error_;   // the library's last error line during this attempt
-  std::string last_error_;
-  int attempts_ = 0;
+  std::string library_error_;   // the library's error lines during this attempt
   int verify_result_ = 0;
   int receive_maximum_ = 65535;          // the broker's, from CONNACK
   std::unordered_set<int> qos1_mids_;    // published at QoS 1, no PUBACK yet

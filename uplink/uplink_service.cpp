@@ -327,18 +327,15 @@ void UplinkService::on_ack(int mid, bool accepted, int reason) {
     // MQTT 5: the broker did not take it (e.g. not authorised for the topic).
     // The cursor must not pass it: drop the connection and publish it again
     // after the usual delay.
-    ++refused_;
     mqtt_.drop("the broker refused a message (reason " + std::to_string(reason) +
                "; e.g. the user may not publish under " + std::string(kTopicRoot) + "/" + config_.rig + "/" +
                config_.well + "/#)");
     return;
   }
-  const std::uint64_t before = window_.cursor();
   if (!window_.acknowledged(mid)) return;
   const double now = monotonic_s();
   ack_wait_since_ = now;
   const std::uint64_t after = window_.cursor();
-  (void)before;
   cursor_.acked_id = after;
   cursor_dirty_ = true;
   // Drop what is now below the cursor; keep the latest for survey/latest.
@@ -390,7 +387,6 @@ void UplinkService::publish_pending(double now) {
     if (mid < 0) return;  // the connection is being dropped
     window_.published(mid, r.id);
     ++next_to_publish_;
-    ++published_;
   }
   if (!latest_acked_payload_.empty() &&
       (next_to_publish_ >= records_.size() || now - survey_latest_at_ >= kLatestIntervalS)) {

@@ -105,7 +105,6 @@ class UplinkService {
   double live_at_ = -1e9;
   int online_mid_ = -1;
   bool online_acked_ = false;
-  std::uint64_t published_ = 0, refused_ = 0;
   double status_at_ = -1e9;
 };
 
