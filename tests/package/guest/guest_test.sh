@@ -35,6 +35,15 @@ finish() {
 }
 # Waits up to $1 seconds for the command to succeed.
 wait_for() { local end=$((SECONDS + $1)); shift; while ! "$@"; do [ $SECONDS -lt $end ] || return 1; sleep 0.2; done; }
+# A client service of mwdd's display socket (mwd-web, mwd-uplink), from its
+# /proc/PID/status: in the group mwdd, and sandboxed with no capabilities.
+check_client_sandbox() {
+  awk -v g="$mwdd_gid" '/^Groups:/ { for (i = 2; i <= NF; i++) if ($i == g) f = 1 } END { exit !f }' "$1"
+  check "its supplementary groups include mwdd ($mwdd_gid), for the display socket" $?
+  grep -q '^Seccomp:[[:space:]]*2$' "$1" && grep -q '^NoNewPrivs:[[:space:]]*1$' "$1" &&
+    grep -q '^CapEff:[[:space:]]*0*$' "$1" && grep -q '^CapBnd:[[:space:]]*0*$' "$1"
+  check "a seccomp filter, NoNewPrivs, no capabilities" $?
+}
 prop() { systemctl show -P "$2" "$1"; }
 main_pid() { prop mwdd.service MainPID; }
 status_json() { mwdctl status --socket /run/mwdd/display.sock --json 2>/dev/null; }
@@ -324,11 +333,7 @@ wpid=$(web_pid); wst=/proc/$wpid/status
 web_uid=$(id -u mwd-web)
 awk -v u="$web_uid" '/^Uid:/ { exit !($2 == u && $3 == u && $4 == u && $5 == u) }' "$wst"
 check "mwd-web (PID $wpid) runs as user mwd-web (uid $web_uid: real, effective, saved, fs)" $?
-awk -v g="$mwdd_gid" '/^Groups:/ { for (i = 2; i <= NF; i++) if ($i == g) f = 1 } END { exit !f }' "$wst"
-check "its supplementary groups include mwdd ($mwdd_gid), for the display socket" $?
-grep -q '^Seccomp:[[:space:]]*2$' "$wst" && grep -q '^NoNewPrivs:[[:space:]]*1$' "$wst" &&
-  grep -q '^CapEff:[[:space:]]*0*$' "$wst" && grep -q '^CapBnd:[[:space:]]*0*$' "$wst"
-check "a seccomp filter, NoNewPrivs, no capabilities" $?
+check_client_sandbox "$wst"
 wait_for 15 web_health_is connected
 check "GET /healthz: upstream connected ($(web_get /healthz))" $?
 web_get / | grep -q 'app.js'; check "GET /: the page" $?
@@ -375,11 +380,7 @@ uplink_uid=$(id -u mwd-uplink); uplink_gid=$(id -g mwd-uplink)
 awk -v u="$uplink_uid" '/^Uid:/ { exit !($2 == u && $3 == u && $4 == u && $5 == u) }' "$ust" &&
   awk -v g="$uplink_gid" '/^Gid:/ { exit !($2 == g && $3 == g) }' "$ust"
 check "mwd-uplink (PID $upid) runs as user and group mwd-uplink (uid $uplink_uid, gid $uplink_gid)" $?
-awk -v g="$mwdd_gid" '/^Groups:/ { for (i = 2; i <= NF; i++) if ($i == g) f = 1 } END { exit !f }' "$ust"
-check "its supplementary groups include mwdd ($mwdd_gid), for the display socket" $?
-grep -q '^Seccomp:[[:space:]]*2$' "$ust" && grep -q '^NoNewPrivs:[[:space:]]*1$' "$ust" &&
-  grep -q '^CapEff:[[:space:]]*0*$' "$ust" && grep -q '^CapBnd:[[:space:]]*0*$' "$ust"
-check "a seccomp filter, NoNewPrivs, no capabilities" $?
+check_client_sandbox "$ust"
 cred=/run/credentials/mwd-uplink.service/mwd-uplink-password
 [ -f "$cred" ] && [ ! -s "$cred" ]
 check "its credential mwd-uplink-password is there, empty ($(stat -c '%s bytes, %a %U' "$cred" 2>/dev/null))" $?
