@@ -6,7 +6,7 @@
 
 #include <toml++/toml.h>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 namespace mwd::daemon {
 

@@ -15,12 +15,12 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "daemon/config_reader.hpp"
-#include "daemon/event_loop.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/event_loop.hpp"
 #include "daemon/fit_state.hpp"
 #include "daemon/recorder.hpp"
 #include "daemon/json_writer.hpp"
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/plc/plc_server.hpp"
 #include "daemon/state_directory.hpp"
 #include "daemon/station_survey_output.hpp"

@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "core/angles.hpp"
-#include "daemon/config_reader.hpp"
-#include "daemon/log_level_config.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/log_level_config.hpp"
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "daemon/display_server.hpp"
 #include "daemon/field_config.hpp"
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/pipeline.hpp"
 #include "daemon/plc/plc_config.hpp"
 #include "daemon/record_config.hpp"
@@ -51,7 +51,7 @@ struct DaemonConfig {
   std::string resolved_toml;
 };
 
-// Throws ConfigError (from daemon/config_reader.hpp). today_decimal_year is
+// Throws ConfigError (from daemon/base/config_reader.hpp). today_decimal_year is
 // the date the WMM2025 is evaluated for when [field] gives none (default:
 // the current date; a replay passes the recording's).
 DaemonConfig load_config_file(const std::string& path, std::optional<double> today_decimal_year = std::nullopt);

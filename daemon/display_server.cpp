@@ -1,5 +1,5 @@
 #include "daemon/display_server.hpp"
-#include "daemon/send_pending.hpp"
+#include "daemon/base/send_pending.hpp"
 #include "drivers/clock.hpp"
 
 #include <fcntl.h>
@@ -16,7 +16,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 
 namespace mwd::daemon {
 

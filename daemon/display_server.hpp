@@ -15,7 +15,7 @@
 
 #include "daemon/display_command.hpp"
 #include "daemon/display_protocol.hpp"
-#include "daemon/event_loop.hpp"
+#include "daemon/base/event_loop.hpp"
 
 namespace mwd::daemon {
 

@@ -9,7 +9,7 @@
 
 #include "core/field_overrides.hpp"
 #include "core/sensor_model.hpp"
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 namespace mwd::daemon {
 

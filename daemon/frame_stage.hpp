@@ -11,7 +11,7 @@
 #include "core/calibration.hpp"
 #include "core/frame_processor.hpp"
 #include "daemon/display_protocol.hpp"
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 #include "drivers/tool_link.hpp"
 
 namespace mwd::daemon {

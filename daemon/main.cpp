@@ -4,7 +4,7 @@
 #include <iostream>
 #include <string>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 #include "daemon/daemon.hpp"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 
 namespace mwd::daemon {
 

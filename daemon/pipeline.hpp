@@ -25,7 +25,7 @@
 #include "daemon/frame_stage.hpp"
 #include "daemon/recorder.hpp"
 #include "daemon/fit_state.hpp"
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "drivers/tool_link.hpp"
 

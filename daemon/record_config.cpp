@@ -1,6 +1,6 @@
 #include "daemon/record_config.hpp"
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 namespace mwd::daemon {
 

@@ -12,7 +12,7 @@
 #include <cstring>
 #include <random>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "drivers/clock.hpp"
 #include "record/block_codec.hpp"
 #include "record/recording_header.hpp"

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "daemon/atomic_file.hpp"
+#include "daemon/base/atomic_file.hpp"
 #include "daemon/state_directory.hpp"
 
 namespace mwd::daemon {

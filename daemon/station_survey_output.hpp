@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "core/station_survey.hpp"
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 
 namespace mwd::daemon {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/state_directory.hpp"
 #include "survey_log/survey_log_reader.hpp"
 

@@ -4,5 +4,5 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(libzstd REQUIRED IMPORTED_TARGET libzstd)
 add_library(mwd_record STATIC block_codec.cpp recording_file.cpp recording_header.cpp)
-target_include_directories(mwd_record PUBLIC ${PROJECT_SOURCE_DIR})
+mwd_export_headers(mwd_record HEADERS little_endian.hpp recording_format.hpp)
 target_link_libraries(mwd_record PUBLIC mwd_tool_link mwd::core PRIVATE PkgConfig::libzstd nlohmann_json::nlohmann_json)

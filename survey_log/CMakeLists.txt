@@ -11,5 +11,5 @@ add_library(mwd_survey_log STATIC
   survey_listing.cpp
 )
 add_library(mwd::survey_log ALIAS mwd_survey_log)
-target_include_directories(mwd_survey_log PUBLIC ${PROJECT_SOURCE_DIR})
+mwd_export_headers(mwd_survey_log)
 target_link_libraries(mwd_survey_log PUBLIC mwd::core PRIVATE nlohmann_json::nlohmann_json)

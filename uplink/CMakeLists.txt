@@ -8,9 +8,9 @@ pkg_check_modules(libsystemd REQUIRED IMPORTED_TARGET libsystemd)
 # What the tests link: everything but main().
 add_library(mwd_uplink_lib STATIC uplink_config.cpp ack_window.cpp survey_cursor.cpp topics.cpp display_link.cpp
             mqtt_link.cpp uplink_service.cpp worker_supervisor.cpp)
-target_include_directories(mwd_uplink_lib PUBLIC ${PROJECT_SOURCE_DIR})
+mwd_export_headers(mwd_uplink_lib)
 target_compile_definitions(mwd_uplink_lib PUBLIC MWD_RELEASE="${PROJECT_VERSION}")
-target_link_libraries(mwd_uplink_lib PUBLIC mwd_daemon_base mwd_survey_log nlohmann_json::nlohmann_json
+target_link_libraries(mwd_uplink_lib PUBLIC mwd_daemon_base mwd_tool_link mwd_survey_log nlohmann_json::nlohmann_json
                       PkgConfig::libmosquitto OpenSSL::SSL OpenSSL::Crypto PkgConfig::libsystemd)
 
 add_executable(mwd-uplink main.cpp)

@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 
 namespace mwd::uplink {
 

@@ -11,7 +11,7 @@
 #include <iostream>
 #include <string>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "uplink/uplink_config.hpp"
 #include "uplink/uplink_service.hpp"
 #include "uplink/worker_supervisor.hpp"

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 
 namespace mwd::uplink {
 

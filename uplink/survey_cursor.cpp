@@ -9,7 +9,7 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
-#include "daemon/atomic_file.hpp"
+#include "daemon/base/atomic_file.hpp"
 #include "survey_log/checked_line.hpp"
 #include "survey_log/log_id.hpp"
 

@@ -5,10 +5,10 @@
 #include <cerrno>
 #include <cstring>
 
-#include "daemon/config_reader.hpp"
-#include "daemon/log_level_config.hpp"
-#include "daemon/host_address.hpp"
-#include "daemon/private_file.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/log_level_config.hpp"
+#include "daemon/base/host_address.hpp"
+#include "daemon/base/private_file.hpp"
 
 namespace mwd::uplink {
 

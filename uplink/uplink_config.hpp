@@ -1,5 +1,5 @@
 // mwd-uplink's configuration (/etc/mwd-uplink/mwd-uplink.toml): read and
-// validated like mwdd's (daemon/config_reader.hpp): every value typed and
+// validated like mwdd's (daemon/base/config_reader.hpp): every value typed and
 // ranged, unknown tables and keys refused, errors naming the file, line, key
 // and reason. The broker password is read here, from its own file, and is
 // kept out of every message and status.
@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 
 namespace mwd::uplink {
 

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "drivers/clock.hpp"
 #include "survey_log/log_id.hpp"
 #include "survey_log/survey_record.hpp"

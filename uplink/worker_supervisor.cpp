@@ -13,7 +13,7 @@
 #include <cstring>
 #include <string>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "drivers/clock.hpp"
 
 namespace mwd::uplink {

@@ -18,11 +18,12 @@ add_custom_command(
 # What the tests link: everything but the server's sockets.
 add_library(mwd_web_lib STATIC web_config.cpp request_origin.cpp page_command.cpp utf8_text.cpp survey_table.cpp
             upstream_link.cpp display_hub.cpp http_routes.cpp ${MWD_WEB_ASSETS_CPP})
-target_include_directories(mwd_web_lib PUBLIC ${PROJECT_SOURCE_DIR})
+mwd_export_headers(mwd_web_lib HEADERS browser_session.hpp browser_sink.hpp connection_slot.hpp embedded_assets.hpp http_session.hpp)
 target_compile_definitions(mwd_web_lib PUBLIC MWD_RELEASE="${PROJECT_VERSION}")
-target_link_libraries(mwd_web_lib PUBLIC mwd_daemon_base mwd_survey_log mwd::core mwd_wellpath_options
+target_link_libraries(mwd_web_lib PUBLIC mwd_daemon_base mwd_wellpath_config mwd_survey_log mwd::core
                       nlohmann_json::nlohmann_json Boost::headers)
 
 add_executable(mwd-web main.cpp web_server.cpp)
 target_link_libraries(mwd-web PRIVATE mwd_web_lib OpenSSL::SSL OpenSSL::Crypto PkgConfig::libsystemd)
+mwd_export_headers(mwd-web)
 install(TARGETS mwd-web RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "web/page_command.hpp"
 #include "web/utf8_text.hpp"
 

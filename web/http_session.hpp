@@ -14,7 +14,7 @@
 #include <string>
 #include <type_traits>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "web/browser_session.hpp"
 #include "web/connection_slot.hpp"
 #include "web/display_hub.hpp"

@@ -4,8 +4,8 @@
 #include <iostream>
 #include <string>
 
-#include "daemon/config_reader.hpp"
-#include "daemon/log.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/log.hpp"
 #include "web/web_config.hpp"
 #include "web/web_server.hpp"
 

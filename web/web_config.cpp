@@ -7,11 +7,11 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "daemon/config_reader.hpp"
-#include "daemon/log_level_config.hpp"
-#include "daemon/host_address.hpp"
-#include "daemon/private_file.hpp"
-#include "tools/mwdctl/wellpath_options.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/log_level_config.hpp"
+#include "daemon/base/host_address.hpp"
+#include "daemon/base/private_file.hpp"
+#include "daemon/base/wellpath_config.hpp"
 
 namespace mwd::web {
 
@@ -26,7 +26,7 @@ using daemon::is_host_name;
 using daemon::is_ip_literal;
 
 // The token: one line, printable, 16 to 256 characters, in a file readable
-// by the service alone (daemon/private_file.hpp).
+// by the service alone (daemon/base/private_file.hpp).
 std::string read_token(const std::string& path) {
   std::string text = daemon::read_private_file(path, "[commands] token file", 4096);
   if (text.size() < 16 || text.size() > 256)
@@ -86,7 +86,7 @@ WebConfig read(ConfigReader& r) {
 
   // The page's azimuths and the listing share [wellpath] north, as
   // `mwdctl surveys --wellpath` reads it: one setting, not two that can disagree.
-  c.wellpath = tools::read_wellpath_table(r);
+  c.wellpath = daemon::read_wellpath_table(r);
 
   c.log_level = daemon::read_log_level(r);
   r.finish();

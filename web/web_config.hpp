@@ -1,5 +1,5 @@
 // mwd-web's configuration (/etc/mwd-web/mwd-web.toml): read and validated
-// like mwdd's (daemon/config_reader.hpp): every value typed and ranged,
+// like mwdd's (daemon/base/config_reader.hpp): every value typed and ranged,
 // unknown tables and keys refused, errors naming the file, line and key.
 #pragma once
 
@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include <vector>
 
 #include "survey_log/survey_listing.hpp"

@@ -14,7 +14,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "web/display_hub.hpp"
 #include "web/http_session.hpp"
 #include "web/request_origin.hpp"

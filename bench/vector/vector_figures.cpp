@@ -28,7 +28,7 @@
 #include "core/sweep_collector.hpp"
 #include "core/sweep_fit.hpp"
 #include "core/vector_model.hpp"
-#include "tools/mwd-sim/tool_model.hpp"
+#include "sim/tool_model.hpp"
 
 namespace {
 
@@ -81,7 +81,7 @@ struct Pose {
 
 constexpr int kFramesPerRotation = 360;
 const Pose kCalibration{90.0, 30.0};
-// The tests' eight other stations (tests/vector/vector_model_test.cpp) and one
+// The tests' eight other stations (tests/core/vector_model_test.cpp) and one
 // at exactly I = 15, the lower bound ("at inclinations of 15 deg and more").
 const Pose kOtherStations[] = {{3.0, 120.0},  {15.0, 300.0}, {20.0, 200.0},  {30.0, 300.0}, {45.0, 10.0},
                                {60.0, 75.0},  {75.0, 250.0}, {110.0, 160.0}, {135.0, 330.0}};

@@ -1,7 +1,6 @@
 # The PLC register server (Modbus TCP and a Modbus-RTU slave): docs/plc-registers.md.
-# It runs on mwdd_lib's EventLoop and reads its configuration with
-# ConfigReader, so it links mwdd_lib (a cycle of static libraries when
-# mwdd_lib links it back, which CMake resolves).
+# It runs on the base's EventLoop, serves its Snapshot and reads its
+# configuration with its ConfigReader; mwdd_lib links it.
 add_library(mwdd_plc STATIC
   plc_config.cpp
   register_map.cpp
@@ -14,13 +13,15 @@ add_library(mwdd_plc STATIC
   plc_rtu_slave.cpp
   plc_server.cpp
 )
-target_include_directories(mwdd_plc PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mwdd_plc PUBLIC mwdd_lib PkgConfig::libmodbus PkgConfig::libsystemd)
+mwd_export_headers(mwdd_plc HEADERS image_source.hpp plc_counters.hpp plc_sources.hpp)
+target_link_libraries(mwdd_plc PUBLIC mwd_daemon_base mwd::core PkgConfig::libmodbus PkgConfig::libsystemd)
 
 # For the fuzzer, which compiles the framing sources itself so that they are
-# instrumented for coverage (tests/plc/CMakeLists.txt).
+# instrumented for coverage (tests/daemon/plc/CMakeLists.txt).
 add_library(mwdd_plc_headers INTERFACE)
-target_include_directories(mwdd_plc_headers INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(mwdd_plc_headers INTERFACE ${PROJECT_BINARY_DIR}/exported/mwdd_plc
+                           ${PROJECT_BINARY_DIR}/exported/mwd_daemon_base ${PROJECT_BINARY_DIR}/exported/mwd_core)
+target_link_libraries(mwdd_plc_headers INTERFACE Eigen3::Eigen)
 set(MWD_PLC_FRAMING_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/mbap_framer.cpp ${CMAKE_CURRENT_SOURCE_DIR}/rtu_framer.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/modbus_request.cpp ${CMAKE_CURRENT_SOURCE_DIR}/register_map.cpp

@@ -2,7 +2,7 @@
 
 #include <arpa/inet.h>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 namespace mwd::daemon::plc {
 

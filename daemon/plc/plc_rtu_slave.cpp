@@ -13,7 +13,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/plc/modbus_request.hpp"
 
 namespace mwd::daemon::plc {

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-#include "daemon/event_loop.hpp"
+#include "daemon/base/event_loop.hpp"
 #include "daemon/plc/image_source.hpp"
 #include "daemon/plc/plc_config.hpp"
 #include "daemon/plc/plc_counters.hpp"

@@ -2,7 +2,7 @@
 
 #include <unistd.h>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/plc/listen_socket.hpp"
 
 namespace mwd::daemon::plc {

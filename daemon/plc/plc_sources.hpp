@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 
 namespace mwd::daemon::plc {
 

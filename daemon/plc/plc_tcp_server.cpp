@@ -1,5 +1,5 @@
 #include "daemon/plc/plc_tcp_server.hpp"
-#include "daemon/send_pending.hpp"
+#include "daemon/base/send_pending.hpp"
 
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -12,7 +12,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "daemon/log.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/plc/listen_socket.hpp"
 #include "daemon/plc/modbus_request.hpp"
 

@@ -17,7 +17,7 @@
 #include <memory>
 #include <string>
 
-#include "daemon/event_loop.hpp"
+#include "daemon/base/event_loop.hpp"
 #include "daemon/plc/image_source.hpp"
 #include "daemon/plc/mbap_framer.hpp"
 #include "daemon/plc/peer_policy.hpp"

@@ -9,7 +9,7 @@
 
 #include "daemon/plc/plc_config.hpp"
 #include "daemon/plc/plc_counters.hpp"
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 
 namespace mwd::daemon::plc {
 

@@ -12,8 +12,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "daemon/config_reader.hpp"
-#include "daemon/log.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/log.hpp"
 
 namespace mwd::daemon {
 

@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 
-#include "daemon/event_loop.hpp"
-#include "daemon/snapshot.hpp"
+#include "daemon/base/event_loop.hpp"
+#include "daemon/base/snapshot.hpp"
 #include "daemon/wits/wits_record.hpp"
 
 namespace mwd::daemon {

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 
 namespace mwd::daemon {
 

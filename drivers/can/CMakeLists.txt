@@ -8,9 +8,11 @@ add_library(mwd_can_wire STATIC
   error_frame.cpp
 )
 target_link_libraries(mwd_can_wire PUBLIC mwd_tool_link)
+mwd_export_headers(mwd_can_wire HEADERS can_frame.hpp)
 
 add_library(mwd_can_link STATIC
   can_socket.cpp
   can_link.cpp
 )
 target_link_libraries(mwd_can_link PUBLIC mwd_can_wire)
+mwd_export_headers(mwd_can_link)

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "drivers/tool_link.hpp"
-#include "tools/mwd-sim/tool_model.hpp"
+#include "sim/tool_model.hpp"
 
 namespace mwd::drivers {
 

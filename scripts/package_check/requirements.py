@@ -7,8 +7,8 @@ packages of scripts/debian-packages.txt:
 
     python import pymodbus.client            <- tests/drivers/modbus/x.py:12
     python from pymodbus.client import ModbusSerialClient   <- ...
-    program socat                            <- tests/plc/plc_rtu_test.py:40
-    path /usr/bin/python3                    <- tests/plc/CMakeLists.txt:19
+    program socat                            <- tests/daemon/plc/plc_rtu_test.py:40
+    path /usr/bin/python3                    <- tests/daemon/plc/CMakeLists.txt:19
 
 Python: every import statement of every .py file (and of python3 heredocs and
 `python3 -c` strings in shell scripts), dotted and `from` forms alike, except

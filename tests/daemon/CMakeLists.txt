@@ -17,3 +17,9 @@ gtest_discover_tests(daemon_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 
 
 mwd_add_fuzzer(fuzz_display_command SOURCES fuzz_display_command.cpp LIBS mwdd_lib)
 mwd_add_fuzzer(fuzz_fit_state SOURCES fuzz_fit_state.cpp LIBS mwdd_lib)
+
+# daemon/base/: the base the daemon's servers and its client programs share.
+add_subdirectory(base)
+
+# daemon/plc/: the PLC register server.
+add_subdirectory(plc)

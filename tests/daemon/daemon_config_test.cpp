@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 namespace mwd::daemon {
 namespace {

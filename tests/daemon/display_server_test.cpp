@@ -18,7 +18,7 @@
 #include <limits>
 #include <string>
 
-#include "daemon/event_loop.hpp"
+#include "daemon/base/event_loop.hpp"
 #include "daemon/pipeline.hpp"
 
 namespace mwd::daemon {

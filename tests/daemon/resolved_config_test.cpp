@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "daemon/config_diff.hpp"
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 #include "daemon/daemon_config.hpp"
 #include "daemon/display_protocol.hpp"
 

@@ -1,4 +1,4 @@
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 
 #include <gtest/gtest.h>
 

@@ -40,7 +40,7 @@ for i, (s, r) in enumerate(zip(lines, rows)):
     assert abs(s["inc"] - 90) < 0.3, s["inc"]            # the sweeps were horizontal
     assert diff(s["azi_raw"]["mag"], az) < 2e-4, (i, s["azi_raw"], az)
     d = diff(s["azi_raw"]["mag"], float(r["alpha_raw_deg"]))
-    assert d < 2.2, (i, d)                               # tests/unit/paper_reproduction_test.cpp
+    assert d < 2.2, (i, d)                               # tests/core/paper_reproduction_test.cpp
     worst = max(worst, d)
     assert abs(s["g"] - 1) < 0.01, s["g"]
 assert abs(worst - 2.13) < 0.01, worst

@@ -6,10 +6,6 @@ set(uplink_args --mwdd $<TARGET_FILE:mwdd> --mwd-uplink $<TARGET_FILE:mwd-uplink
 add_test(NAME uplink.faults COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uplink_faults_test.py ${uplink_args})
 set_tests_properties(uplink.faults PROPERTIES LABELS integration TIMEOUT 240)
 
-# mwdctl uplink-watch's table (tests/cli/uplink_watch_test.cpp: folding messages, rows, JSON; no broker).
-add_executable(uplink_watch_tests ${PROJECT_SOURCE_DIR}/tests/cli/uplink_watch_test.cpp)
-target_link_libraries(uplink_watch_tests PRIVATE mwdctl_uplink_watch GTest::gtest_main)
-gtest_discover_tests(uplink_watch_tests TEST_PREFIX cli.uplink_watch. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Three rigs (mwdd + mwd-uplink each) on one broker, seen with mwdctl uplink-watch: --once --json, the
 # table, and the live view in tmux, where a SIGKILLed mwd-uplink's row turns OFFLINE by the last will.

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 #include "uplink/ack_window.hpp"
 #include "uplink/survey_cursor.hpp"
 #include "uplink/topics.hpp"

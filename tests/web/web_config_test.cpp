@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 using mwd::daemon::ConfigError;
 using mwd::web::load_web_config_string;

@@ -1,12 +1,15 @@
-# mwd-sim: the simulated downhole tool.
-add_library(mwd_sim_model STATIC tool_model.cpp)
-target_include_directories(mwd_sim_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mwd_sim_model PUBLIC mwd::core)
+# mwd-sim: the simulated downhole tool on a real link (CAN or Modbus-RTU); its
+# physics is the sim/ library.
+
+# The runners' shared options (sim_options.hpp), header-only.
+add_library(mwd_sim_options INTERFACE)
+mwd_export_headers(mwd_sim_options HEADERS sim_options.hpp)
+target_link_libraries(mwd_sim_options INTERFACE mwd_sim)
 
 # Each link's runner (run_can_tool, run_rtu_tool in sim_options.hpp) is a library of its own.
 add_subdirectory(can)   # mwd_sim_can
 add_subdirectory(rtu)   # mwd_sim_rtu
 
 add_executable(mwd-sim main.cpp)
-target_link_libraries(mwd-sim PRIVATE mwd_sim_model mwd_sim_can mwd_sim_rtu)
+target_link_libraries(mwd-sim PRIVATE mwd_sim_options mwd_sim_can mwd_sim_rtu mwd_cli_args)
 install(TARGETS mwd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tools/mwd-sim/sim_options.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 namespace mwd::sim {
 std::atomic<bool> g_stop{false};

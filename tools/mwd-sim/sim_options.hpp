@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/mwd-sim/tool_model.hpp"
+#include "sim/tool_model.hpp"
 
 namespace mwd::sim {
 

@@ -1,13 +1,13 @@
 # mwdctl: offline commands (and, with the daemon, the display client).
 
-# The [wellpath] table and options of a survey listing: mwdctl surveys and mwd-web.
+# The wellpath options of a survey listing (mwdctl surveys), over the [wellpath] table.
 add_library(mwd_wellpath_options STATIC wellpath_options.cpp)
-target_include_directories(mwd_wellpath_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mwd_wellpath_options PUBLIC mwd_daemon_base mwd_survey_log)
+mwd_export_headers(mwd_wellpath_options)
+target_link_libraries(mwd_wellpath_options PUBLIC mwd_wellpath_config mwd_cli_args)
 
 add_library(mwdctl_lib STATIC csv_table.cpp fit_command.cpp display_client.cpp watch_command.cpp field_command.cpp vector_command.cpp
   surveys_command.cpp survey_request_command.cpp replay_command.cpp record_import_command.cpp)
-target_include_directories(mwdctl_lib PUBLIC ${PROJECT_SOURCE_DIR})
+mwd_export_headers(mwdctl_lib)
 target_link_libraries(mwdctl_lib PUBLIC mwd_wellpath_options)
 target_link_libraries(mwdctl_lib PUBLIC mwd::core nlohmann_json::nlohmann_json)
 target_link_libraries(mwdctl_lib PUBLIC mwd_geo mwd_wmm_embedded)
@@ -20,8 +20,8 @@ target_link_libraries(mwdctl_lib PUBLIC mwd_can_wire)
 # uplink-watch: mwd-uplink's topics on an MQTT broker, with Debian's libmosquitto.
 pkg_check_modules(libmosquitto REQUIRED IMPORTED_TARGET libmosquitto)
 add_library(mwdctl_uplink_watch STATIC uplink_watch_command.cpp)
-target_include_directories(mwdctl_uplink_watch PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mwdctl_uplink_watch PUBLIC nlohmann_json::nlohmann_json PkgConfig::libmosquitto)
+mwd_export_headers(mwdctl_uplink_watch)
+target_link_libraries(mwdctl_uplink_watch PUBLIC mwd_cli_args nlohmann_json::nlohmann_json PkgConfig::libmosquitto)
 
 add_executable(mwdctl main.cpp)
 target_link_libraries(mwdctl PRIVATE mwdctl_lib mwdctl_uplink_watch)

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "geo/wmm2025_embedded.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 namespace mwd::tools {
 

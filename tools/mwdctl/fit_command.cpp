@@ -10,7 +10,7 @@
 
 #include "core/angles.hpp"
 #include "core/survey.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 namespace mwd::tools {
 

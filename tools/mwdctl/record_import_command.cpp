@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 #include "daemon/daemon_config.hpp"
 #include "daemon/display_protocol.hpp"
 #include "drivers/can/can_codec.hpp"
@@ -32,7 +32,7 @@
 #include "record/block_codec.hpp"
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 #ifndef MWD_RELEASE
 #define MWD_RELEASE "unknown"

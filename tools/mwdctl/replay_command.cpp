@@ -17,7 +17,7 @@
 #include <toml++/toml.h>
 
 #include "daemon/config_diff.hpp"
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 #include "daemon/daemon_config.hpp"
 #include "daemon/fit_state.hpp"
 #include "daemon/plc/register_map.hpp"
@@ -26,7 +26,7 @@
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
 #include "survey_log/survey_listing.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/surveys_command.hpp"
 
 namespace mwd::tools {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "survey_log/survey_record.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/display_client.hpp"
 #include "tools/mwdctl/surveys_command.hpp"
 

@@ -15,7 +15,7 @@
 #include "survey_log/survey_log.hpp"
 #include "survey_log/survey_log_reader.hpp"
 #include "survey_log/survey_record.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/wellpath_options.hpp"
 
 namespace mwd::tools {

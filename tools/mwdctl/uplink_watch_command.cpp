@@ -20,7 +20,7 @@
 #include <limits>
 #include <ostream>
 
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 namespace mwd::tools {
 

@@ -1,7 +1,7 @@
 // `mwdctl uplink-watch`: the operations centre's view of every rig that
 // mwd-uplink publishes to an MQTT broker (mwd/v1/<rig>/<well>/...), one row
 // per rig and well. The folding of messages into rows and the formatting of
-// the rows are pure (tests/cli/uplink_watch_test.cpp); uplink_watch_main
+// the rows are pure (tests/tools/mwdctl/uplink_watch_test.cpp); uplink_watch_main
 // adds the MQTT client (libmosquitto) and the terminal.
 #pragma once
 

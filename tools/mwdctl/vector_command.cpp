@@ -11,7 +11,7 @@
 #include "core/geomagnetic_model.hpp"
 #include "core/survey.hpp"
 #include "geo/wmm2025_embedded.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/field_command.hpp"
 
 namespace mwd::tools {

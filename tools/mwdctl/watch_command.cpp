@@ -8,7 +8,7 @@
 #include <ostream>
 #include <string>
 
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/display_client.hpp"
 
 namespace mwd::tools {

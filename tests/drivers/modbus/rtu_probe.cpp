@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "drivers/modbus/rtu_link.hpp"
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 namespace {
 

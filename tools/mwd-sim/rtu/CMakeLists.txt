@@ -6,4 +6,5 @@ add_library(mwd_sim_rtu STATIC
   pty_port.cpp
   truth_log.cpp
 )
-target_link_libraries(mwd_sim_rtu PUBLIC mwd_sim_model PRIVATE mwd_rtu_wire PkgConfig::libmodbus)
+target_link_libraries(mwd_sim_rtu PUBLIC mwd_sim_options PRIVATE mwd_rtu_wire mwd_cli_args PkgConfig::libmodbus)
+mwd_export_headers(mwd_sim_rtu)

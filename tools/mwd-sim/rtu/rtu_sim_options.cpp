@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 
 namespace mwd::sim {
 

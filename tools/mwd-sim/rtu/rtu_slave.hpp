@@ -13,7 +13,7 @@
 
 #include "tools/mwd-sim/rtu/rtu_sim_options.hpp"
 #include "tools/mwd-sim/rtu/truth_log.hpp"
-#include "tools/mwd-sim/tool_model.hpp"
+#include "sim/tool_model.hpp"
 
 namespace mwd::sim {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "tools/mwd-sim/tool_model.hpp"
+#include "sim/tool_model.hpp"
 
 namespace mwd::sim {
 

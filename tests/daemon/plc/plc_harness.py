@@ -10,7 +10,7 @@ import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "integration"))
 from mwdd_harness import Checks, Client, Daemon, angle_diff, free_port, workdir  # noqa: E402,F401
 
 # Register addresses (docs/plc-registers.md).

@@ -1,4 +1,4 @@
-#include "tools/mwd-sim/tool_model.hpp"
+#include "sim/tool_model.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "daemon/atomic_file.hpp"
+#include "daemon/base/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

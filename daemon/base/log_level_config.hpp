@@ -2,8 +2,8 @@
 // "warning", "notice", "info" (the default) or "debug".
 #pragma once
 
-#include "daemon/config_reader.hpp"
-#include "daemon/log.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/log.hpp"
 
 namespace mwd::daemon {
 

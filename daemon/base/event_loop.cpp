@@ -1,4 +1,4 @@
-#include "daemon/event_loop.hpp"
+#include "daemon/base/event_loop.hpp"
 
 #include <sys/epoll.h>
 #include <sys/timerfd.h>

@@ -21,11 +21,11 @@
 #include <string>
 #include <thread>
 
-#include "daemon/config_reader.hpp"
-#include "daemon/event_loop.hpp"
-#include "daemon/log.hpp"
+#include "daemon/base/config_reader.hpp"
+#include "daemon/base/event_loop.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/plc/plc_server.hpp"
-#include "daemon/snapshot.hpp"
+#include "daemon/base/snapshot.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "daemon/host_address.hpp"
+#include "daemon/base/host_address.hpp"
 
 #include <arpa/inet.h>
 

@@ -1,4 +1,4 @@
-#include "daemon/log_level_config.hpp"
+#include "daemon/base/log_level_config.hpp"
 
 #include <string>
 

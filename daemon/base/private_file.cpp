@@ -1,4 +1,4 @@
-#include "daemon/private_file.hpp"
+#include "daemon/base/private_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 namespace mwd::daemon {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/angles.hpp"
-#include "tests/station/station_test_tool.hpp"
+#include "tests/core/station_test_tool.hpp"
 
 namespace mwd {
 namespace {

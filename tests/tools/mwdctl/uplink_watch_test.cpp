@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "tools/mwdctl/cli_args.hpp"
+#include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/uplink_watch_command.hpp"
 
 namespace {

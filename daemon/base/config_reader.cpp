@@ -1,4 +1,4 @@
-#include "daemon/config_reader.hpp"
+#include "daemon/base/config_reader.hpp"
 
 #include <cmath>
 #include <sstream>

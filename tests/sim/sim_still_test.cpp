@@ -12,7 +12,7 @@
 #include "core/angles.hpp"
 #include "core/station_detector.hpp"
 #include "core/survey.hpp"
-#include "tools/mwd-sim/tool_model.hpp"
+#include "sim/tool_model.hpp"
 
 namespace mwd::sim {
 namespace {
