@@ -4,8 +4,9 @@
 // (mwd::sim::ToolModel) at the "multi-station" scenario's scale, noise, field
 // and bias, its integer counts converted to g and nT by mwdd's default
 // calibration. Seeded and deterministic (except the timings). Prints a
-// fixed-width table (or, with --json, one JSON document) and always exits 0:
-// it is a benchmark, not a test; the last line says which targets were missed.
+// fixed-width table (or, with --json, one JSON document); the last line says
+// which targets were missed. Exits 0 when every target is met, 1 when any
+// figure printed FAIL, 2 on a usage error.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -367,61 +368,82 @@ ProcessTiming time_process(const mwd::ProcessorConfig& config, const std::vector
   return t;
 }
 
-}  // namespace
+// ---- the program: its arguments, then one function per section of the table ---
 
-int main(int argc, char** argv) {
-  std::string data_dir = MWD_DATA_DIR;
+struct Options {
+  bool json = false;                   // --json: one JSON document instead of the table
+  std::string data_dir = MWD_DATA_DIR;  // --data DIR: where paper/paper_table1.csv is
+};
+
+// Reads the arguments into out; prints the usage and returns false on anything else.
+bool parse_args(int argc, char** argv, Options& out) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--json") == 0) {
-      g_text = false;
+      out.json = true;
     } else if (std::strcmp(argv[i], "--data") == 0 && i + 1 < argc) {
-      data_dir = argv[++i];
+      out.data_dir = argv[++i];
     } else {
       std::fprintf(stderr, "usage: %s [--json] [--data DIR]\n", argv[0]);
-      return 2;
+      return false;
     }
   }
-  json doc;
-  Simulator sim;
-  const mwd::sim::ToolModelConfig& base = sim.base;
-  const Eigen::Vector3d true_bias = base.interference.bias;
-  const mwd::EarthField true_field = base.field;
+  return true;
+}
 
+// What the sections share: the simulated tool and its truth, the other
+// stations' frames, the calibration sweep at I 90, A 30 and its fit, and the
+// JSON document the sections fill in.
+struct Figures {
+  Simulator sim;
+  Eigen::Vector3d true_bias = sim.base.interference.bias;
+  mwd::EarthField true_field = sim.base.field;
+  std::vector<Station> others;                    // one rotation at each of kOtherStations
+  std::vector<Sample> calib;                      // one rotation at kCalibration (figures 1, 2, 5)
+  std::vector<mwd::VectorSweep> calib_sweeps;     // calib as the one sweep of a solve
+  mwd::VectorFit fit1;                            // its fit with the exact field (figures 1, 3)
+  json doc;
+};
+
+// The heading: the tool, the field and the calibration every figure uses.
+void print_heading(Figures& f) {
+  const mwd::sim::ToolModelConfig& base = f.sim.base;
   say("Vector interference model: figures (mwd-sim tool model, scenario \"multi-station\")\n");
   say("  tool: %.0f counts/g, %.2f counts/nT, noise %.4f g and %.0f nT per axis, bias (%.0f, %.0f, %.0f) nT\n",
-      base.counts_per_g, base.counts_per_nt, base.gravity_noise_g, base.field_noise_nt, true_bias.x(),
-      true_bias.y(), true_bias.z());
+      base.counts_per_g, base.counts_per_nt, base.gravity_noise_g, base.field_noise_nt, f.true_bias.x(),
+      f.true_bias.y(), f.true_bias.z());
   say("  field %.0f nT dip %.1f deg; %.0f rpm, %d frames per rotation (dt %.4f s); calibration 1/16384 g, 2.5 nT per count\n",
-      true_field.total, true_field.dip_deg, base.rpm, kFramesPerRotation, sim.dt_s());
-  doc["tool"] = {{"counts_per_g", base.counts_per_g},     {"counts_per_nt", base.counts_per_nt},
-                 {"gravity_noise_g", base.gravity_noise_g}, {"field_noise_nt", base.field_noise_nt},
-                 {"bias_nt", vec_json(true_bias)},         {"field_nt", true_field.total},
-                 {"dip_deg", true_field.dip_deg},          {"rpm", base.rpm},
-                 {"frames_per_rotation", kFramesPerRotation}};
+      f.true_field.total, f.true_field.dip_deg, base.rpm, kFramesPerRotation, f.sim.dt_s());
+  f.doc["tool"] = {{"counts_per_g", base.counts_per_g},     {"counts_per_nt", base.counts_per_nt},
+                   {"gravity_noise_g", base.gravity_noise_g}, {"field_noise_nt", base.field_noise_nt},
+                   {"bias_nt", vec_json(f.true_bias)},       {"field_nt", f.true_field.total},
+                   {"dip_deg", f.true_field.dip_deg},        {"rpm", base.rpm},
+                   {"frames_per_rotation", kFramesPerRotation}};
+}
 
-  // The other stations' frames are drawn once and shared by every figure, so
-  // that the figures differ only by the bias applied. One rotation each.
-  std::vector<Station> others;
+// The other stations' frames are drawn once and shared by every figure, so
+// that the figures differ only by the bias applied. One rotation each.
+void draw_other_stations(Figures& f) {
   std::uint32_t seed = 1000;
-  for (const Pose& p : kOtherStations) others.push_back({p, sim.rotate(p, 1, ++seed)});
+  for (const Pose& p : kOtherStations) f.others.push_back({p, f.sim.rotate(p, 1, ++seed)});
+}
 
-  // ===== 1. one sweep at I 90, A 30 ===========================================
+// 1, first lines: the calibration sweep's fit with the exact field. Returns the
+// bias error (largest component, nT).
+double figure1_calibration_fit(Figures& f) {
   say("\n1. One sweep at I 90, A 30 (%d frames), exact reference field\n", kFramesPerRotation);
-  const std::vector<Sample> calib = sim.rotate(kCalibration, 1, 11);
-  const std::vector<mwd::VectorSweep> calib_sweeps{to_sweep(calib)};
-  const mwd::VectorFit fit1 = mwd::fit_vector_model(calib_sweeps, true_field);
-  print_fit_line("fit", fit1, true_bias);
-  const double bias_error = (fit1.bias - true_bias).cwiseAbs().maxCoeff();
+  f.calib = f.sim.rotate(kCalibration, 1, 11);
+  f.calib_sweeps = {to_sweep(f.calib)};
+  f.fit1 = mwd::fit_vector_model(f.calib_sweeps, f.true_field);
+  print_fit_line("fit", f.fit1, f.true_bias);
+  const double bias_error = (f.fit1.bias - f.true_bias).cwiseAbs().maxCoeff();
   say("   %-28s %9.1f nT                      %s\n", "bias error, largest comp.", bias_error,
       check("1 bias error (nT)", bias_error, "<=", 50.0).c_str());
-  say("   %-28s %9.2f nT\n", "bias sigma, largest", fit1.bias_sigma.maxCoeff());
+  say("   %-28s %9.2f nT\n", "bias sigma, largest", f.fit1.bias_sigma.maxCoeff());
+  return bias_error;
+}
 
-  mwd::SweepFit seed_fit;
-  const std::vector<Sample> seed_samples = sim.rotate(kCalibration, 2, 12);
-  const bool seed_ok = fit_seed_polynomial(calib, kCalibration.azimuth_deg, seed_fit);
-  const mwd::TrigPolynomial* seed_poly = seed_ok ? &seed_fit.fit.polynomial : nullptr;
-  const Carry c1 = carry(others, fit1.bias, true_bias, seed_poly);
-
+// 1, the table of the bias carried to the other stations, and its summary.
+void figure1_carried_table(const Carry& c1) {
   say("\n   Carried to the other stations (one rotation each); errors in degrees, worst over frames:\n");
   say("   station       | est. bias vs |  est. bias vs truth  | true bias vs truth  |   raw | seed poly\n");
   say("   I      A      | true bias    |   worst  mean error  |  worst  mean error  | worst |     worst\n");
@@ -439,132 +461,151 @@ int main(int argc, char** argv) {
       check("1 worst station mean vs truth, I >= 15 (deg)", c1.mean_ge15, "<=", 0.15).c_str());
   say("   %-46s %7.4f deg  (info: the tests' stations, I >= 20)\n", "worst frame vs truth, I >= 20", c1.frame_ge20);
   say("   %-46s %7.4f deg  (info)\n", "worst station mean vs truth, I >= 20", c1.mean_ge20);
-  {
-    double floor15 = 0.0;
-    for (const StationRow& r : c1.rows)
-      if (r.pose.inclination_deg == 15.0) floor15 = r.true_bias_worst;
-    say("   noise floor: the TRUE bias alone leaves %.3f deg at I = 15 and %.3f deg at I = 3 (worst frame)\n",
-        floor15, c1.rows.front().true_bias_worst);
-  }
-  json fig1 = {{"fit", fit_json(fit1)}, {"bias_error_nt", bias_error}, {"carried", carry_json(c1)}};
+  double floor15 = 0.0;
+  for (const StationRow& r : c1.rows)
+    if (r.pose.inclination_deg == 15.0) floor15 = r.true_bias_worst;
+  say("   noise floor: the TRUE bias alone leaves %.3f deg at I = 15 and %.3f deg at I = 3 (worst frame)\n", floor15,
+      c1.rows.front().true_bias_worst);
+}
 
+// 1, the seed polynomial fitted at the calibration station: at its own station
+// (fresh frames) it works; elsewhere it does not carry.
+void figure1_seed_polynomial(bool seed_ok, const mwd::SweepFit& seed_fit, const std::vector<Sample>& seed_samples,
+                             const Carry& c1, json& fig1) {
   say("\n   The seed polynomial alone (fixed mode, reference azimuth 30, order 3, fitted at I 90 A 30):\n");
-  if (seed_ok) {
-    const mwd::TrigPolynomial& poly = seed_fit.fit.polynomial;
-    say("   coefficients a0..b3: ");
-    for (int i = 0; i < mwd::trig_coefficient_count(poly.order); ++i)
-      say("%+.3f ", poly.coefficients[static_cast<std::size_t>(i)]);
-    say("\n   residual at its sweep: rms %.3f deg, max %.3f deg (before: max %.2f deg)\n", seed_fit.fit.residual_rms,
-        seed_fit.fit.residual_max_abs, seed_fit.before_max_abs_deg);
-    // At its own station (fresh frames) it works; elsewhere it does not carry.
-    double own_worst = 0.0;
-    for (const Sample& s : seed_samples) {
-      const mwd::Survey raw = mwd::compute_survey(s.frame.g, s.frame.h);
-      own_worst = std::max(own_worst, std::abs(angle_diff(raw.azimuth_deg + poly.evaluate_deg(raw.toolface_deg),
-                                                          kCalibration.azimuth_deg)));
-    }
-    say("   at its own station (2 fresh rotations): worst frame %.3f deg\n", own_worst);
-    say("   carried (column 'seed poly' above), I >= 15: %.1f .. %.1f deg   %s\n", c1.seed_best_ge15,
-        c1.seed_worst_ge15,
-        check("1 seed polynomial carried, worst at I >= 15 (deg; issue: tens of degrees)", c1.seed_worst_ge15,
-              ">=", 10.0)
-            .c_str());
-    fig1["seed_polynomial"] = {{"coefficients", std::vector<double>(poly.coefficients.begin(),
-                                                                    poly.coefficients.begin() +
-                                                                        mwd::trig_coefficient_count(poly.order))},
-                               {"own_station_worst_deg", own_worst},
-                               {"carried_worst_ge15_deg", c1.seed_worst_ge15}};
-  } else {
+  if (!seed_ok) {
     say("   the seed fit was refused: %s\n", mwd::to_string(seed_fit.fit.status));
     check("1 seed polynomial fitted", 0.0, "==", 1.0);
+    return;
   }
+  const mwd::TrigPolynomial& poly = seed_fit.fit.polynomial;
+  say("   coefficients a0..b3: ");
+  for (int i = 0; i < mwd::trig_coefficient_count(poly.order); ++i)
+    say("%+.3f ", poly.coefficients[static_cast<std::size_t>(i)]);
+  say("\n   residual at its sweep: rms %.3f deg, max %.3f deg (before: max %.2f deg)\n", seed_fit.fit.residual_rms,
+      seed_fit.fit.residual_max_abs, seed_fit.before_max_abs_deg);
+  double own_worst = 0.0;
+  for (const Sample& s : seed_samples) {
+    const mwd::Survey raw = mwd::compute_survey(s.frame.g, s.frame.h);
+    own_worst = std::max(own_worst, std::abs(angle_diff(raw.azimuth_deg + poly.evaluate_deg(raw.toolface_deg),
+                                                        kCalibration.azimuth_deg)));
+  }
+  say("   at its own station (2 fresh rotations): worst frame %.3f deg\n", own_worst);
+  say("   carried (column 'seed poly' above), I >= 15: %.1f .. %.1f deg   %s\n", c1.seed_best_ge15,
+      c1.seed_worst_ge15,
+      check("1 seed polynomial carried, worst at I >= 15 (deg; issue: tens of degrees)", c1.seed_worst_ge15, ">=",
+            10.0)
+          .c_str());
+  fig1["seed_polynomial"] = {{"coefficients", std::vector<double>(poly.coefficients.begin(),
+                                                                  poly.coefficients.begin() +
+                                                                      mwd::trig_coefficient_count(poly.order))},
+                             {"own_station_worst_deg", own_worst},
+                             {"carried_worst_ge15_deg", c1.seed_worst_ge15}};
+}
 
-  // ----- the same well through FrameProcessor in vector mode --------------------
+// One station of the well through FrameProcessor (figure 1's last table).
+struct WellRow {
+  std::size_t frames = 0, no_model = 0, installs = 0, weak = 0, fits = 0;
+  double worst = 0.0, worst_last2 = 0.0, worst_vector = 0.0;
+  std::map<mwd::CorrectionModel, std::size_t> models;
+  mwd::CorrectionModel last = mwd::CorrectionModel::none;
+  int solution_stations = 0;
+};
+
+// 1, the same well through FrameProcessor in vector mode, station after station.
+void figure1_frame_processor(Figures& f, json& fig1) {
   constexpr int kTurnsPerStation = 3;
   say("\n   mwd::FrameProcessor, reference mode vector, over the whole well (%d rotations per station,\n"
       "   station after station, the calibration station first; station window %d frames):\n",
       kTurnsPerStation, kFramesPerRotation);
-  {
-    std::vector<mwd::sim::SimStation> well;
-    std::vector<Pose> poses{kCalibration};
-    for (const Pose& p : kOtherStations) poses.push_back(p);
-    const double station_s = kTurnsPerStation * 60.0 / base.rpm;
-    for (const Pose& p : poses) well.push_back({p.inclination_deg, p.azimuth_deg, station_s, 0.0});
-    const std::vector<Sample> frames =
-        sim.run(well, poses.size() * static_cast<std::size_t>(kTurnsPerStation * kFramesPerRotation), 77);
+  std::vector<mwd::sim::SimStation> well;
+  std::vector<Pose> poses{kCalibration};
+  for (const Pose& p : kOtherStations) poses.push_back(p);
+  const double station_s = kTurnsPerStation * 60.0 / f.sim.base.rpm;
+  for (const Pose& p : poses) well.push_back({p.inclination_deg, p.azimuth_deg, station_s, 0.0});
+  const std::vector<Sample> frames =
+      f.sim.run(well, poses.size() * static_cast<std::size_t>(kTurnsPerStation * kFramesPerRotation), 77);
 
-    mwd::ProcessorConfig config;
-    config.reference_mode = mwd::ReferenceMode::vector;
-    config.reference_field = true_field;
-    config.station.window_frames = kFramesPerRotation;
-    mwd::FrameProcessor p(config);
+  mwd::ProcessorConfig config;
+  config.reference_mode = mwd::ReferenceMode::vector;
+  config.reference_field = f.true_field;
+  config.station.window_frames = kFramesPerRotation;
+  mwd::FrameProcessor p(config);
 
-    struct WellRow {
-      std::size_t frames = 0, no_model = 0, installs = 0, weak = 0, fits = 0;
-      double worst = 0.0, worst_last2 = 0.0, worst_vector = 0.0;
-      std::map<mwd::CorrectionModel, std::size_t> models;
-      mwd::CorrectionModel last = mwd::CorrectionModel::none;
-      int solution_stations = 0;
-    };
-    std::vector<WellRow> rows(poses.size());
-    std::vector<std::size_t> seen(poses.size(), 0);
-    double slowest_sweep_ms = 0.0;
-    for (const Sample& s : frames) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const mwd::ProcessedFrame out = p.process(s.frame);
-      if (out.sweep_event == mwd::SweepEvent::complete) slowest_sweep_ms = std::max(slowest_sweep_ms, ms_since(t0));
-      WellRow& r = rows[s.station];
-      const double truth = poses[s.station].azimuth_deg;
-      ++r.frames;
-      r.installs += out.vector_event == mwd::VectorEvent::installed;
-      r.weak += out.vector_event == mwd::VectorEvent::weak;
-      r.fits += out.fit_event == mwd::FitEvent::installed;
-      ++r.models[out.model];
-      r.last = out.model;
-      if (out.model == mwd::CorrectionModel::none) {
-        ++r.no_model;
-      } else {
-        const double e = std::abs(angle_diff(out.correction.azimuth_deg, truth));
-        r.worst = std::max(r.worst, e);
-        if (r.frames > static_cast<std::size_t>(kFramesPerRotation)) r.worst_last2 = std::max(r.worst_last2, e);
-      }
-      if (out.has_vector)
-        r.worst_vector = std::max(r.worst_vector, std::abs(angle_diff(out.vector_survey.azimuth_deg, truth)));
-      r.solution_stations = p.vector()->solution().valid ? p.vector()->solution().stations : 0;
+  std::vector<WellRow> rows(poses.size());
+  double slowest_sweep_ms = 0.0;
+  for (const Sample& s : frames) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const mwd::ProcessedFrame out = p.process(s.frame);
+    if (out.sweep_event == mwd::SweepEvent::complete) slowest_sweep_ms = std::max(slowest_sweep_ms, ms_since(t0));
+    WellRow& r = rows[s.station];
+    const double truth = poses[s.station].azimuth_deg;
+    ++r.frames;
+    r.installs += out.vector_event == mwd::VectorEvent::installed;
+    r.weak += out.vector_event == mwd::VectorEvent::weak;
+    r.fits += out.fit_event == mwd::FitEvent::installed;
+    ++r.models[out.model];
+    r.last = out.model;
+    if (out.model == mwd::CorrectionModel::none) {
+      ++r.no_model;
+    } else {
+      const double e = std::abs(angle_diff(out.correction.azimuth_deg, truth));
+      r.worst = std::max(r.worst, e);
+      if (r.frames > static_cast<std::size_t>(kFramesPerRotation)) r.worst_last2 = std::max(r.worst_last2, e);
     }
-    say("   station       | frames | no  | compensated vs truth  | h-b only | vector  | fits | model at end      | stations\n");
-    say("   I      A      |        | mdl | worst   last 2 turns  |    worst | inst/wk |      |                   | in sol.\n");
-    say("   --------------+--------+-----+-----------------------+----------+---------+------+-------------------+--------\n");
-    double worst_ge15 = 0.0;
-    json wj = json::array();
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      const WellRow& r = rows[i];
-      say("   %5.1f  %5.1f  | %6zu | %3zu | %6.3f   %6.3f       | %8.3f | %3zu/%-3zu | %4zu | %-17s | %d\n",
-          poses[i].inclination_deg, poses[i].azimuth_deg, r.frames, r.no_model, r.worst, r.worst_last2,
-          r.worst_vector, r.installs, r.weak, r.fits, mwd::to_string(r.last), r.solution_stations);
-      if (poses[i].inclination_deg >= 15.0) worst_ge15 = std::max(worst_ge15, r.worst);
-      json models;
-      for (const auto& [m, n] : r.models) models[mwd::to_string(m)] = n;
-      wj.push_back({{"inclination_deg", poses[i].inclination_deg}, {"azimuth_deg", poses[i].azimuth_deg},
-                    {"frames", r.frames}, {"frames_without_model", r.no_model}, {"worst_compensated_deg", r.worst},
-                    {"worst_compensated_last_turns_deg", r.worst_last2}, {"worst_vector_only_deg", r.worst_vector},
-                    {"vector_installed", r.installs}, {"vector_weak", r.weak}, {"fits_installed", r.fits},
-                    {"models", models}, {"model_at_end", mwd::to_string(r.last)},
-                    {"solution_stations", r.solution_stations}});
-    }
-    say("   (frames with no model are the calibration station's first sweep, before any solution)\n");
-    say("   %-46s %7.4f deg  %s\n", "daemon: worst compensated frame, I >= 15", worst_ge15,
-        check("1 FrameProcessor vector mode, worst compensated frame at I >= 15 (deg; the 0.5 bound)", worst_ge15,
-              "<=", 0.5)
-            .c_str());
-    say("   (this machine: the slowest sweep-completing frame, a joint solve of up to %d stations, took %.2f ms)\n",
-        config.vector.max_stations, slowest_sweep_ms);
-    fig1["frame_processor"] = {{"stations", wj}, {"worst_compensated_ge15_deg", worst_ge15},
-                               {"slowest_sweep_frame_ms", slowest_sweep_ms}};
+    if (out.has_vector)
+      r.worst_vector = std::max(r.worst_vector, std::abs(angle_diff(out.vector_survey.azimuth_deg, truth)));
+    r.solution_stations = p.vector()->solution().valid ? p.vector()->solution().stations : 0;
   }
-  doc["figure1"] = fig1;
+  say("   station       | frames | no  | compensated vs truth  | h-b only | vector  | fits | model at end      | stations\n");
+  say("   I      A      |        | mdl | worst   last 2 turns  |    worst | inst/wk |      |                   | in sol.\n");
+  say("   --------------+--------+-----+-----------------------+----------+---------+------+-------------------+--------\n");
+  double worst_ge15 = 0.0;
+  json wj = json::array();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const WellRow& r = rows[i];
+    say("   %5.1f  %5.1f  | %6zu | %3zu | %6.3f   %6.3f       | %8.3f | %3zu/%-3zu | %4zu | %-17s | %d\n",
+        poses[i].inclination_deg, poses[i].azimuth_deg, r.frames, r.no_model, r.worst, r.worst_last2,
+        r.worst_vector, r.installs, r.weak, r.fits, mwd::to_string(r.last), r.solution_stations);
+    if (poses[i].inclination_deg >= 15.0) worst_ge15 = std::max(worst_ge15, r.worst);
+    json models;
+    for (const auto& [m, n] : r.models) models[mwd::to_string(m)] = n;
+    wj.push_back({{"inclination_deg", poses[i].inclination_deg}, {"azimuth_deg", poses[i].azimuth_deg},
+                  {"frames", r.frames}, {"frames_without_model", r.no_model}, {"worst_compensated_deg", r.worst},
+                  {"worst_compensated_last_turns_deg", r.worst_last2}, {"worst_vector_only_deg", r.worst_vector},
+                  {"vector_installed", r.installs}, {"vector_weak", r.weak}, {"fits_installed", r.fits},
+                  {"models", models}, {"model_at_end", mwd::to_string(r.last)},
+                  {"solution_stations", r.solution_stations}});
+  }
+  say("   (frames with no model are the calibration station's first sweep, before any solution)\n");
+  say("   %-46s %7.4f deg  %s\n", "daemon: worst compensated frame, I >= 15", worst_ge15,
+      check("1 FrameProcessor vector mode, worst compensated frame at I >= 15 (deg; the 0.5 bound)", worst_ge15,
+            "<=", 0.5)
+          .c_str());
+  say("   (this machine: the slowest sweep-completing frame, a joint solve of up to %d stations, took %.2f ms)\n",
+      config.vector.max_stations, slowest_sweep_ms);
+  fig1["frame_processor"] = {{"stations", wj}, {"worst_compensated_ge15_deg", worst_ge15},
+                             {"slowest_sweep_frame_ms", slowest_sweep_ms}};
+}
 
-  // ===== 2. reference errors of WMM size ========================================
+// 1. One sweep at I 90, A 30: its fit, the bias carried to the other stations
+// beside the seed polynomial, and the well through FrameProcessor.
+void figure1(Figures& f) {
+  const double bias_error = figure1_calibration_fit(f);
+  mwd::SweepFit seed_fit;
+  const std::vector<Sample> seed_samples = f.sim.rotate(kCalibration, 2, 12);
+  const bool seed_ok = fit_seed_polynomial(f.calib, kCalibration.azimuth_deg, seed_fit);
+  const mwd::TrigPolynomial* seed_poly = seed_ok ? &seed_fit.fit.polynomial : nullptr;
+  const Carry c1 = carry(f.others, f.fit1.bias, f.true_bias, seed_poly);
+  figure1_carried_table(c1);
+  json fig1 = {{"fit", fit_json(f.fit1)}, {"bias_error_nt", bias_error}, {"carried", carry_json(c1)}};
+  figure1_seed_polynomial(seed_ok, seed_fit, seed_samples, c1, fig1);
+  figure1_frame_processor(f, fig1);
+  f.doc["figure1"] = fig1;
+}
+
+// 2. Reference errors of WMM size, all four sign combinations, carried as in 1.
+void figure2(Figures& f) {
   say("\n2. Reference errors of WMM size (150 nT, 0.22 deg), one sweep at I 90 A 30, carried as in 1\n");
   say("   dB(nT)  ddip  | bias found (nT)                 | weak | worst frame I>=15 | worst mean I>=15\n");
   say("   --------------+---------------------------------+------+-------------------+-----------------\n");
@@ -573,18 +614,18 @@ int main(int argc, char** argv) {
   json fig2 = json::array();
   for (const double db : {150.0, -150.0})
     for (const double ddip : {0.22, -0.22}) {
-      const mwd::EarthField wrong{true_field.total + db, true_field.dip_deg + ddip};
-      const mwd::VectorFit f = mwd::fit_vector_model(calib_sweeps, wrong);
-      const Carry c = carry(others, f.bias, true_bias);
-      say("   %+6.0f  %+5.2f | (%8.1f, %8.1f, %8.1f)    | %-4s | %10.4f        | %10.4f\n", db, ddip, f.bias.x(),
-          f.bias.y(), f.bias.z(), f.weak ? "yes" : "no", c.frame_ge15, c.mean_ge15);
+      const mwd::EarthField wrong{f.true_field.total + db, f.true_field.dip_deg + ddip};
+      const mwd::VectorFit fit = mwd::fit_vector_model(f.calib_sweeps, wrong);
+      const Carry c = carry(f.others, fit.bias, f.true_bias);
+      say("   %+6.0f  %+5.2f | (%8.1f, %8.1f, %8.1f)    | %-4s | %10.4f        | %10.4f\n", db, ddip, fit.bias.x(),
+          fit.bias.y(), fit.bias.z(), fit.weak ? "yes" : "no", c.frame_ge15, c.mean_ge15);
       wmm_frame = std::max(wmm_frame, c.frame_ge15);
       wmm_mean = std::max(wmm_mean, c.mean_ge15);
       if ((db > 0.0) == (ddip > 0.0)) {
         same_frame = std::max(same_frame, c.frame_ge15);
         same_mean = std::max(same_mean, c.mean_ge15);
       }
-      fig2.push_back({{"total_error_nt", db}, {"dip_error_deg", ddip}, {"fit", fit_json(f)},
+      fig2.push_back({{"total_error_nt", db}, {"dip_error_deg", ddip}, {"fit", fit_json(fit)},
                       {"worst_frame_ge15_deg", c.frame_ge15}, {"worst_mean_ge15_deg", c.mean_ge15}});
     }
   say("   %-46s %7.4f deg  %s  (prototype ~0.55)\n", "worst frame, I >= 15, worst combination", wmm_frame,
@@ -597,142 +638,145 @@ int main(int argc, char** argv) {
   say("   info: equal signs only, (+,+) and (-,-): worst frame %.4f deg, worst mean %.4f deg"
       " (horizontal reference error ~91 nT; opposite signs ~241 nT)\n",
       same_frame, same_mean);
-  doc["figure2_equal_signs_info"] = {{"worst_frame_ge15_deg", same_frame}, {"worst_mean_ge15_deg", same_mean}};
-  {
-    // Information: a single horizontal sweep lets the axial bias absorb an error
-    // of the horizontal reference field; a second station at another
-    // inclination constrains it. Same stations, same frames.
-    const std::vector<Sample> sixty_wmm = sim.rotate({60.0, 75.0}, 1, 33);
-    const std::vector<mwd::VectorSweep> two{to_sweep(calib), to_sweep(sixty_wmm)};
-    double jf = 0.0, jm = 0.0;
-    for (const double db : {150.0, -150.0})
-      for (const double ddip : {0.22, -0.22}) {
-        const mwd::VectorFit f = mwd::fit_vector_model(two, {true_field.total + db, true_field.dip_deg + ddip});
-        const Carry c = carry(others, f.bias, true_bias);
-        jf = std::max(jf, c.frame_ge15);
-        jm = std::max(jm, c.mean_ge15);
-      }
-    say("   info: the same errors with a joint solve of I 90 A 30 + I 60 A 75: worst frame %.4f deg, worst mean %.4f deg\n",
-        jf, jm);
-    doc["figure2_joint_info"] = {{"worst_frame_ge15_deg", jf}, {"worst_mean_ge15_deg", jm}};
-  }
-  doc["figure2"] = fig2;
+  f.doc["figure2_equal_signs_info"] = {{"worst_frame_ge15_deg", same_frame}, {"worst_mean_ge15_deg", same_mean}};
 
-  // ===== 3. the no-go zone ======================================================
+  // Information: a single horizontal sweep lets the axial bias absorb an error
+  // of the horizontal reference field; a second station at another
+  // inclination constrains it. Same stations, same frames.
+  const std::vector<Sample> sixty_wmm = f.sim.rotate({60.0, 75.0}, 1, 33);
+  const std::vector<mwd::VectorSweep> two{to_sweep(f.calib), to_sweep(sixty_wmm)};
+  double jf = 0.0, jm = 0.0;
+  for (const double db : {150.0, -150.0})
+    for (const double ddip : {0.22, -0.22}) {
+      const mwd::VectorFit fit = mwd::fit_vector_model(two, {f.true_field.total + db, f.true_field.dip_deg + ddip});
+      const Carry c = carry(f.others, fit.bias, f.true_bias);
+      jf = std::max(jf, c.frame_ge15);
+      jm = std::max(jm, c.mean_ge15);
+    }
+  say("   info: the same errors with a joint solve of I 90 A 30 + I 60 A 75: worst frame %.4f deg, worst mean %.4f deg\n",
+      jf, jm);
+  f.doc["figure2_joint_info"] = {{"worst_frame_ge15_deg", jf}, {"worst_mean_ge15_deg", jm}};
+  f.doc["figure2"] = fig2;
+}
+
+// 3. The no-go zone: a sweep at I 90, A 90 alone, then jointly with I 60, A 30.
+void figure3(Figures& f) {
   say("\n3. No-go zone: one sweep at I 90, A 90 (horizontal east-west)\n");
-  const std::vector<Sample> east = sim.rotate({90.0, 90.0}, 1, 31);
+  const std::vector<Sample> east = f.sim.rotate({90.0, 90.0}, 1, 31);
   const std::vector<mwd::VectorSweep> east_sweeps{to_sweep(east)};
-  const mwd::VectorFit f90 = mwd::fit_vector_model(east_sweeps, true_field);
-  print_fit_line("fit", f90, true_bias);
+  const mwd::VectorFit f90 = mwd::fit_vector_model(east_sweeps, f.true_field);
+  print_fit_line("fit", f90, f.true_bias);
   say("   %-46s %-7s      %s\n", "weak flag at I 90 A 90", f90.weak ? "weak" : "NOT weak",
       check("3 I 90 A 90 flagged weak", f90.weak ? 1.0 : 0.0, "==", 1.0).c_str());
   say("   %-46s %9.0f nT  (prototype ~12000; ours is the largest over +-6 sigma of azimuth)\n",
       "axial (z) bias sigma at I 90 A 90", f90.bias_sigma.z());
-  say("   %-46s %9.2f nT  (prototype ~6)\n", "axial (z) bias sigma at I 90 A 30", fit1.bias_sigma.z());
-  const std::vector<Sample> sixty = sim.rotate({60.0, 30.0}, 1, 32);
+  say("   %-46s %9.2f nT  (prototype ~6)\n", "axial (z) bias sigma at I 90 A 30", f.fit1.bias_sigma.z());
+  const std::vector<Sample> sixty = f.sim.rotate({60.0, 30.0}, 1, 32);
   const std::vector<mwd::VectorSweep> joint_sweeps{to_sweep(east), to_sweep(sixty)};
-  const mwd::VectorFit fj = mwd::fit_vector_model(joint_sweeps, true_field);
+  const mwd::VectorFit fj = mwd::fit_vector_model(joint_sweeps, f.true_field);
   say("   with a second sweep at I 60, A 30, solved jointly:\n");
-  print_fit_line("joint fit", fj, true_bias);
+  print_fit_line("joint fit", fj, f.true_bias);
   say("   %-46s %-7s      %s\n", "weak flag, joint", fj.weak ? "weak" : "not weak",
       check("3 I 90 A 90 + I 60 A 30 not weak", fj.weak ? 1.0 : 0.0, "==", 0.0).c_str());
-  const Carry c3 = carry(others, fj.bias, true_bias);
+  const Carry c3 = carry(f.others, fj.bias, f.true_bias);
   say("   %-46s %7.4f deg  %s\n", "carried worst frame vs truth, I >= 15", c3.frame_ge15,
       check("3 joint solve carried, worst frame at I >= 15 (deg)", c3.frame_ge15, "<=", 0.5).c_str());
   say("   %-46s %7.4f deg  (info)\n", "carried worst station mean, I >= 15", c3.mean_ge15);
-  doc["figure3"] = {{"east_west", fit_json(f90)}, {"north_east_axial_sigma_nt", fit1.bias_sigma.z()},
-                    {"joint", fit_json(fj)}, {"joint_carried", carry_json(c3)}};
+  f.doc["figure3"] = {{"east_west", fit_json(f90)}, {"north_east_axial_sigma_nt", f.fit1.bias_sigma.z()},
+                      {"joint", fit_json(fj)}, {"joint_carried", carry_json(c3)}};
+}
 
-  // ===== 4. the paper's experiment 2 ============================================
+// 4. The paper's experiment 2 (raw counts) against experiment 1's mean field.
+void figure4(Figures& f, const std::string& data_dir) {
   say("\n4. The paper's experiment 2 (raw counts; reference: experiment 1's mean field 371.27, dip 70.23;\n"
       "   no reference azimuth)\n");
-  {
-    std::string error;
-    const std::vector<PaperRow> rows = load_paper(data_dir + "/paper/paper_table1.csv", error);
-    std::vector<mwd::VectorSweep> exp(3);
-    for (const PaperRow& r : rows)
-      if (r.experiment == 1 || r.experiment == 2) exp[static_cast<std::size_t>(r.experiment)].frames.push_back({r.g, r.h});
-    if (!error.empty() || exp[2].frames.empty()) {
-      say("   cannot reproduce: %s\n", error.empty() ? "no experiment 2 rows" : error.c_str());
-      check("4 paper experiment 2 loaded", 0.0, "==", 1.0);
-    } else {
-      const mwd::EarthField paper_field{371.27, 70.23};
-      const std::vector<mwd::VectorSweep> s2{exp[2]};
-      const mwd::VectorFit f = mwd::fit_vector_model(s2, paper_field);
-      const double az = f.stations.empty() ? 0.0 : f.stations[0].azimuth_deg;
-      say("   %zu frames, status %s, weak %s, rms %.2f counts\n", exp[2].frames.size(), mwd::to_string(f.status),
-          f.weak ? "yes" : "no", f.residual_rms);
-      const double issue_bias[3] = {28.9, 45.7, 17.9};
-      const char* axis[3] = {"bx", "by", "bz"};
-      for (int i = 0; i < 3; ++i)
-        say("   %-46s %7.2f counts (issue %.1f)  %s\n", (std::string("bias ") + axis[i]).c_str(), f.bias(i),
-            issue_bias[i],
-            check(std::string("4 paper exp. 2 ") + axis[i] + ", |found - issue| (counts)",
-                  std::abs(f.bias(i) - issue_bias[i]), "<=", 0.5)
-                .c_str());
-      say("   %-46s %7.2f deg (issue 32.85, true 30)  %s\n", "station azimuth", az,
-          check("4 paper exp. 2 azimuth, |found - 32.85| (deg)", std::abs(az - 32.85), "<=", 0.1).c_str());
-      // Experiment 1 has no interference: its errors are the instrument's own.
-      double exp1_raw = 0.0, exp2_vec = 0.0;
-      for (const mwd::VectorFrame& fr : exp[1].frames)
-        exp1_raw = std::max(exp1_raw, std::abs(angle_diff(mwd::compute_survey(fr.g, fr.h).azimuth_deg, 30.0)));
-      for (const mwd::VectorFrame& fr : exp[2].frames)
-        exp2_vec = std::max(exp2_vec, std::abs(angle_diff(mwd::vector_corrected_azimuth_deg(fr.g, fr.h, f.bias), 30.0)));
-      const std::vector<mwd::VectorSweep> s1{exp[1]};
-      const mwd::VectorFit f1 = mwd::fit_vector_model(s1, paper_field);
-      say("   experiment 1 (no interference) already reads up to %.2f deg off the true 30 frame by frame, and a\n"
-          "   vector fit to it finds only (%.1f, %.1f, %.1f) counts (|b| %.1f of %.0f): its ~2 deg errors are the\n"
-          "   lab instrument's own (sensor alignment and scale), not magnetic, so no hard-iron model removes them\n"
-          "   (exp. 2 vector-corrected: worst frame %.2f deg off 30).\n",
-          exp1_raw, f1.bias.x(), f1.bias.y(), f1.bias.z(), f1.bias.norm(), paper_field.total, exp2_vec);
-      doc["figure4"] = {{"fit", fit_json(f)},
-                        {"issue_bias_counts", {28.9, 45.7, 17.9}},
-                        {"issue_azimuth_deg", 32.85},
-                        {"experiment1_raw_worst_deg", exp1_raw},
-                        {"experiment1_fit", fit_json(f1)},
-                        {"experiment2_vector_worst_deg", exp2_vec}};
-    }
+  std::string error;
+  const std::vector<PaperRow> rows = load_paper(data_dir + "/paper/paper_table1.csv", error);
+  std::vector<mwd::VectorSweep> exp(3);
+  for (const PaperRow& r : rows)
+    if (r.experiment == 1 || r.experiment == 2) exp[static_cast<std::size_t>(r.experiment)].frames.push_back({r.g, r.h});
+  if (!error.empty() || exp[2].frames.empty()) {
+    say("   cannot reproduce: %s\n", error.empty() ? "no experiment 2 rows" : error.c_str());
+    check("4 paper experiment 2 loaded", 0.0, "==", 1.0);
+    return;
   }
+  const mwd::EarthField paper_field{371.27, 70.23};
+  const std::vector<mwd::VectorSweep> s2{exp[2]};
+  const mwd::VectorFit fit = mwd::fit_vector_model(s2, paper_field);
+  const double az = fit.stations.empty() ? 0.0 : fit.stations[0].azimuth_deg;
+  say("   %zu frames, status %s, weak %s, rms %.2f counts\n", exp[2].frames.size(), mwd::to_string(fit.status),
+      fit.weak ? "yes" : "no", fit.residual_rms);
+  const double issue_bias[3] = {28.9, 45.7, 17.9};
+  const char* axis[3] = {"bx", "by", "bz"};
+  for (int i = 0; i < 3; ++i)
+    say("   %-46s %7.2f counts (issue %.1f)  %s\n", (std::string("bias ") + axis[i]).c_str(), fit.bias(i),
+        issue_bias[i],
+        check(std::string("4 paper exp. 2 ") + axis[i] + ", |found - issue| (counts)",
+              std::abs(fit.bias(i) - issue_bias[i]), "<=", 0.5)
+            .c_str());
+  say("   %-46s %7.2f deg (issue 32.85, true 30)  %s\n", "station azimuth", az,
+      check("4 paper exp. 2 azimuth, |found - 32.85| (deg)", std::abs(az - 32.85), "<=", 0.1).c_str());
+  // Experiment 1 has no interference: its errors are the instrument's own.
+  double exp1_raw = 0.0, exp2_vec = 0.0;
+  for (const mwd::VectorFrame& fr : exp[1].frames)
+    exp1_raw = std::max(exp1_raw, std::abs(angle_diff(mwd::compute_survey(fr.g, fr.h).azimuth_deg, 30.0)));
+  for (const mwd::VectorFrame& fr : exp[2].frames)
+    exp2_vec = std::max(exp2_vec, std::abs(angle_diff(mwd::vector_corrected_azimuth_deg(fr.g, fr.h, fit.bias), 30.0)));
+  const std::vector<mwd::VectorSweep> s1{exp[1]};
+  const mwd::VectorFit f1 = mwd::fit_vector_model(s1, paper_field);
+  say("   experiment 1 (no interference) already reads up to %.2f deg off the true 30 frame by frame, and a\n"
+      "   vector fit to it finds only (%.1f, %.1f, %.1f) counts (|b| %.1f of %.0f): its ~2 deg errors are the\n"
+      "   lab instrument's own (sensor alignment and scale), not magnetic, so no hard-iron model removes them\n"
+      "   (exp. 2 vector-corrected: worst frame %.2f deg off 30).\n",
+      exp1_raw, f1.bias.x(), f1.bias.y(), f1.bias.z(), f1.bias.norm(), paper_field.total, exp2_vec);
+  f.doc["figure4"] = {{"fit", fit_json(fit)},
+                      {"issue_bias_counts", {28.9, 45.7, 17.9}},
+                      {"issue_azimuth_deg", 32.85},
+                      {"experiment1_raw_worst_deg", exp1_raw},
+                      {"experiment1_fit", fit_json(f1)},
+                      {"experiment2_vector_worst_deg", exp2_vec}};
+}
 
-  // ===== 5. timing ==============================================================
+// 5. Timing on this machine: the solve for 1 and 3 stations, and
+// FrameProcessor::process per frame in vector and default mode.
+void figure5(Figures& f) {
   say("\n5. Timing on this machine (measured, not asserted)\n");
-  {
-    std::vector<mwd::VectorSweep> three{to_sweep(calib), to_sweep(others[5].samples), to_sweep(others[3].samples)};
-    const std::vector<mwd::VectorSweep> one{three[0]};
-    auto time_fit = [&](const std::vector<mwd::VectorSweep>& s) {
-      std::vector<double> runs;
-      for (int i = 0; i < 7; ++i) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const mwd::VectorFit f = mwd::fit_vector_model(s, true_field);
-        runs.push_back(ms_since(t0));
-        if (!f.ok()) say("   (solve failed: %s)\n", mwd::to_string(f.status));
-      }
-      return median(runs);
-    };
-    const double t1 = time_fit(one), t3 = time_fit(three);
-    say("   %-46s %8.2f ms  (median of 7, %d frames)\n", "fit_vector_model, 1 station", t1, kFramesPerRotation);
-    say("   %-46s %8.2f ms  (median of 7, %d frames)\n", "fit_vector_model, 3 stations", t3, 3 * kFramesPerRotation);
+  std::vector<mwd::VectorSweep> three{to_sweep(f.calib), to_sweep(f.others[5].samples), to_sweep(f.others[3].samples)};
+  const std::vector<mwd::VectorSweep> one{three[0]};
+  auto time_fit = [&](const std::vector<mwd::VectorSweep>& s) {
+    std::vector<double> runs;
+    for (int i = 0; i < 7; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const mwd::VectorFit fit = mwd::fit_vector_model(s, f.true_field);
+      runs.push_back(ms_since(t0));
+      if (!fit.ok()) say("   (solve failed: %s)\n", mwd::to_string(fit.status));
+    }
+    return median(runs);
+  };
+  const double t1 = time_fit(one), t3 = time_fit(three);
+  say("   %-46s %8.2f ms  (median of 7, %d frames)\n", "fit_vector_model, 1 station", t1, kFramesPerRotation);
+  say("   %-46s %8.2f ms  (median of 7, %d frames)\n", "fit_vector_model, 3 stations", t3, 3 * kFramesPerRotation);
 
-    const std::vector<Sample> long_run = sim.rotate(kCalibration, 278, 55);  // 100080 frames
-    mwd::ProcessorConfig vector_config;
-    vector_config.reference_mode = mwd::ReferenceMode::vector;
-    vector_config.reference_field = true_field;
-    vector_config.station.window_frames = kFramesPerRotation;
-    mwd::ProcessorConfig default_config;
-    default_config.station.window_frames = kFramesPerRotation;
-    const ProcessTiming tv = time_process(vector_config, long_run);
-    const ProcessTiming td = time_process(default_config, long_run);
-    say("   FrameProcessor::process over %zu frames at one station (%llu sweeps completed, one every ~%.0f frames):\n",
-        long_run.size(), static_cast<unsigned long long>(tv.refits),
-        static_cast<double>(long_run.size()) / static_cast<double>(std::max<std::uint64_t>(tv.refits, 1)));
-    say("   %-31s %9s %8s %9s %14s %12s\n", "", "mean", "median", "p99.9", "sweep frame", "slowest");
-    for (const auto& [label, t] : {std::pair<const char*, const ProcessTiming&>{"vector mode", tv},
-                                   std::pair<const char*, const ProcessTiming&>{"default mode (fixed, no field)", td}})
-      say("   %-31s %6.0f ns %5.0f ns %6.0f ns %11.1f us %9.1f us\n", label, t.mean_ns, t.median_ns, t.p999_ns,
-          t.sweep_frame_us, t.worst_us);
-    say("   (mean includes the sweep frames; 'sweep frame' is the mean cost of a frame completing a sweep:\n"
-        "    the refit, plus in vector mode the 1-station solve; 'slowest' includes this machine's scheduling noise)\n");
-    doc["figure5"] = {{"fit_1_station_ms", t1},
+  const std::vector<Sample> long_run = f.sim.rotate(kCalibration, 278, 55);  // 100080 frames
+  mwd::ProcessorConfig vector_config;
+  vector_config.reference_mode = mwd::ReferenceMode::vector;
+  vector_config.reference_field = f.true_field;
+  vector_config.station.window_frames = kFramesPerRotation;
+  mwd::ProcessorConfig default_config;
+  default_config.station.window_frames = kFramesPerRotation;
+  const ProcessTiming tv = time_process(vector_config, long_run);
+  const ProcessTiming td = time_process(default_config, long_run);
+  say("   FrameProcessor::process over %zu frames at one station (%llu sweeps completed, one every ~%.0f frames):\n",
+      long_run.size(), static_cast<unsigned long long>(tv.refits),
+      static_cast<double>(long_run.size()) / static_cast<double>(std::max<std::uint64_t>(tv.refits, 1)));
+  say("   %-31s %9s %8s %9s %14s %12s\n", "", "mean", "median", "p99.9", "sweep frame", "slowest");
+  for (const auto& [label, t] : {std::pair<const char*, const ProcessTiming&>{"vector mode", tv},
+                                 std::pair<const char*, const ProcessTiming&>{"default mode (fixed, no field)", td}})
+    say("   %-31s %6.0f ns %5.0f ns %6.0f ns %11.1f us %9.1f us\n", label, t.mean_ns, t.median_ns, t.p999_ns,
+        t.sweep_frame_us, t.worst_us);
+  say("   (mean includes the sweep frames; 'sweep frame' is the mean cost of a frame completing a sweep:\n"
+      "    the refit, plus in vector mode the 1-station solve; 'slowest' includes this machine's scheduling noise)\n");
+  f.doc["figure5"] = {{"fit_1_station_ms", t1},
                       {"fit_3_stations_ms", t3},
                       {"process_vector_mean_ns", tv.mean_ns},
                       {"process_vector_median_ns", tv.median_ns},
@@ -745,9 +789,11 @@ int main(int argc, char** argv) {
                       {"process_vector_p999_ns", tv.p999_ns},
                       {"process_default_p999_ns", td.p999_ns},
                       {"frames", long_run.size()}};
-  }
-  if (sim.saturated) say("\nwarning: %zu simulated samples were clipped to the int16 range\n", sim.saturated);
+}
 
+// The last line (or the JSON document, with its targets): which targets were
+// missed. Returns true when every target was met, that is when no line says FAIL.
+bool report_targets(json& doc) {
   std::string missed;
   json targets = json::array();
   for (const Target& t : g_targets) {
@@ -763,5 +809,26 @@ int main(int argc, char** argv) {
   doc["all_targets_met"] = missed.empty();
   if (g_text) std::printf("\n%s\n", missed.empty() ? "all targets met" : ("targets missed: " + missed).c_str());
   else std::printf("%s\n", doc.dump(2).c_str());
-  return 0;
+  return missed.empty();
+}
+
+}  // namespace
+
+// Exit status: 0 when every target is met, 1 when any is missed (a FAIL line),
+// 2 on a usage error.
+int main(int argc, char** argv) {
+  Options options;
+  if (!parse_args(argc, argv, options)) return 2;
+  g_text = !options.json;
+
+  Figures f;
+  print_heading(f);
+  draw_other_stations(f);
+  figure1(f);
+  figure2(f);
+  figure3(f);
+  figure4(f, options.data_dir);
+  figure5(f);
+  if (f.sim.saturated) say("\nwarning: %zu simulated samples were clipped to the int16 range\n", f.sim.saturated);
+  return report_targets(f.doc) ? 0 : 1;
 }
