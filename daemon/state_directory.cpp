@@ -5,7 +5,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstring>
+
+#include "text/errno_text.hpp"
 
 namespace mwd::daemon {
 
@@ -25,7 +26,7 @@ bool ensure_directory(const std::string& path, std::string& error) {
       continue;
     }
     if (errno == EEXIST) continue;
-    error = "cannot create state directory " + partial + ": " + std::strerror(errno);
+    error = "cannot create state directory " + partial + ": " + text::errno_text(errno);
     return false;
   }
   struct stat st {};

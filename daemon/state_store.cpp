@@ -12,6 +12,7 @@
 
 #include "daemon/base/atomic_file.hpp"
 #include "daemon/state_directory.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::daemon {
 
@@ -38,7 +39,7 @@ StateStore::Loaded StateStore::load(std::int64_t utc_ns) {
   if (::rename(fit_path_.c_str(), aside.c_str()) == 0)
     out.warning = fit_path_ + ": " + parsed.error + "; moved aside to " + aside + ", starting without a fit";
   else
-    out.warning = fit_path_ + ": " + parsed.error + "; could not move it aside (" + std::strerror(errno) +
+    out.warning = fit_path_ + ": " + parsed.error + "; could not move it aside (" + text::errno_text(errno) +
                   "), starting without a fit";
   return out;
 }

@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "text/errno_text.hpp"
+
 namespace mwd::survey_log {
 
 namespace {
@@ -36,7 +38,7 @@ bool make_log_id(std::string& id, std::string& error) {
     const ssize_t n = ::getrandom(bytes.data() + got, bytes.size() - got, 0);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      error = std::string("cannot make a survey log id: getrandom: ") + std::strerror(n < 0 ? errno : EIO);
+      error = std::string("cannot make a survey log id: getrandom: ") + text::errno_text(n < 0 ? errno : EIO);
       return false;
     }
     got += static_cast<std::size_t>(n);

@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "daemon/base/log.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::uplink {
 
@@ -135,7 +136,7 @@ void MqttLink::attempt(double now) {
   // A clean session: the uplink keeps its own state (the cursor) and
   // publishes again what was not acknowledged; it subscribes to nothing.
   mosq_ = mosquitto_new(config_.client_id.c_str(), true, this);
-  if (!mosq_) return fail_attempt("cannot create an MQTT client: " + std::string(std::strerror(errno)), now);
+  if (!mosq_) return fail_attempt("cannot create an MQTT client: " + std::string(text::errno_text(errno)), now);
   mosquitto_int_option(mosq_, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V5);
   mosquitto_int_option(mosq_, MOSQ_OPT_SEND_MAXIMUM, config_.max_inflight);
   mosquitto_int_option(mosq_, MOSQ_OPT_TCP_NODELAY, 1);
@@ -163,7 +164,7 @@ void MqttLink::attempt(double now) {
   state_ = State::connecting;
   rc = mosquitto_connect_async(mosq_, config_.host.c_str(), config_.port, config_.keepalive_s);
   if (rc != MOSQ_ERR_SUCCESS) {
-    std::string why = rc == MOSQ_ERR_ERRNO ? std::string(std::strerror(errno)) : mosquitto_strerror(rc);
+    std::string why = rc == MOSQ_ERR_ERRNO ? std::string(text::errno_text(errno)) : mosquitto_strerror(rc);
     if (rc == MOSQ_ERR_ERRNO && errno == EPERM)
       why += " (the service's IP address allow list does not include the broker: see docs/uplink.md, \"IPAddressAllow\")";
     if (rc == MOSQ_ERR_TLS) why = "TLS failed: " + tls_detail();
@@ -228,7 +229,7 @@ void MqttLink::service(bool readable, bool writable, double now) {
   if (!lost_ && rc != MOSQ_ERR_SUCCESS) {
     lost_ = true;
     if (rc == MOSQ_ERR_TLS || rc == MOSQ_ERR_TLS_HANDSHAKE) lost_why_ = "TLS failed: " + tls_detail();
-    else if (rc == MOSQ_ERR_ERRNO) lost_why_ = errno == 0 ? "the broker closed the connection" : std::strerror(errno);
+    else if (rc == MOSQ_ERR_ERRNO) lost_why_ = errno == 0 ? "the broker closed the connection" : text::errno_text(errno);
     else lost_why_ = mosquitto_strerror(rc);
   }
   if (!lost_ && handshake && fd() < 0) {

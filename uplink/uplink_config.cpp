@@ -9,6 +9,7 @@
 #include "daemon/base/log_level_config.hpp"
 #include "daemon/base/host_address.hpp"
 #include "daemon/base/private_file.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::uplink {
 
@@ -30,7 +31,7 @@ bool is_client_id(const std::string& s) {
 
 void require_readable(ConfigReader& r, const char* table, const char* key, const std::string& path) {
   if (path.empty()) return;
-  if (::access(path.c_str(), R_OK) != 0) r.fail(table, key, path + ": " + std::strerror(errno));
+  if (::access(path.c_str(), R_OK) != 0) r.fail(table, key, path + ": " + text::errno_text(errno));
 }
 
 UplinkConfig read(ConfigReader& r) {

@@ -15,6 +15,7 @@
 
 #include "daemon/base/log.hpp"
 #include "drivers/clock.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::uplink {
 
@@ -39,7 +40,7 @@ int run_supervised(const std::function<int()>& work, double min_delay_s, double 
     const double started = monotonic_s();
     const pid_t child = ::fork();
     if (child < 0) {
-      log::error(std::string("cannot start the worker: fork: ") + std::strerror(errno));
+      log::error(std::string("cannot start the worker: fork: ") + text::errno_text(errno));
       return 1;
     }
     if (child == 0) {

@@ -12,6 +12,7 @@
 #include "daemon/base/host_address.hpp"
 #include "daemon/base/private_file.hpp"
 #include "daemon/base/wellpath_config.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::web {
 
@@ -59,7 +60,7 @@ WebConfig read(ConfigReader& r) {
   for (const char* key : {"tls_certificate", "tls_key"}) {
     const std::string& path = std::string_view(key) == "tls_certificate" ? c.tls_certificate : c.tls_key;
     if (!path.empty() && ::access(path.c_str(), R_OK) != 0)
-      r.fail("web", key, path + ": " + std::strerror(errno));
+      r.fail("web", key, path + ": " + text::errno_text(errno));
   }
   c.max_browsers = static_cast<std::size_t>(r.integer("web", "max_browsers", 32, 1, 1000));
   c.max_message_bytes = static_cast<std::size_t>(r.integer("web", "max_message_bytes", 4096, 256, 65536));

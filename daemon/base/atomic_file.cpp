@@ -4,22 +4,17 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstring>
+
+#include "text/errno_text.hpp"
 
 namespace mwd::daemon {
-
-namespace {
-std::string errno_text(const std::string& what, const std::string& path) {
-  return what + " " + path + ": " + std::strerror(errno);
-}
-}  // namespace
 
 bool write_file_atomically(const std::string& path, const std::string& content, std::string& error) {
   const std::string tmp = path + ".tmp";
   // On failure errno is left as the failing call set it (the clean-up does not change it).
   const auto fail = [&](const char* what, const std::string& target, int fd) {
     const int e = errno;
-    error = errno_text(what, target);
+    error = text::errno_text(what, target, e);
     if (fd >= 0) ::close(fd);
     ::unlink(tmp.c_str());
     errno = e;

@@ -11,10 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "text/errno_text.hpp"
+
 namespace mwd::daemon {
 
 EventLoop::EventLoop() : epfd_(::epoll_create1(EPOLL_CLOEXEC)) {
-  if (epfd_ < 0) throw std::runtime_error(std::string("epoll_create1: ") + std::strerror(errno));
+  if (epfd_ < 0) throw std::runtime_error(std::string("epoll_create1: ") + text::errno_text(errno));
 }
 
 EventLoop::~EventLoop() {
@@ -27,7 +29,7 @@ void EventLoop::add(int fd, std::uint32_t events, Handler handler) {
   ev.events = events;
   ev.data.fd = fd;
   if (::epoll_ctl(epfd_, EPOLL_CTL_ADD, fd, &ev) != 0)
-    throw std::runtime_error(std::string("epoll_ctl add: ") + std::strerror(errno));
+    throw std::runtime_error(std::string("epoll_ctl add: ") + text::errno_text(errno));
   handlers_[fd] = std::move(handler);
 }
 
@@ -45,7 +47,7 @@ void EventLoop::remove(int fd) noexcept {
 
 int EventLoop::add_timer(double period_s, std::function<void()> on_tick) {
   const int fd = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
-  if (fd < 0) throw std::runtime_error(std::string("timerfd_create: ") + std::strerror(errno));
+  if (fd < 0) throw std::runtime_error(std::string("timerfd_create: ") + text::errno_text(errno));
   itimerspec spec{};
   const auto sec = static_cast<time_t>(std::floor(period_s));
   const auto nsec = static_cast<long>((period_s - static_cast<double>(sec)) * 1e9);
@@ -67,7 +69,7 @@ void EventLoop::run() {
     const int n = ::epoll_wait(epfd_, events.data(), static_cast<int>(events.size()), 1000);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("epoll_wait: ") + std::strerror(errno));
+      throw std::runtime_error(std::string("epoll_wait: ") + text::errno_text(errno));
     }
     for (int i = 0; i < n && running_; ++i) {
       const auto it = handlers_.find(events[static_cast<std::size_t>(i)].data.fd);

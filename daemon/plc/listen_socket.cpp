@@ -12,6 +12,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "text/errno_text.hpp"
+
 namespace mwd::daemon::plc {
 
 int inherited_plc_socket() noexcept {
@@ -55,13 +57,13 @@ ListenSocket open_listen_socket(const std::string& bind, std::uint16_t port) {
   }
   const std::string where = (family == AF_INET6 ? "[" + bind + "]" : bind) + ":" + std::to_string(port);
   const int fd = ::socket(family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw std::runtime_error("PLC socket: " + std::string(std::strerror(errno)));
+  if (fd < 0) throw std::runtime_error("PLC socket: " + std::string(text::errno_text(errno)));
   const int one = 1;
   ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), len) != 0 || ::listen(fd, 64) != 0) {
     const int e = errno;
     ::close(fd);
-    throw std::runtime_error("cannot listen for PLCs on " + where + ": " + std::strerror(e) +
+    throw std::runtime_error("cannot listen for PLCs on " + where + ": " + text::errno_text(e) +
                              (port < 1024 && e == EACCES ? " (use the systemd socket unit for ports below 1024)" : ""));
   }
   return {fd, false, where};

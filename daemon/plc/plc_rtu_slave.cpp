@@ -15,6 +15,7 @@
 
 #include "daemon/base/log.hpp"
 #include "daemon/plc/modbus_request.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::daemon::plc {
 
@@ -67,7 +68,7 @@ void PlcRtuSlave::open() {
   ::fcntl(fd_, F_SETFD, FD_CLOEXEC);
   loop_.add(fd_, EPOLLIN, [this](std::uint32_t ev) { on_readable(ev); });
   silence_timer_fd_ = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
-  if (silence_timer_fd_ < 0) throw std::runtime_error(std::string("plc_rtu: timerfd: ") + std::strerror(errno));
+  if (silence_timer_fd_ < 0) throw std::runtime_error(std::string("plc_rtu: timerfd: ") + text::errno_text(errno));
   loop_.add(silence_timer_fd_, EPOLLIN, [this](std::uint32_t) { on_silence(); });
   resume_timer_fd_ = loop_.add_timer(1.0, [this] {
     if (paused_ && fd_ >= 0) {
@@ -108,7 +109,7 @@ void PlcRtuSlave::on_readable(std::uint32_t events) noexcept {
     // A pty whose other end is closed reports HUP until it is reopened: keep
     // serving but stop spinning on it.
     log::limited(log::Level::warning, "plc-rtu-read",
-                 "plc_rtu: " + config_.device + ": " + (n == 0 ? "hung up" : std::strerror(errno)));
+                 "plc_rtu: " + config_.device + ": " + (n == 0 ? "hung up" : text::errno_text(errno)));
     if (events & EPOLLHUP) {
       paused_ = true;  // watched again by the resume timer
       loop_.modify(fd_, 0);
@@ -179,7 +180,7 @@ void PlcRtuSlave::write_some() noexcept {
     }
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && errno != EAGAIN) {
-      log::limited(log::Level::warning, "plc-rtu-write", "plc_rtu: " + config_.device + ": " + std::strerror(errno));
+      log::limited(log::Level::warning, "plc-rtu-write", "plc_rtu: " + config_.device + ": " + text::errno_text(errno));
       out_.clear();
       out_off_ = 0;
     } else if (!want_write_) {

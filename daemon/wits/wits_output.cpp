@@ -14,6 +14,7 @@
 
 #include "daemon/base/config_reader.hpp"
 #include "daemon/base/log.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::daemon {
 
@@ -62,7 +63,7 @@ speed_t speed_of(int baud) {
 void WitsOutput::open_serial() {
   serial_fd_ = ::open(config_.serial_device.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (serial_fd_ < 0)
-    throw std::runtime_error("wits.serial_device: cannot open " + config_.serial_device + ": " + std::strerror(errno));
+    throw std::runtime_error("wits.serial_device: cannot open " + config_.serial_device + ": " + text::errno_text(errno));
   termios t{};
   if (::tcgetattr(serial_fd_, &t) == 0) {
     ::cfmakeraw(&t);
@@ -77,7 +78,7 @@ void WitsOutput::open() {
   if (!config_.enabled) return;
   if (config_.port > 0) {
     listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    if (listen_fd_ < 0) throw std::runtime_error(std::string("wits socket: ") + std::strerror(errno));
+    if (listen_fd_ < 0) throw std::runtime_error(std::string("wits socket: ") + text::errno_text(errno));
     const int one = 1;
     ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     sockaddr_in addr{};
@@ -86,7 +87,7 @@ void WitsOutput::open() {
     ::inet_pton(AF_INET, config_.bind.c_str(), &addr.sin_addr);
     if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0 || ::listen(listen_fd_, 8) != 0)
       throw std::runtime_error("wits: cannot listen on " + config_.bind + ":" + std::to_string(config_.port) + ": " +
-                               std::strerror(errno));
+                               text::errno_text(errno));
     loop_.add(listen_fd_, EPOLLIN, [this](std::uint32_t) { accept_clients(); });
   }
   if (!config_.serial_device.empty()) open_serial();

@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "text/errno_text.hpp"
+
 namespace mwd::tools {
 
 DisplayClient::DisplayClient(const std::string& path) {
@@ -16,7 +18,7 @@ DisplayClient::DisplayClient(const std::string& path) {
   if (path.size() >= sizeof addr.sun_path) throw DisplayClientError("socket path too long: " + path);
   std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
   fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw DisplayClientError(std::string("socket: ") + std::strerror(errno));
+  if (fd_ < 0) throw DisplayClientError(std::string("socket: ") + text::errno_text(errno));
   if (::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
     const int e = errno;
     ::close(fd_);
@@ -24,7 +26,7 @@ DisplayClient::DisplayClient(const std::string& path) {
     std::string hint;
     if (e == ENOENT || e == ECONNREFUSED) hint = " (is mwdd running? systemctl status mwdd)";
     if (e == EACCES) hint = " (is your user in the mwdd group?)";
-    throw DisplayClientError("cannot connect to " + path + ": " + std::strerror(e) + hint);
+    throw DisplayClientError("cannot connect to " + path + ": " + text::errno_text(e) + hint);
   }
 }
 
@@ -38,7 +40,7 @@ void DisplayClient::send_line(const std::string& json) {
   while (done < line.size()) {
     const ssize_t n = ::send(fd_, line.data() + done, line.size() - done, MSG_NOSIGNAL);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw DisplayClientError(std::string("send: ") + std::strerror(errno));
+    if (n <= 0) throw DisplayClientError(std::string("send: ") + text::errno_text(errno));
     done += static_cast<std::size_t>(n);
   }
 }
@@ -65,7 +67,7 @@ std::optional<nlohmann::json> DisplayClient::next(std::chrono::milliseconds time
     if (n == 0) throw DisplayClientError("mwdd closed the connection");
     if (n < 0) {
       if (errno == EINTR || errno == EAGAIN) continue;
-      throw DisplayClientError(std::string("recv: ") + std::strerror(errno));
+      throw DisplayClientError(std::string("recv: ") + text::errno_text(errno));
     }
     buf_.append(tmp, static_cast<std::size_t>(n));
   }
