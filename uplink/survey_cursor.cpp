@@ -1,19 +1,24 @@
 #include "uplink/survey_cursor.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
+#include <cstdio>
 #include <ctime>
 #include <nlohmann/json.hpp>
 
 #include "daemon/base/atomic_file.hpp"
+#include "daemon/base/small_file.hpp"
 #include "survey_log/checked_line.hpp"
 #include "survey_log/log_id.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::uplink {
+
+namespace {
+using daemon::SmallFile;
+using daemon::SmallFileOptions;
+using daemon::SmallFileStatus;
+
+constexpr std::size_t kMaxCursorBytes = 4096;  // a cursor is one line of about 120 bytes
+}  // namespace
 
 std::string format_cursor(const SurveyCursor& c) {
   std::string out = "{\"format\":\"mwd-uplink-cursor\",\"version\":1,\"log_id\":\"" + c.log_id +
@@ -53,24 +58,30 @@ CursorFile::CursorFile(std::string state_directory)
 
 SurveyCursor CursorFile::load(std::string& error) {
   error.clear();
-  const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    if (errno != ENOENT) error = path_ + ": " + std::strerror(errno) + " (publishing from the log's first survey)";
-    return {};
+  SmallFileOptions small;
+  small.max_bytes = kMaxCursorBytes;
+  SmallFile file = daemon::read_small_file(path_, small);
+  switch (file.status) {
+    case SmallFileStatus::ok:
+    case SmallFileStatus::too_long:  // not a cursor: moved aside below
+      break;
+    case SmallFileStatus::missing:
+      return {};
+    case SmallFileStatus::cannot_open:
+    case SmallFileStatus::cannot_read:
+      error = path_ + ": " + text::errno_text(file.error_number) + " (publishing from the log's first survey)";
+      return {};
+    case SmallFileStatus::not_regular:
+    case SmallFileStatus::no_memory:
+      error = file.error + " (publishing from the log's first survey)";
+      return {};
   }
-  std::string text;
-  char buf[1024];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0 || text.size() > 4096) break;
-    text.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
+  std::string& text = file.bytes;
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   SurveyCursor c;
   std::string why;
-  if (parse_cursor(text, c, why)) return c;
+  if (file.status == SmallFileStatus::too_long) why = "longer than " + std::to_string(kMaxCursorBytes) + " bytes";
+  else if (parse_cursor(text, c, why)) return c;
   const std::string aside = path_ + ".damaged-" + std::to_string(static_cast<long long>(std::time(nullptr)));
   const bool moved = ::rename(path_.c_str(), aside.c_str()) == 0;
   error = path_ + ": " + why + (moved ? "; moved aside to " + aside : "") +

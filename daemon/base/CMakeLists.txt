@@ -3,9 +3,9 @@
 # reader, the journal log, the I/O event loop and the snapshot it serves,
 # outbound buffering of socket clients, and careful file handling.
 add_library(mwd_daemon_base STATIC config_reader.cpp log.cpp private_file.cpp atomic_file.cpp host_address.cpp
-            log_level_config.cpp event_loop.cpp outbound_buffer.cpp)
+            log_level_config.cpp event_loop.cpp outbound_buffer.cpp small_file.cpp)
 mwd_export_headers(mwd_daemon_base HEADERS send_pending.hpp snapshot.hpp)
-target_link_libraries(mwd_daemon_base PUBLIC tomlplusplus::tomlplusplus)
+target_link_libraries(mwd_daemon_base PUBLIC mwd::text tomlplusplus::tomlplusplus)
 
 # The [wellpath] table of a survey listing (mwd-web's configuration, mwdctl's --wellpath FILE).
 add_library(mwd_wellpath_config STATIC wellpath_config.cpp)

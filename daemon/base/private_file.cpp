@@ -1,53 +1,46 @@
 #include "daemon/base/private_file.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
+#include <new>
+#include <utility>
 
 #include "daemon/base/config_reader.hpp"
+#include "daemon/base/small_file.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::daemon {
 
 std::string read_private_file(const std::string& path, const std::string& what, std::size_t max_bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
-  if (fd < 0) throw ConfigError(what + " " + path + ": " + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw ConfigError(what + " " + path + ": not a regular file");
-  }
-  if ((st.st_mode & 0077) != 0) {
-    ::close(fd);
+  SmallFileOptions o;
+  o.max_bytes = max_bytes;
+  o.no_follow = true;
+  o.regular_only = true;
+  SmallFile file = read_small_file(path, o);
+  if (file.status == SmallFileStatus::missing || file.status == SmallFileStatus::cannot_open)
+    throw ConfigError(what + " " + path + ": " + text::errno_text(file.error_number));
+  if (file.status == SmallFileStatus::not_regular) throw ConfigError(what + " " + path + ": not a regular file");
+  // The mode is the opened file's (its descriptor's), checked before any
+  // error of reading it, as a file that others may read is the worse news.
+  if ((file.mode & 0077) != 0) {
     char mode[8];
-    std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(st.st_mode & 0777));
+    std::snprintf(mode, sizeof mode, "%03o", file.mode & 0777);
     throw ConfigError(what + " " + path + ": readable by others (mode " + mode +
                       "): make it 0600 or 0400, or give it through LoadCredential=");
   }
-  std::string text;
-  char buf[512];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int e = errno;
-      ::close(fd);
-      throw ConfigError(what + " " + path + ": " + std::strerror(e));
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-    if (text.size() > max_bytes) {
-      ::close(fd);
+  switch (file.status) {
+    case SmallFileStatus::cannot_read:
+      throw ConfigError(what + " " + path + ": " + text::errno_text(file.error_number));
+    case SmallFileStatus::too_long:
       throw ConfigError(what + " " + path + ": longer than " + std::to_string(max_bytes) + " bytes");
-    }
+    case SmallFileStatus::no_memory:
+      throw std::bad_alloc();
+    default:
+      break;
   }
-  ::close(fd);
+  std::string& text = file.bytes;
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-  return text;
+  return std::move(text);
 }
 
 std::string credential_path(const char* name) {

@@ -1,11 +1,8 @@
 #include "daemon/base/wellpath_config.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <array>
-#include <cerrno>
-#include <cstring>
+
+#include "daemon/base/small_file.hpp"
 
 namespace mwd::daemon {
 
@@ -17,6 +14,7 @@ using survey_log::WellpathSettings;
 
 constexpr std::string_view kTable = "wellpath";
 constexpr double kMaxLength = kMaxWellpathLength;
+constexpr std::size_t kMaxWellpathFileBytes = 1 << 20;  // the file may be mwd-web's whole configuration
 constexpr std::array<std::string_view, 9> kKeys{
     "tie_in_md",          "tie_in_tvd", "tie_in_north", "tie_in_east", "tie_in_inclination_deg", "tie_in_azimuth_deg",
     "vs_azimuth_deg",     "units",      "north"};
@@ -25,28 +23,6 @@ std::string known_keys() {
   std::string s;
   for (std::string_view k : kKeys) s += (s.empty() ? "" : ", ") + std::string(k);
   return s;
-}
-
-bool read_file(const std::string& path, std::string& bytes, std::string& error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    error = "cannot open " + path + ": " + std::strerror(errno);
-    return false;
-  }
-  char buf[16384];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      error = "cannot read " + path + ": " + std::strerror(errno);
-      ::close(fd);
-      return false;
-    }
-    if (n == 0) break;
-    bytes.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return true;
 }
 
 }  // namespace
@@ -81,8 +57,11 @@ WellpathSettings read_wellpath_table(ConfigReader& r) {
 }
 
 WellpathSettings read_wellpath_file(const std::string& path) {
-  std::string text, error;
-  if (!read_file(path, text, error)) throw ConfigError(error);
+  SmallFileOptions small;
+  small.max_bytes = kMaxWellpathFileBytes;
+  const SmallFile file = read_small_file(path, small);
+  if (!file.ok()) throw ConfigError(file.error);
+  const std::string& text = file.bytes;
   ConfigReader r = ConfigReader::from_string(text, path);  // syntax errors, with their line
   // The file may be mwd-web's whole configuration: only [wellpath] is ours to
   // check, so its keys are checked here rather than by r.finish().

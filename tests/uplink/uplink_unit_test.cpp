@@ -108,6 +108,18 @@ TEST(CursorFile, ADamagedFileIsMovedAsideAndStartsFromTheFirstSurvey) {
   EXPECT_NE(::access(f.path().c_str(), F_OK), 0);  // no longer in the way
 }
 
+TEST(CursorFile, AnOversizeFileIsNotACursorAndIsMovedAside) {
+  const std::string dir = temp_dir();
+  CursorFile f(dir);
+  std::ofstream(f.path()) << std::string(5000, ' ') << '\n';
+  std::string error;
+  const SurveyCursor c = f.load(error);
+  EXPECT_EQ(c.acked_id, 0u);
+  EXPECT_NE(error.find("longer than 4096 bytes"), std::string::npos) << error;
+  EXPECT_NE(error.find("moved aside"), std::string::npos) << error;
+  EXPECT_NE(::access(f.path().c_str(), F_OK), 0);
+}
+
 TEST(CursorFile, ParseRefusesWhatIsNotACursor) {
   SurveyCursor c;
   std::string why;

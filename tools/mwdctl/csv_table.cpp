@@ -2,12 +2,14 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "daemon/base/small_file.hpp"
 
 namespace mwd::tools {
 
 namespace {
+
+constexpr std::size_t kMaxCsvBytes = std::size_t{256} << 20;  // far more rows than a sweep's
 
 std::string_view trim(std::string_view s) noexcept {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -30,12 +32,11 @@ std::vector<std::string> split(std::string_view line) {
 }  // namespace
 
 CsvTable CsvTable::read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CsvError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw CsvError(path + ": read error");
-  return parse(ss.str(), path);
+  daemon::SmallFileOptions o;
+  o.max_bytes = kMaxCsvBytes;
+  const daemon::SmallFile file = daemon::read_small_file(path, o);
+  if (!file.ok()) throw CsvError(file.error);
+  return parse(file.bytes, path);
 }
 
 CsvTable CsvTable::parse(std::string_view text, std::string source_name) {

@@ -4,11 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
-#include <sstream>
+#include <stdexcept>
+#include <utility>
 
+#include "daemon/base/small_file.hpp"
 #include "geo/wmm2025_embedded.hpp"
 #include "tools/cli/cli_args.hpp"
 
@@ -18,12 +19,15 @@ namespace {
 
 
 
+// A WMM.COF is about 20 kB.
+constexpr std::size_t kMaxCoefficientFileBytes = 1 << 20;
+
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the coefficient file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  daemon::SmallFileOptions o;
+  o.max_bytes = kMaxCoefficientFileBytes;
+  daemon::SmallFile file = daemon::read_small_file(path, o);
+  if (!file.ok()) throw std::runtime_error("the coefficient file: " + file.error);
+  return std::move(file.bytes);
 }
 
 std::string zone_label(const geo::UtmZone& zone) {

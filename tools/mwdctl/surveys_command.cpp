@@ -1,20 +1,19 @@
 #include "tools/mwdctl/surveys_command.hpp"
 
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <optional>
 #include <ostream>
+#include <utility>
 
+#include "daemon/base/small_file.hpp"
 #include "survey_log/survey_listing.hpp"
 #include "survey_log/survey_log.hpp"
 #include "survey_log/survey_log_reader.hpp"
 #include "survey_log/survey_record.hpp"
+#include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/wellpath_options.hpp"
 
@@ -88,26 +87,19 @@ std::string signed_error(double v, int decimals, const char* unit) {
 
 enum class ReadStatus { ok, missing, failed };
 
+// The survey log is read whole; far more than a well's surveys would ever fill.
+constexpr std::size_t kMaxSurveyLogBytes = std::size_t{1} << 30;
+
 ReadStatus read_log_file(const std::string& path, std::string& bytes, std::string& error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    if (errno == ENOENT) return ReadStatus::missing;
-    error = "cannot open " + path + ": " + std::strerror(errno);
+  daemon::SmallFileOptions o;
+  o.max_bytes = kMaxSurveyLogBytes;
+  daemon::SmallFile file = daemon::read_small_file(path, o);
+  if (file.status == daemon::SmallFileStatus::missing) return ReadStatus::missing;
+  if (!file.ok()) {
+    error = std::move(file.error);
     return ReadStatus::failed;
   }
-  char buf[65536];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      error = "cannot read " + path + ": " + std::strerror(errno);
-      ::close(fd);
-      return ReadStatus::failed;
-    }
-    if (n == 0) break;
-    bytes.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
+  bytes = std::move(file.bytes);
   return ReadStatus::ok;
 }
 
@@ -160,8 +152,8 @@ void print_surveys_table(std::ostream& out, const std::vector<StationSurvey>& su
   out << line;
   for (std::size_t i = 0; i < surveys.size(); ++i) {
     const StationSurvey& s = surveys[i];
-    std::string utc = survey_log::format_utc_iso8601_ms(s.utc_ns).substr(0, 19);
-    utc[10] = ' ';
+    std::string utc = text::utc_time_text(s.utc_ns, text::UtcForm::spaced_seconds);
+    utc.pop_back();  // the column's title says UTC: no 'Z'
     // Below the inclination where azimuth is defined the azimuths mean nothing.
     auto azi = [&](double v) { return s.azimuth_defined ? cell(v, 2) : std::string("-"); };
     std::string tf = cell(s.toolface_deg, 1);
