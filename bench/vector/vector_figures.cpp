@@ -30,6 +30,7 @@
 #include "core/sweep_fit.hpp"
 #include "core/vector_model.hpp"
 #include "sim/tool_model.hpp"
+#include "tools/mwdctl/paper_table1.hpp"
 
 namespace {
 
@@ -274,40 +275,15 @@ bool fit_seed_polynomial(const std::vector<Sample>& samples, double reference_de
 
 // ---- the paper's data ----------------------------------------------------------
 
-struct PaperRow {
-  int experiment;
-  Eigen::Vector3d g, h;
-};
+using PaperRow = mwd::tools::PaperTable1Row;
 
 std::vector<PaperRow> load_paper(const std::string& path, std::string& error) {
-  std::vector<PaperRow> rows;
-  std::ifstream in(path);
-  if (!in) {
-    error = "cannot open " + path;
-    return rows;
+  try {
+    return mwd::tools::read_paper_table1(path);
+  } catch (const mwd::tools::CsvError& e) {
+    error = e.what();
+    return {};
   }
-  std::string line;
-  std::map<std::string, std::size_t> col;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (col.empty()) {
-      for (std::size_t i = 0; i < cells.size(); ++i) col[cells[i]] = i;
-      for (const char* need : {"experiment", "gx", "gy", "gz", "hx", "hy", "hz"})
-        if (!col.count(need)) {
-          error = path + ": no column " + need;
-          return {};
-        }
-      continue;
-    }
-    auto v = [&](const char* name) { return std::stod(cells.at(col.at(name))); };
-    rows.push_back({static_cast<int>(v("experiment")), Eigen::Vector3d(v("gx"), v("gy"), v("gz")),
-                    Eigen::Vector3d(v("hx"), v("hy"), v("hz"))});
-  }
-  return rows;
 }
 
 // ---- timing --------------------------------------------------------------------

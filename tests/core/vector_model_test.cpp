@@ -4,15 +4,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/angles.hpp"
 #include "core/survey.hpp"
 #include "tests/support/synthetic_tool.hpp"
+#include "tools/mwdctl/paper_table1.hpp"
 
 namespace mwd {
 namespace {
@@ -226,26 +225,9 @@ TEST(VectorModel, SigmaLimitsAreTheOnesGiven) {
 // The paper's experiment 2 (raw counts), with experiment 1's mean field as the
 // reference and no reference azimuth.
 TEST(VectorModel, PaperExperimentTwo) {
-  std::ifstream in(std::string(MWD_DATA_DIR) + "/paper/paper_table1.csv");
-  ASSERT_TRUE(in) << "cannot open paper_table1.csv";
   std::vector<VectorSweep> sweeps(1);
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      ASSERT_EQ(line.rfind("experiment,limb_deg,gx,gy,gz,hx,hy,hz", 0), 0u) << line;
-      header = false;
-      continue;
-    }
-    std::stringstream row(line);
-    std::string cell;
-    std::vector<double> v;
-    while (std::getline(row, cell, ',')) v.push_back(std::stod(cell));
-    ASSERT_GE(v.size(), 8u);
-    if (v[0] != 2.0) continue;
-    sweeps[0].frames.push_back({Eigen::Vector3d(v[2], v[3], v[4]), Eigen::Vector3d(v[5], v[6], v[7])});
-  }
+  for (const tools::PaperTable1Row& r : tools::read_paper_table1(std::string(MWD_DATA_DIR) + "/paper/paper_table1.csv"))
+    if (r.experiment == 2) sweeps[0].frames.push_back({r.g, r.h});
   ASSERT_EQ(sweeps[0].frames.size(), 12u);
   const VectorFit fit = fit_vector_model(sweeps, {371.27, 70.23});
   print_fit("paper experiment 2 (counts)", fit);
