@@ -1,5 +1,4 @@
 #include "daemon/plc/plc_tcp_server.hpp"
-#include "daemon/base/send_pending.hpp"
 
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -10,11 +9,11 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 
 #include "daemon/base/log.hpp"
 #include "daemon/plc/listen_socket.hpp"
 #include "daemon/plc/modbus_request.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::daemon::plc {
 
@@ -66,7 +65,7 @@ void PlcTcpServer::accept_clients() noexcept {
     if (fd < 0) {
       if (errno == EINTR || errno == ECONNABORTED) continue;
       if (errno != EAGAIN && errno != EWOULDBLOCK)
-        log::limited(log::Level::warning, "plc-accept", std::string("PLC accept: ") + std::strerror(errno));
+        log::limited(log::Level::warning, "plc-accept", std::string("PLC accept: ") + text::errno_text(errno));
       return;
     }
     const PeerAddress peer = peer_address(addr);
@@ -85,7 +84,7 @@ void PlcTcpServer::accept_clients() noexcept {
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
     try {
-      auto c = std::make_unique<Client>();
+      auto c = std::make_unique<Client>(config_.max_pending_reply_bytes);
       c->fd = fd;
       c->peer = peer;
       c->connected_ns = now_ns();
@@ -212,42 +211,31 @@ bool PlcTcpServer::serve_frames(Client& c, const std::uint8_t* data, std::size_t
     ++counters_.requests;
     if (exception) ++counters_.exceptions;
     c.last_request_ns = now;
-    if (c.out.size() - c.out_off + 6 + len > config_.max_pending_reply_bytes) {
-      ++counters_.slow_readers_dropped;
-      log::limited(log::Level::warning, "plc-slow-reader",
-                   "PLC disconnected: it does not read its replies (plc.max_pending_reply_bytes)");
-      drop(c.fd);
-      return false;
+    switch (c.out.enqueue({reinterpret_cast<const char*>(reply), 6 + len})) {
+      case EnqueueStatus::queued:
+        break;
+      case EnqueueStatus::over_limit:
+        ++counters_.slow_readers_dropped;
+        log::limited(log::Level::warning, "plc-slow-reader",
+                     "PLC disconnected: it does not read its replies (plc.max_pending_reply_bytes)");
+        drop(c.fd);
+        return false;
+      case EnqueueStatus::no_memory:
+        drop(c.fd);
+        return false;
     }
-    if (c.out_off > 0 && c.out_off == c.out.size()) {
-      c.out.clear();
-      c.out_off = 0;
-    }
-    c.out.append(reinterpret_cast<const char*>(reply), 6 + len);
   }
   return true;
 }
 
 bool PlcTcpServer::write_some(Client& c) noexcept {
-  switch (send_pending(c.fd, c.out, c.out_off)) {
-    case SendResult::would_block:
-      if (!c.want_write) {
-        c.want_write = true;
-        loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP | EPOLLOUT);
-      }
-      return true;
-    case SendResult::peer_gone:
-      drop(c.fd);
-      return false;
-    case SendResult::done:
-      break;
+  const SendOutcome sent = c.out.send_queued(c.fd);
+  if (sent.status == SendStatus::peer_gone) {
+    drop(c.fd);
+    return false;
   }
-  c.out.clear();
-  c.out_off = 0;
-  if (c.want_write) {
-    c.want_write = false;
-    loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP);
-  }
+  if (sent.interest_changed)
+    loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP | (c.out.wants_writable() ? EPOLLOUT : 0u));
   return true;
 }
 

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "daemon/base/event_loop.hpp"
+#include "daemon/base/outbound_buffer.hpp"
 #include "daemon/plc/image_source.hpp"
 #include "daemon/plc/mbap_framer.hpp"
 #include "daemon/plc/peer_policy.hpp"
@@ -40,12 +41,11 @@ class PlcTcpServer {
 
  private:
   struct Client {
+    explicit Client(std::size_t max_pending_reply_bytes) : out(max_pending_reply_bytes) {}
     int fd = -1;
     PeerAddress peer;
     MbapFramer framer;
-    std::string out;
-    std::size_t out_off = 0;
-    bool want_write = false;
+    OutboundBuffer out;  // replies the PLC has not read yet
     std::int64_t connected_ns = 0;
     std::int64_t last_request_ns = 0;     // 0: no complete request yet
     std::int64_t request_start_ns = 0;    // first byte of the partial request in the framer
