@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "daemon/base/log.hpp"
+#include "text/errno_text.hpp"
 
 namespace mwd::uplink {
 
@@ -24,10 +25,18 @@ DisplayLink::~DisplayLink() {
 
 void DisplayLink::connect(double now) {
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd < 0) {
+  if (fd < 0) {  // out of descriptors or memory: nothing to do but try again
+    const int e = errno;
+    if (!socket_failing_) {
+      log::warning("cannot make a socket to reach mwdd's display socket " + path_ + ": " + text::errno_text(e) +
+                   "; retrying (surveys wait in mwdd's log)");
+      socket_failing_ = true;
+      reported_ = true;
+    }
     next_attempt_ = now + delay_s_;
     return;
   }
+  socket_failing_ = false;
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   std::memcpy(addr.sun_path, path_.c_str(), std::min(path_.size(), sizeof addr.sun_path - 1));
@@ -36,7 +45,7 @@ void DisplayLink::connect(double now) {
     const int e = errno;
     ::close(fd);
     if (!reported_) {
-      log::warning("cannot reach mwdd's display socket " + path_ + ": " + std::strerror(e) +
+      log::warning("cannot reach mwdd's display socket " + path_ + ": " + text::errno_text(e) +
                    "; retrying (surveys wait in mwdd's log)");
       reported_ = true;
     }
@@ -48,7 +57,7 @@ void DisplayLink::connect(double now) {
   delay_s_ = 0.5;
   reported_ = false;
   in_.clear();
-  out_.clear();
+  out_.discard_queued();
   log::info("connected to mwdd's display socket " + path_);
   if (cb_.connected) cb_.connected();
 }
@@ -58,7 +67,7 @@ void DisplayLink::drop(const std::string& why, double now) {
   ::close(fd_);
   fd_ = -1;
   in_.clear();
-  out_.clear();
+  out_.discard_queued();
   next_attempt_ = now + delay_s_;
   log::warning("lost mwdd's display socket: " + why + "; reconnecting");
   reported_ = true;
@@ -71,7 +80,7 @@ void DisplayLink::read_lines(double now) {
     const ssize_t n = ::read(fd_, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;
-    if (n < 0) return drop(std::strerror(errno), now);
+    if (n < 0) return drop(text::errno_text(errno), now);
     if (n == 0) return drop("mwdd closed the connection", now);
     in_.append(buf, static_cast<std::size_t>(n));
     std::size_t start = 0;
@@ -85,13 +94,8 @@ void DisplayLink::read_lines(double now) {
 }
 
 void DisplayLink::write_out(double now) {
-  while (!out_.empty() && fd_ >= 0) {
-    const ssize_t n = ::send(fd_, out_.data(), out_.size(), MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;
-    if (n <= 0) return drop(std::string("write: ") + std::strerror(errno), now);
-    out_.erase(0, static_cast<std::size_t>(n));
-  }
+  const daemon::SendOutcome sent = out_.send_queued(fd_);
+  if (sent.status == daemon::SendStatus::peer_gone) drop(std::string("write: ") + text::errno_text(sent.error), now);
 }
 
 void DisplayLink::service(bool readable, bool writable, double now) {
@@ -110,8 +114,7 @@ double DisplayLink::timeout(double now) const {
 
 bool DisplayLink::send(std::string_view line) {
   if (fd_ < 0) return false;
-  out_.append(line);
-  return true;
+  return out_.enqueue(line) == daemon::EnqueueStatus::queued;
 }
 
 }  // namespace mwd::uplink

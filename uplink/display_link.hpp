@@ -5,8 +5,11 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <string_view>
+
+#include "daemon/base/outbound_buffer.hpp"
 
 namespace mwd::uplink {
 
@@ -29,7 +32,8 @@ class DisplayLink {
   double timeout(double now) const;
 
   bool connected() const noexcept { return fd_ >= 0; }
-  // Queues one command line (ending in '\n'); false when not connected.
+  // Queues one command line (ending in '\n'); false when not connected (or
+  // out of memory).
   bool send(std::string_view line);
 
   static constexpr std::size_t kMaxLine = 1 << 20;  // a longer line means the stream is not mwdd's
@@ -44,10 +48,15 @@ class DisplayLink {
   Callbacks cb_;
   int fd_ = -1;
   std::string in_;
-  std::string out_;
+  // Unbounded, as it always was: the uplink queues a few short command lines
+  // per survey, and only while connected (a drop discards them).
+  daemon::OutboundBuffer out_{std::numeric_limits<std::size_t>::max()};
   double next_attempt_ = 0.0;
   double delay_s_ = 0.5;
   bool reported_ = false;  // the current outage has been logged
+  // socket() itself fails (no descriptors left): logged once when it starts,
+  // whether or not the outage it prolongs was logged already.
+  bool socket_failing_ = false;
 };
 
 }  // namespace mwd::uplink

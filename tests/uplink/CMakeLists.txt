@@ -27,7 +27,7 @@ add_test(NAME uplink.backlog COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE
 set_tests_properties(uplink.backlog PROPERTIES LABELS integration TIMEOUT 300)
 
 # The pure parts: acknowledgement window, cursor file, topics, configuration.
-add_executable(uplink_unit_tests uplink_unit_test.cpp)
+add_executable(uplink_unit_tests uplink_unit_test.cpp display_link_test.cpp)
 target_link_libraries(uplink_unit_tests PRIVATE mwd_uplink_lib GTest::gtest_main)
 gtest_discover_tests(uplink_unit_tests TEST_PREFIX "uplink." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
