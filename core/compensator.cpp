@@ -33,24 +33,37 @@ Compensator::Compensator(const StationTolerance& tolerance) : tol_(tolerance) {
   window_.resize(tol_.window_frames);
 }
 
-void Compensator::clear() noexcept {
-  has_fit_ = false;
-  stale_ = false;
-  fit_ = {};
+void Compensator::reset_window() noexcept {
   head_ = filled_ = 0;
   inc_sum_ = 0.0;
   az_.clear();
 }
 
+void Compensator::clear() noexcept {
+  fit_ = {};
+  reset_window();
+  lifecycle_.set_status(FitStatus::no_fit);
+}
+
+void Compensator::sweep_progress(int sectors_filled) noexcept {
+  const FitStatus s = status();
+  if (s == FitStatus::no_fit || s == FitStatus::fitting)
+    lifecycle_.set_status(sectors_filled > 0 ? FitStatus::fitting : FitStatus::no_fit);
+}
+
+void Compensator::refuse(bool drop_fit) noexcept {
+  if (has_fit() && !drop_fit) return;
+  fit_ = {};
+  reset_window();
+  lifecycle_.set_status(FitStatus::refused);
+}
+
 InstallResult Compensator::install(const ActiveFit& fit) noexcept {
-  if (has_fit_ && !stale_ && fit_.reference_given && !fit.reference_given)
+  if (status() == FitStatus::active && fit_.reference_given && !fit.reference_given)
     return InstallResult::refused_would_replace_given_reference;
   fit_ = fit;
-  has_fit_ = true;
-  stale_ = false;
-  head_ = filled_ = 0;
-  inc_sum_ = 0.0;
-  az_.clear();
+  reset_window();
+  lifecycle_.set_status(FitStatus::active);
   return InstallResult::installed;
 }
 
@@ -84,23 +97,20 @@ void Compensator::update_stale() noexcept {
   // Near vertical there is no azimuth to compare; inclination alone decides.
   const double d_az =
       az_.count() > 0 ? std::abs(angle_diff(az_.mean_deg(), fit_.station_azimuth_deg)) : 0.0;
-  if (!stale_) {
-    if (d_inc > tol_.inclination_deg || d_az > tol_.azimuth_deg) {
-      stale_ = true;
-      ++stale_transitions_;
-    }
+  if (status() == FitStatus::active) {
+    if (d_inc > tol_.inclination_deg || d_az > tol_.azimuth_deg) lifecycle_.set_status(FitStatus::stale);
   } else if (d_inc < tol_.inclination_deg * tol_.hysteresis &&
              d_az < tol_.azimuth_deg * tol_.hysteresis) {
-    stale_ = false;
+    lifecycle_.set_status(FitStatus::active);
   }
 }
 
 Correction Compensator::correct(const Survey& s) noexcept {
   Correction c;
   c.azimuth_deg = s.azimuth_deg;
-  if (!has_fit_ || !s.ok()) {
-    c.has_fit = has_fit_;
-    c.stale = stale_;
+  if (!has_fit() || !s.ok()) {
+    c.has_fit = has_fit();
+    c.stale = stale();
     return c;
   }
   c.has_fit = true;
@@ -108,7 +118,7 @@ Correction Compensator::correct(const Survey& s) noexcept {
   c.azimuth_deg = wrap_360(s.azimuth_deg + c.delta_deg);
   push(s, c.azimuth_deg);
   update_stale();
-  c.stale = stale_;
+  c.stale = stale();
   return c;
 }
 

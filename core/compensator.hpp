@@ -7,12 +7,16 @@
 // of the inclination and of the *compensated* azimuth (the raw azimuth swings
 // with toolface during the very rotation the fit came from) against the
 // fit's station, with hysteresis so that the flag does not flap.
+//
+// The fit's status (core/fit_status.hpp) lives here, with the fit: every
+// change of it goes through FitLifecycle::set_status().
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "core/angles.hpp"
+#include "core/fit_status.hpp"
 #include "core/reference_azimuth.hpp"
 #include "core/survey.hpp"
 #include "core/trig_polynomial.hpp"
@@ -70,14 +74,22 @@ class Compensator {
 
   InstallResult install(const ActiveFit& fit) noexcept;
   void clear() noexcept;
+  // The sweep that will make the next fit: with no fit in force the status
+  // follows it (fitting while it has a sector filled, else no fit).
+  void sweep_progress(int sectors_filled) noexcept;
+  // A sweep's fit was refused. Without a fit in force, or with drop_fit (the
+  // fit in force is outdated), the status becomes refused and the fit goes;
+  // otherwise the fit in force stays.
+  void refuse(bool drop_fit) noexcept;
 
   // Per frame: no allocation.
   Correction correct(const Survey& survey) noexcept;
 
-  bool has_fit() const noexcept { return has_fit_; }
-  bool stale() const noexcept { return stale_; }
+  FitStatus status() const noexcept { return lifecycle_.status(); }
+  bool has_fit() const noexcept { return mwd::has_fit(status()); }
+  bool stale() const noexcept { return status() == FitStatus::stale; }
   const ActiveFit& fit() const noexcept { return fit_; }
-  std::uint64_t stale_transitions() const noexcept { return stale_transitions_; }
+  std::uint64_t stale_transitions() const noexcept { return lifecycle_.stale_transitions(); }
   // Running means the station check is using (for display and tests).
   double window_inclination_deg() const noexcept;
   double window_azimuth_deg() const noexcept { return az_.mean_deg(); }
@@ -90,12 +102,11 @@ class Compensator {
   };
   void push(const Survey& s, double azimuth_deg) noexcept;
   void update_stale() noexcept;
+  void reset_window() noexcept;
 
   StationTolerance tol_;
   ActiveFit fit_{};
-  bool has_fit_ = false;
-  bool stale_ = false;
-  std::uint64_t stale_transitions_ = 0;
+  FitLifecycle lifecycle_;
 
   std::vector<Sample> window_;
   std::size_t head_ = 0, filled_ = 0;

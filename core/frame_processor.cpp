@@ -187,21 +187,21 @@ FitEvent FrameProcessor::refit(const Frame& frame, VectorEvent vector_event) noe
   }
   last_fit_ = fit_sweep(sweep, reference_.for_sweep(sweep, vector_azimuth, why), config_.sweep.order,
                         config_.fit_limits);
-  // A polynomial made on an older basis is meaningless on top of a new vector solution.
   const std::uint64_t basis_id = vector_basis ? tracker_->solution().id : 0;
-  const auto drop_outdated = [&] {
-    if (compensator_.has_fit() && compensator_.fit().vector_id != basis_id && vector_mode) compensator_.clear();
-  };
-  if (!last_fit_.fit.ok()) {
+  const FitEvent event = !last_fit_.fit.ok() ? FitEvent::refused_fit
+                         : last_fit_.fit.residual_rms > config_.max_fit_residual_rms_deg ? FitEvent::refused_residual
+                         : install_fit(frame, sweep, basis_id);
+  if (event == FitEvent::installed) {
+    ++fits_installed_;
+  } else {
     ++fits_refused_;
-    drop_outdated();
-    return FitEvent::refused_fit;
+    // A polynomial made on an older basis is meaningless on top of a new vector solution.
+    compensator_.refuse(vector_mode && compensator_.has_fit() && compensator_.fit().vector_id != basis_id);
   }
-  if (last_fit_.fit.residual_rms > config_.max_fit_residual_rms_deg) {
-    ++fits_refused_;
-    drop_outdated();
-    return FitEvent::refused_residual;
-  }
+  return event;
+}
+
+FitEvent FrameProcessor::install_fit(const Frame& frame, const Sweep& sweep, std::uint64_t basis_id) noexcept {
   ActiveFit fit;
   fit.polynomial = last_fit_.fit.polynomial;
   fit.station_inclination_deg = last_fit_.station_inclination_deg;
@@ -217,14 +217,8 @@ FitEvent FrameProcessor::refit(const Frame& frame, VectorEvent vector_event) noe
   fit.residual_after_rms_deg = last_fit_.fit.residual_rms;
   fit.samples = sweep.samples;
   fit.vector_id = basis_id;
-  if (compensator_.install(fit) != InstallResult::installed) {
-    ++fits_refused_;
-    drop_outdated();
-    return FitEvent::refused_given_reference;
-  }
+  if (compensator_.install(fit) != InstallResult::installed) return FitEvent::refused_given_reference;
   ++next_fit_id_;
-  ++fits_installed_;
-  was_stale_ = false;
   return FitEvent::installed;
 }
 
@@ -241,9 +235,9 @@ ProcessedFrame FrameProcessor::process(const Frame& frame) noexcept {
   // The polynomial applies to the azimuths it was fitted to: the vector-corrected
   // ones when it was made on top of a vector solution, else the raw ones.
   const bool on_vector = compensator_.has_fit() && compensator_.fit().vector_id != 0 && out.has_vector;
+  const FitStatus before = compensator_.status();
   out.correction = compensator_.correct(on_vector ? out.vector_survey : out.survey);
-  if (out.correction.stale && !was_stale_) reference_.station_left();
-  was_stale_ = out.correction.stale;
+  if (before == FitStatus::active && compensator_.status() == FitStatus::stale) reference_.station_left();
   if (on_vector) {
     out.model = CorrectionModel::vector_polynomial;
     if (out.correction.stale) {
@@ -273,6 +267,8 @@ ProcessedFrame FrameProcessor::process(const Frame& frame) noexcept {
     out.fit_event = refit(frame, out.vector_event);
     if (frames_) frames_->reset();
   }
+  compensator_.sweep_progress(collector_.sectors_filled());
+  out.fit_status = compensator_.status();
   out.sectors_filled = collector_.sectors_filled();
   out.sectors = collector_.sectors();
 

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/compensator.hpp"
+#include "core/fit_status.hpp"
 #include "core/frame.hpp"
 #include "core/reference_azimuth.hpp"
 #include "core/sensor_model.hpp"
@@ -84,6 +85,7 @@ struct ProcessedFrame {
   VectorEvent vector_event = VectorEvent::none;  // a sweep was solved on this frame
   CorrectionModel model = CorrectionModel::none;  // what correction.azimuth_deg is
   SurveyQc qc;
+  FitStatus fit_status = FitStatus::no_fit;  // after this frame (a refit on it included)
   bool station_survey = false;  // this frame completed a station survey: see last_station_survey()
 };
 
@@ -122,11 +124,14 @@ class FrameProcessor {
   const SweepFit& last_sweep_fit() const noexcept { return last_fit_; }
   // The vector model, when a reference field is configured (else nullptr).
   const VectorTracker* vector() const noexcept { return tracker_ ? &*tracker_ : nullptr; }
+  // The fit's status now (core/fit_status.hpp).
+  FitStatus fit_status() const noexcept { return compensator_.status(); }
   std::uint64_t fits_installed() const noexcept { return fits_installed_; }
   std::uint64_t fits_refused() const noexcept { return fits_refused_; }
 
  private:
   FitEvent refit(const Frame& frame, VectorEvent vector_event) noexcept;
+  FitEvent install_fit(const Frame& frame, const Sweep& sweep, std::uint64_t basis_id) noexcept;
   void take_station_survey(const AveragedFrame& a) noexcept;
   VectorEvent solve_vector(const Frame& frame) noexcept;
 
@@ -142,7 +147,6 @@ class FrameProcessor {
   SweepFit last_fit_{};
   Sweep fitted_sweep_{};
   double last_inclination_deg_;
-  bool was_stale_ = false;
   std::uint64_t fits_installed_ = 0;
   std::uint64_t fits_refused_ = 0;
   std::uint64_t next_fit_id_ = 1;
