@@ -2,27 +2,6 @@
 
 namespace mwd::daemon {
 
-namespace {
-struct SurveyCtx {
-  const ProcessedFrame* p;
-  std::uint64_t fit_id;
-};
-struct FitCtx {
-  const FrameProcessor* proc;
-  FitEvent event;
-  std::int64_t utc_ns;
-};
-struct VectorCtx {
-  const FrameProcessor* proc;
-  VectorEvent event;
-  std::int64_t utc_ns;
-};
-struct SweepCtx {
-  const ProcessedFrame* p;
-  std::uint64_t mask, samples;
-};
-}  // namespace
-
 FrameStage::FrameStage(const SensorCalibration& calibration, const ProcessorConfig& processor)
     : calibration_(calibration), processor_(processor) {}
 
@@ -37,44 +16,26 @@ const ProcessedFrame& FrameStage::process(const drivers::RawFrame& raw, bool liv
   const ProcessedFrame& p = last_;
 
   if (live_lines) {
-    const SurveyCtx sc{&p, processor_.compensator().fit().id};
-    sink.line(LineClass::survey, f.mono_ns,
-              [](const void* c, char* b, std::size_t n) noexcept {
-                auto* s = static_cast<const SurveyCtx*>(c);
-                return format_survey(*s->p, s->fit_id, b, n);
-              },
-              &sc);
+    const std::uint64_t fit_id = processor_.compensator().fit().id;
+    sink.emit(LineClass::survey, f.mono_ns,
+              [&](char* b, std::size_t n) noexcept { return format_survey(p, fit_id, b, n); });
   }
   if (p.sectors_filled != last_filled_ || is_restart(p.sweep_event) || p.sweep_event == SweepEvent::complete) {
     last_filled_ = p.sectors_filled;
     if (live_lines) {
-      const SweepCtx w{&p, processor_.collector().filled_mask(), processor_.collector().samples()};
-      sink.line(LineClass::sweep, f.mono_ns,
-                [](const void* c, char* b, std::size_t n) noexcept {
-                  auto* s = static_cast<const SweepCtx*>(c);
-                  return format_sweep(*s->p, s->mask, s->samples, b, n);
-                },
-                &w);
+      const SweepCollector& c = processor_.collector();
+      sink.emit(LineClass::sweep, f.mono_ns, [&](char* b, std::size_t n) noexcept {
+        return format_sweep(p, c.filled_mask(), c.samples(), b, n);
+      });
     }
   }
-  if (p.fit_event != FitEvent::none) {
-    const FitCtx fc{&processor_, p.fit_event, f.utc_ns};
-    sink.line(LineClass::fit, f.mono_ns,
-              [](const void* c, char* b, std::size_t n) noexcept {
-                auto* s = static_cast<const FitCtx*>(c);
-                return format_fit(*s->proc, s->event, s->utc_ns, b, n);
-              },
-              &fc);
-  }
-  if (p.vector_event != VectorEvent::none) {
-    const VectorCtx vc{&processor_, p.vector_event, f.utc_ns};
-    sink.line(LineClass::vector, f.mono_ns,
-              [](const void* c, char* b, std::size_t n) noexcept {
-                auto* s = static_cast<const VectorCtx*>(c);
-                return format_vector(*s->proc, s->event, s->utc_ns, b, n);
-              },
-              &vc);
-  }
+  if (p.fit_event != FitEvent::none)
+    sink.emit(LineClass::fit, f.mono_ns,
+              [&](char* b, std::size_t n) noexcept { return format_fit(processor_, p.fit_event, f.utc_ns, b, n); });
+  if (p.vector_event != VectorEvent::none)
+    sink.emit(LineClass::vector, f.mono_ns, [&](char* b, std::size_t n) noexcept {
+      return format_vector(processor_, p.vector_event, f.utc_ns, b, n);
+    });
   return p;
 }
 

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "core/calibration.hpp"
 #include "core/frame_processor.hpp"
@@ -16,13 +17,25 @@
 
 namespace mwd::daemon {
 
-// Where the lines of a frame go. format writes the line into a buffer of
-// cap bytes and returns its length (0: it did not fit); the sink provides
-// the buffer, so nothing is allocated per line.
+// Where the lines of a frame go. emit() hands the sink a formatter,
+// format(buf, cap), that writes the line into a buffer of cap bytes and
+// returns its length (0: it did not fit); the sink provides the buffer and
+// calls it at most once, so nothing is allocated per line.
 class LineSink {
  public:
-  using Format = std::size_t (*)(const void* ctx, char* buf, std::size_t cap) noexcept;
   virtual ~LineSink() = default;
+  template <typename Formatter>
+  void emit(LineClass cls, std::int64_t mono_ns, const Formatter& format) noexcept {
+    static_assert(std::is_nothrow_invocable_r_v<std::size_t, const Formatter&, char*, std::size_t>);
+    line(
+        cls, mono_ns,
+        [](const void* f, char* buf, std::size_t cap) noexcept { return (*static_cast<const Formatter*>(f))(buf, cap); },
+        &format);
+  }
+
+ protected:
+  // What emit() calls: format(ctx, buf, cap) is the formatter behind ctx.
+  using Format = std::size_t (*)(const void* ctx, char* buf, std::size_t cap) noexcept;
   virtual void line(LineClass cls, std::int64_t mono_ns, Format format, const void* ctx) noexcept = 0;
 };
 
