@@ -26,6 +26,7 @@ pkg_check_modules(libmodbus REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
 include(cmake/Fuzzing.cmake)
 
 add_subdirectory(core)
+add_subdirectory(text)
 add_subdirectory(geo)
 add_subdirectory(sim)
 add_subdirectory(survey_log)
