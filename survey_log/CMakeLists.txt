@@ -12,4 +12,4 @@ add_library(mwd_survey_log STATIC
 )
 add_library(mwd::survey_log ALIAS mwd_survey_log)
 mwd_export_headers(mwd_survey_log)
-target_link_libraries(mwd_survey_log PUBLIC mwd::core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(mwd_survey_log PUBLIC mwd::core mwd::text PRIVATE nlohmann_json::nlohmann_json)
