@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/angles.hpp"
+#include "core/correction_rule.hpp"
 
 namespace mwd {
 
@@ -120,25 +121,30 @@ void FrameProcessor::take_station_survey(const AveragedFrame& a) noexcept {
   st.total_field = field.total_field;
   st.dip_deg = field.dip_deg;
 
-  // The best correction that holds here: a polynomial only at its own
-  // station (a stale one is not applied to a survey), else the vector model.
+  // The correction that holds for a survey (core/correction_rule.hpp).
+  const CorrectionChoice choice = choose_correction(correction_inputs(has_vector, CorrectionSite::station_survey));
+  st.model = choice.model;
   st.azimuth_compensated_deg = raw.azimuth_deg;
-  st.model = CorrectionModel::none;
-  if (compensator_.has_fit() && !compensator_.stale()) {
-    const ActiveFit& fit = compensator_.fit();
-    const bool on_vector = fit.vector_id != 0 && has_vector;
-    const Survey& basis = on_vector ? field : raw;
-    st.azimuth_compensated_deg = wrap_360(basis.azimuth_deg + fit.polynomial.evaluate_deg(basis.toolface_deg));
-    st.model = on_vector ? CorrectionModel::vector_polynomial : CorrectionModel::polynomial;
-    st.fit_id = fit.id;
-  } else if (has_vector) {
-    st.azimuth_compensated_deg = field.azimuth_deg;
-    st.model = CorrectionModel::vector;
+  switch (choice.model) {
+    case CorrectionModel::none: break;
+    case CorrectionModel::vector: st.azimuth_compensated_deg = field.azimuth_deg; break;
+    case CorrectionModel::polynomial:
+    case CorrectionModel::vector_polynomial: {
+      const ActiveFit& fit = compensator_.fit();
+      const Survey& basis = choice.model == CorrectionModel::vector_polynomial ? field : raw;
+      st.azimuth_compensated_deg = wrap_360(basis.azimuth_deg + fit.polynomial.evaluate_deg(basis.toolface_deg));
+      st.fit_id = fit.id;
+      break;
+    }
   }
   st.azimuth_true_deg = config_.north.to_true(st.azimuth_compensated_deg);
   st.azimuth_grid_deg = config_.north.to_grid(st.azimuth_compensated_deg);
   st.qc = check_survey_qc(raw.total_gravity, field.total_field, field.dip_deg, config_.reference_field, config_.qc);
   ++station_surveys_;
+}
+
+CorrectionInputs FrameProcessor::correction_inputs(bool vector_in_force, CorrectionSite site) const noexcept {
+  return {compensator_.status(), compensator_.fit().vector_id != 0, vector_in_force, config_.reference_mode, site};
 }
 
 void FrameProcessor::restore_vector(const VectorSolution& solution) noexcept {
@@ -232,26 +238,18 @@ ProcessedFrame FrameProcessor::process(const Frame& frame) noexcept {
     out.vector_survey = compute_survey(frame.g, frame.h - tracker_->solution().bias, config_.survey);
   }
 
-  // The polynomial applies to the azimuths it was fitted to: the vector-corrected
-  // ones when it was made on top of a vector solution, else the raw ones.
-  const bool on_vector = compensator_.has_fit() && compensator_.fit().vector_id != 0 && out.has_vector;
+  // The polynomial applies to the azimuths it was fitted to (and its station
+  // check watches them): the vector-corrected ones when it was made on top of
+  // a vector solution, else the raw ones. Then the rule says which correction
+  // the frame reports (core/correction_rule.hpp).
+  const bool on_vector = fit_applies_on_vector(correction_inputs(out.has_vector, CorrectionSite::live_frame));
   const FitStatus before = compensator_.status();
   out.correction = compensator_.correct(on_vector ? out.vector_survey : out.survey);
   if (before == FitStatus::active && compensator_.status() == FitStatus::stale) reference_.station_left();
-  if (on_vector) {
-    out.model = CorrectionModel::vector_polynomial;
-    if (out.correction.stale) {
-      // Away from the fit's station only the vector model carries.
-      out.model = CorrectionModel::vector;
-      out.correction.delta_deg = 0.0;
-      out.correction.azimuth_deg = out.vector_survey.azimuth_deg;
-    }
-  } else if (config_.reference_mode == ReferenceMode::vector && out.has_vector) {
-    out.model = CorrectionModel::vector;
+  out.model = choose_correction(correction_inputs(out.has_vector, CorrectionSite::live_frame)).model;
+  if (out.model == CorrectionModel::vector) {
     out.correction.delta_deg = 0.0;
     out.correction.azimuth_deg = out.vector_survey.azimuth_deg;
-  } else if (out.correction.has_fit) {
-    out.model = CorrectionModel::polynomial;
   }
 
   out.sweep_event = collector_.add(out.survey, frame.mono_ns);

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/compensator.hpp"
+#include "core/correction_rule.hpp"
 #include "core/fit_status.hpp"
 #include "core/frame.hpp"
 #include "core/reference_azimuth.hpp"
@@ -134,6 +135,7 @@ class FrameProcessor {
   FitEvent install_fit(const Frame& frame, const Sweep& sweep, std::uint64_t basis_id) noexcept;
   void take_station_survey(const AveragedFrame& a) noexcept;
   VectorEvent solve_vector(const Frame& frame) noexcept;
+  CorrectionInputs correction_inputs(bool vector_in_force, CorrectionSite site) const noexcept;
 
   ProcessorConfig config_;
   Compensator compensator_;
