@@ -4,16 +4,21 @@ add_executable(daemon_unit_tests
   display_server_test.cpp
   display_protocol_test.cpp
   fit_state_test.cpp
-  spsc_ring_test.cpp
   daemon_config_test.cpp
   resolved_config_test.cpp
   wits_record_test.cpp
-  snapshot_test.cpp
   station_survey_output_test.cpp
   survey_store_test.cpp
 )
 target_link_libraries(daemon_unit_tests PRIVATE mwdd_lib mwdctl_lib mwd_test_support GTest::gtest_main)
 gtest_discover_tests(daemon_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The pipeline's threads and what they share: the SPSC ring, the snapshot's
+# seqlock, the pipeline itself. Also run under ThreadSanitizer (label tsan:
+# the tsan preset builds and runs only this).
+add_executable(daemon_thread_tests spsc_ring_test.cpp snapshot_test.cpp pipeline_test.cpp)
+target_link_libraries(daemon_thread_tests PRIVATE mwdd_lib GTest::gtest_main)
+gtest_discover_tests(daemon_thread_tests TEST_PREFIX "daemon." PROPERTIES LABELS "unit;tsan" DISCOVERY_TIMEOUT 60)
 
 mwd_add_fuzzer(fuzz_display_command SOURCES fuzz_display_command.cpp LIBS mwdd_lib)
 mwd_add_fuzzer(fuzz_fit_state SOURCES fuzz_fit_state.cpp LIBS mwdd_lib)
