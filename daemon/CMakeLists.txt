@@ -8,7 +8,6 @@ add_subdirectory(plc)    # mwdd_plc, on the base
 add_subdirectory(wits)   # mwdd_wits, on the base
 
 add_library(mwdd_lib STATIC
-  json_writer.cpp
   display_protocol.cpp
   display_command.cpp
   fit_state.cpp
@@ -31,7 +30,7 @@ mwd_export_headers(mwdd_lib HEADERS recorder_status.hpp spsc_ring.hpp)
 target_compile_definitions(mwdd_lib PUBLIC MWD_RELEASE="${PROJECT_VERSION}")
 target_link_libraries(mwdd_lib PUBLIC mwd_daemon_base mwdd_plc mwdd_wits mwd::core mwd_tool_link mwd_sim_link mwd_can_link mwd_rtu_link
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::libsystemd Threads::Threads
-                      mwd_geo mwd_wmm_embedded mwd_survey_log mwd_record mwd_replay_link)
+                      mwd_geo mwd_wmm_embedded mwd_survey_log mwd_record mwd_replay_link mwd_text)
 
 add_executable(mwdd main.cpp)
 target_link_libraries(mwdd PRIVATE mwdd_lib)

@@ -19,7 +19,6 @@
 #include "daemon/base/event_loop.hpp"
 #include "daemon/fit_state.hpp"
 #include "daemon/recorder.hpp"
-#include "daemon/json_writer.hpp"
 #include "daemon/base/log.hpp"
 #include "daemon/plc/plc_server.hpp"
 #include "daemon/state_directory.hpp"
@@ -29,6 +28,7 @@
 #include "drivers/clock.hpp"
 #include "drivers/can/can_link.hpp"
 #include "drivers/modbus/rtu_link.hpp"
+#include "text/json_writer.hpp"
 
 namespace mwd::daemon {
 
@@ -43,7 +43,7 @@ std::string format_error_line(std::string_view message) {
 
 std::string reply_line(const char* cls, const char* key, double value, const char* note) {
   char buf[256];
-  JsonWriter w(buf, sizeof buf);
+  text::JsonWriter w(buf, sizeof buf);
   w.begin().field("class", cls).field(key, value, 3);
   if (note) w.field("note", note);
   w.end();

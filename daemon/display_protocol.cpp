@@ -3,9 +3,11 @@
 #include <cstring>
 #include <ctime>
 
-#include "daemon/json_writer.hpp"
+#include "text/json_writer.hpp"
 
 namespace mwd::daemon {
+
+using text::JsonWriter;
 
 std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept {
   // gmtime_r is the slow part; the date and time of day change once a second.

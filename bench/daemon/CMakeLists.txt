@@ -5,5 +5,5 @@ target_link_libraries(wakeup_floor PRIVATE Threads::Threads)
 # The benchmark's display client: reads the socket far faster than Python can.
 add_executable(display_reader display_reader.cpp)
 # JsonWriter's fast number path against std::to_chars (byte-identical output).
-add_executable(json_number_check json_number_check.cpp ${PROJECT_SOURCE_DIR}/daemon/json_writer.cpp)
-target_include_directories(json_number_check PRIVATE ${PROJECT_SOURCE_DIR})
+add_executable(json_number_check json_number_check.cpp)
+target_link_libraries(json_number_check PRIVATE mwd_text)

@@ -4,14 +4,14 @@
 // every precision 0..9, and special cases. Prints the count of differences;
 // exit status 1 if any.
 //   usage: json_number_check [millions of values, default 30]
-#include "daemon/json_writer.hpp"
+#include "text/json_writer.hpp"
 
 #include <cmath>
 #include <cstdlib>
 #include <random>
 #include <cstdio>
 #include <string>
-using namespace mwd::daemon;
+using namespace mwd::text;
 static std::string ref(double v, int d) {
   if (!std::isfinite(v)) return "null";
   if (v == 0.0) v = 0.0;

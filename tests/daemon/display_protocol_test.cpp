@@ -4,13 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "daemon/json_writer.hpp"
+#include "text/json_writer.hpp"
 #include "tests/support/synthetic_tool.hpp"
 
 namespace mwd::daemon {
 namespace {
 
 using nlohmann::json;
+using text::JsonWriter;
 
 TEST(DisplayProtocol, SurveyLineIsOneJsonObjectWithTheDocumentedFields) {
   ProcessorConfig cfg;

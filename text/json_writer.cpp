@@ -1,6 +1,6 @@
-#include "daemon/json_writer.hpp"
+#include "text/json_writer.hpp"
 
-namespace mwd::daemon {
+namespace mwd::text {
 
 JsonWriter& JsonWriter::field(std::string_view key, std::uint64_t v) noexcept {
   name(key);
@@ -118,4 +118,4 @@ void JsonWriter::string(std::string_view s) noexcept {
   put('"');
 }
 
-}  // namespace mwd::daemon
+}  // namespace mwd::text

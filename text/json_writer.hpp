@@ -10,7 +10,7 @@
 #include <cstring>
 #include <string_view>
 
-namespace mwd::daemon {
+namespace mwd::text {
 
 class JsonWriter {
  public:
@@ -70,4 +70,4 @@ class JsonWriter {
   bool ok_ = true;
 };
 
-}  // namespace mwd::daemon
+}  // namespace mwd::text
