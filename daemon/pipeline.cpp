@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -169,9 +170,13 @@ void Pipeline::acquisition_loop() noexcept {
       std::lock_guard lock(link_mutex_);
       link_counters_ = c;
       if (s != link_state_) {
-        log::limited(s == drivers::LinkState::up ? log::Level::notice : log::Level::warning, "link-state",
-                     std::string("tool link ") + link_description_ + ": " + drivers::to_string(s) +
-                         (e.empty() ? "" : " (" + e + ")"));
+        log::limited_format(s == drivers::LinkState::up ? log::Level::notice : log::Level::warning, "link-state",
+                            [&](char* buf, std::size_t cap) noexcept {
+                              const int len = std::snprintf(buf, cap, "tool link %s: %s%s%s%s",
+                                                            link_description_.c_str(), drivers::to_string(s),
+                                                            e.empty() ? "" : " (", e.c_str(), e.empty() ? "" : ")");
+                              return len > 0 ? static_cast<std::size_t>(len) : std::size_t{0};
+                            });
       }
       if (s != link_state_ && recorder_) {
         record::Record ev;
@@ -220,8 +225,11 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
   const std::uint64_t frames = processed_.fetch_add(1, std::memory_order_relaxed) + 1;
   if (!p.survey.ok()) {
     bad_surveys_.fetch_add(1, std::memory_order_relaxed);
-    log::limited(log::Level::warning, "bad-frame",
-                 std::string("frame ") + std::to_string(raw.seq) + " rejected: " + to_string(p.survey.status));
+    log::limited_format(log::Level::warning, "bad-frame", [&](char* buf, std::size_t cap) noexcept {
+      const int n = std::snprintf(buf, cap, "frame %llu rejected: %s", static_cast<unsigned long long>(raw.seq),
+                                  to_string(p.survey.status));
+      return n > 0 ? static_cast<std::size_t>(n) : std::size_t{0};
+    });
   }
   const FrameProcessor& processor = stage_.processor();
   if (p.fit_event == FitEvent::installed) {
