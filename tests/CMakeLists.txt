@@ -31,6 +31,7 @@ set_tests_properties(layers.includes layers.defined_once PROPERTIES LABELS unit 
 # integration/, regress/, package/ and web_browser/ run the programs whole.
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(text)
 add_subdirectory(tools/mwdctl)
 add_subdirectory(tools/mwd-sim)
 add_subdirectory(drivers/can)

@@ -4,8 +4,10 @@
 // every precision 0..9, and special cases. Prints the count of differences;
 // exit status 1 if any.
 //   usage: json_number_check [millions of values, default 30]
+#include "text/json_number.hpp"
 #include "text/json_writer.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -14,13 +16,10 @@
 using namespace mwd::text;
 static std::string ref(double v, int d) {
   if (!std::isfinite(v)) return "null";
-  if (v == 0.0) v = 0.0;
-  char tmp[64];  // as JsonWriter: a value too long for it is null
+  char tmp[kJsonNumberMax];
   auto r = std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::fixed, d);
   if (r.ec != std::errc{}) return "{\"x\":null}";
-  std::string_view s(tmp, r.ptr - tmp);
-  if (s.front() == '-' && s.find_first_not_of("-0.") == std::string_view::npos) s.remove_prefix(1);
-  return "{\"x\":" + std::string(s) + "}";
+  return "{\"x\":" + std::string(drop_sign_of_rounded_zero({tmp, static_cast<std::size_t>(r.ptr - tmp)})) + "}";
 }
 static std::string got(double v, int d) {
   char b[512]; JsonWriter w(b, sizeof b); w.begin().field("x", v, d).end(); return std::string(b, w.size());

@@ -4,14 +4,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "text/json_writer.hpp"
 #include "tests/support/synthetic_tool.hpp"
 
 namespace mwd::daemon {
 namespace {
 
 using nlohmann::json;
-using text::JsonWriter;
 
 TEST(DisplayProtocol, SurveyLineIsOneJsonObjectWithTheDocumentedFields) {
   ProcessorConfig cfg;
@@ -113,20 +111,6 @@ TEST(DisplayProtocol, TimeIsUtcIso8601WithMicroseconds) {
   EXPECT_STREQ(buf, "2025-12-06T05:46:40.123456Z");
   format_utc(-1'000, buf);  // just before the epoch
   EXPECT_STREQ(buf, "1969-12-31T23:59:59.999999Z");
-}
-
-TEST(JsonWriter, EscapesAndReportsOverflow) {
-  char buf[64];
-  JsonWriter w(buf, sizeof buf);
-  w.begin().field("s", std::string_view("a\"b\\c\n")).field("x", -0.00001, 3).end();
-  const std::size_t n = w.finish_line();
-  const json j = json::parse(std::string_view(buf, n));
-  EXPECT_EQ(j["s"], "a\"b\\c\n");
-  EXPECT_EQ(std::string_view(buf, n).find("-0"), std::string_view::npos);
-  char tiny[8];
-  JsonWriter t(tiny, sizeof tiny);
-  t.begin().field("long_key", 1).end();
-  EXPECT_EQ(t.finish_line(), 0u);
 }
 
 TEST(DisplayProtocol, StatusAndErrorLinesParse) {
