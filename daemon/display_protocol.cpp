@@ -1,41 +1,23 @@
 #include "daemon/display_protocol.hpp"
 
 #include <cstring>
-#include <ctime>
 
 #include "text/json_writer.hpp"
+#include "text/utc_time.hpp"
 
 namespace mwd::daemon {
 
 using text::JsonWriter;
 
-std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept {
-  // gmtime_r is the slow part; the date and time of day change once a second.
-  thread_local std::int64_t cached_s = -1;
-  thread_local char cached[20];
-  std::int64_t s = utc_ns / 1'000'000'000;
-  std::int64_t us = (utc_ns % 1'000'000'000) / 1'000;
-  if (us < 0) {
-    us += 1'000'000;
-    --s;
-  }
-  if (s != cached_s) {
-    const std::time_t t = static_cast<std::time_t>(s);
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    std::strftime(cached, sizeof cached, "%Y-%m-%dT%H:%M:%S", &tm);
-    cached_s = s;
-  }
-  std::memcpy(buf, cached, 19);
-  buf[19] = '.';
-  for (int i = 25; i >= 20; --i) {
-    buf[i] = static_cast<char>('0' + us % 10);
-    us /= 10;
-  }
-  buf[26] = 'Z';
-  buf[27] = '\0';
-  return kUtcTextLength;
+namespace {
+
+// Every line's "time": UTC with microseconds.
+void time_field(JsonWriter& w, std::int64_t utc_ns) noexcept {
+  char time[text::kUtcTextMax];
+  w.field("time", std::string_view(time, text::format_utc_time(utc_ns, text::UtcForm::iso_micro, time)));
 }
+
+}  // namespace
 
 std::size_t format_version(char* buf, std::size_t cap, std::string_view release) {
   JsonWriter w(buf, cap);
@@ -45,10 +27,10 @@ std::size_t format_version(char* buf, std::size_t cap, std::string_view release)
 }
 
 std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* buf, std::size_t cap) noexcept {
-  char time[kUtcTextLength + 1];
-  format_utc(p.frame.utc_ns, time);
   JsonWriter w(buf, cap);
-  w.begin().field("class", "SURVEY").field("time", std::string_view(time, kUtcTextLength)).field("seq", p.frame.seq);
+  w.begin().field("class", "SURVEY");
+  time_field(w, p.frame.utc_ns);
+  w.field("seq", p.frame.seq);
   const Survey& s = p.survey;
   w.field("valid", s.ok());
   if (!s.ok()) {
@@ -102,10 +84,9 @@ std::size_t format_fit(const FrameProcessor& proc, FitEvent event, std::int64_t 
                                            "a4", "b4", "a5", "b5", "a6", "b6"};
   const SweepFit& sf = proc.last_sweep_fit();
   const Sweep& sweep = proc.last_sweep();
-  char time[kUtcTextLength + 1];
-  format_utc(utc_ns, time);
   JsonWriter w(buf, cap);
-  w.begin().field("class", "FIT").field("time", std::string_view(time, kUtcTextLength));
+  w.begin().field("class", "FIT");
+  time_field(w, utc_ns);
   w.field("accepted", event == FitEvent::installed);
   if (event != FitEvent::installed) {
     w.field("reason", event == FitEvent::refused_fit ? to_string(sf.fit.status) : to_string(event));
@@ -140,10 +121,9 @@ std::size_t format_vector(const FrameProcessor& proc, VectorEvent event, std::in
   const VectorTracker* v = proc.vector();
   if (v == nullptr) return 0;
   const VectorFit& fit = v->last_fit();
-  char time[kUtcTextLength + 1];
-  format_utc(utc_ns, time);
   JsonWriter w(buf, cap);
-  w.begin().field("class", "VECTOR").field("time", std::string_view(time, kUtcTextLength));
+  w.begin().field("class", "VECTOR");
+  time_field(w, utc_ns);
   w.field("event", to_string(event)).field("accepted", event == VectorEvent::installed);
   if (event != VectorEvent::installed) w.field("reason", v->last_reason());
   if (fit.ok()) {
@@ -180,10 +160,10 @@ std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std
 }
 
 std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noexcept {
-  char time[kUtcTextLength + 1];
-  format_utc(s.utc_ns, time);
   JsonWriter w(buf, cap);
-  w.begin().field("class", "STATUS").field("time", std::string_view(time, kUtcTextLength)).field("uptime_s", s.uptime_s, 1);
+  w.begin().field("class", "STATUS");
+  time_field(w, s.utc_ns);
+  w.field("uptime_s", s.uptime_s, 1);
   w.object("link").field("state", to_string(s.link_state)).field("device", s.link_description)
       .field("error", s.link_error).field("frames", s.link.frames).field("polls", s.link.polls)
       .field("timeouts", s.link.timeouts).field("crc_errors", s.link.crc_errors)

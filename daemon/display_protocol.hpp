@@ -80,8 +80,4 @@ std::size_t format_error(std::string_view message, std::string_view detail, char
 // its last member. Returns the new length (len unchanged when it does not fit).
 std::size_t mark_replay(char* line, std::size_t len, std::size_t cap) noexcept;
 
-// "2026-12-14T04:05:06.789123Z" (UTC, microseconds); buf needs kUtcTextLength + 1 bytes.
-inline constexpr std::size_t kUtcTextLength = 27;
-std::size_t format_utc(std::int64_t utc_ns, char* buf) noexcept;
-
 }  // namespace mwd::daemon

@@ -16,6 +16,7 @@
 #include "drivers/clock.hpp"
 #include "record/block_codec.hpp"
 #include "record/recording_header.hpp"
+#include "text/utc_time.hpp"
 
 namespace mwd::daemon {
 
@@ -28,15 +29,6 @@ std::string random_run_id() {
   std::random_device rd;
   char buf[17];
   std::snprintf(buf, sizeof buf, "%08x%08x", rd(), rd());
-  return buf;
-}
-
-std::string utc_stamp(std::int64_t utc_ns) {
-  const time_t t = static_cast<time_t>(utc_ns / 1'000'000'000);
-  tm parts{};
-  gmtime_r(&t, &parts);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &parts);
   return buf;
 }
 
@@ -201,7 +193,8 @@ bool Recorder::ensure_file(std::int64_t now_mono_ns, std::string& error) {
   const std::int64_t utc = clock_ns(CLOCK_REALTIME);
   char index[16];
   std::snprintf(index, sizeof index, "%04u", static_cast<unsigned>(file_index_ % 10000));
-  const std::string path = directory_ + "/" + utc_stamp(utc) + "-" + run_id_ + "-" + index + record::kFileSuffix;
+  const std::string path = directory_ + "/" + text::utc_time_text(utc, text::UtcForm::compact_seconds) + "-" + run_id_ +
+                           "-" + index + record::kFileSuffix;
   if (!file_.create(path, header_json(utc), error)) return false;
   ++file_index_;  // every file of the run has its own index; 0 is the run's first
   file_opened_mono_ns_ = now_mono_ns;

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "survey_log/survey_record.hpp"
+#include "text/utc_time.hpp"
 
 namespace mwd::survey_log {
 
@@ -59,7 +60,8 @@ void write_surveys_csv(std::ostream& out, const std::vector<StationSurvey>& surv
     add_failed(s.qc.gravity, "gravity");
     add_failed(s.qc.field, "field");
     add_failed(s.qc.dip, "dip");
-    out << s.id << ',' << format_utc_iso8601_ms(s.utc_ns) << ',' << s.utc_ns << ',' << to_string(s.trigger) << ','
+    out << s.id << ',' << text::utc_time_text(s.utc_ns, text::UtcForm::iso_milli) << ',' << s.utc_ns << ','
+        << to_string(s.trigger) << ','
         << fixed(s.md_m, 3) << ',' << s.frames << ',' << fixed(s.g.x(), 6) << ',' << fixed(s.g.y(), 6) << ','
         << fixed(s.g.z(), 6) << ',' << fixed(s.h.x(), 2) << ',' << fixed(s.h.y(), 2) << ',' << fixed(s.h.z(), 2)
         << ',' << fixed(s.inclination_deg, 4) << ',' << (s.azimuth_defined ? 1 : 0) << ','

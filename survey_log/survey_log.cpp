@@ -8,21 +8,20 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <ctime>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
 
 #include "survey_log/survey_log_header.hpp"
 #include "survey_log/survey_record.hpp"
+#include "text/errno_text.hpp"
+#include "text/utc_time.hpp"
 
 namespace mwd::survey_log {
 
 namespace {
 
-std::string errno_text(const std::string& what, const std::string& path, int err) {
-  return what + " " + path + ": " + std::strerror(err);
-}
+using text::errno_text;
 
 [[noreturn]] void throw_errno(const std::string& what, const std::string& path) {
   throw std::runtime_error(errno_text(what, path, errno));
@@ -83,11 +82,8 @@ void sync_directory(const std::string& dir) {
 std::string utc_stamp_now() {
   timespec ts{};
   ::clock_gettime(CLOCK_REALTIME, &ts);
-  tm t{};
-  ::gmtime_r(&ts.tv_sec, &t);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &t);
-  return buf;
+  return text::utc_time_text(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec,
+                             text::UtcForm::compact_seconds);
 }
 
 // Copies the torn bytes to PATH.torn-<UTC>[-N], synced, and returns its name.
@@ -312,7 +308,7 @@ bool SurveyLog::roll_back(std::uint64_t to, std::string& error) noexcept {
   const int e = errno;
   dirty_tail_ = true;
   try {
-    error += std::string("; could not take back the partial line (") + std::strerror(e) + ")";
+    error += std::string("; could not take back the partial line (") + errno_text(e) + ")";
   } catch (...) {
   }
   return false;

@@ -8,7 +8,7 @@
 
 #include "survey_log/checked_line.hpp"
 #include "survey_log/log_id.hpp"
-#include "survey_log/survey_record.hpp"
+#include "text/utc_time.hpp"
 
 namespace mwd::survey_log {
 
@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::string_view kHeaderStart = "{\"format\":\"mwdd-survey-log\"";
 
-// 2026-07-02T05:00:00.000Z: the shape format_utc_iso8601_ms writes.
+// 2026-07-02T05:00:00.000Z: the shape of text::UtcForm::iso_milli.
 bool is_utc_ms(std::string_view t) {
   constexpr std::string_view kShape = "dddd-dd-ddTdd:dd:dd.dddZ";
   if (t.size() != kShape.size()) return false;
@@ -75,7 +75,8 @@ bool new_survey_log_header(SurveyLogHeader& h, std::string& error) {
   if (!make_log_id(h.log_id, error)) return false;
   timespec ts{};
   ::clock_gettime(CLOCK_REALTIME, &ts);
-  h.created_utc = format_utc_iso8601_ms(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec);
+  h.created_utc = text::utc_time_text(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec,
+                                       text::UtcForm::iso_milli);
   return true;
 }
 

@@ -1,7 +1,6 @@
 #include "survey_log/survey_record.hpp"
 
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -9,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "survey_log/checked_line.hpp"
+#include "text/utc_time.hpp"
 
 namespace mwd::survey_log {
 
@@ -254,37 +254,6 @@ SurveyLineParse parse_checked(std::string_view line) {
 
 }  // namespace
 
-namespace {
-
-// Writes the 24 characters and a NUL into buf (no allocation: append() runs
-// on the daemon's I/O path).
-void write_utc(std::int64_t utc_ns, char (&buf)[32]) {
-  // Integer floor divisions: std::chrono::floor<days> on a nanosecond
-  // time_point would overflow near the ends of the int64 range.
-  constexpr std::int64_t kMsPerDay = 86'400'000;
-  std::int64_t ms = utc_ns / 1'000'000;
-  if (utc_ns % 1'000'000 < 0) --ms;
-  std::int64_t day = ms / kMsPerDay;
-  std::int64_t ms_of_day = ms % kMsPerDay;
-  if (ms_of_day < 0) {
-    ms_of_day += kMsPerDay;
-    --day;
-  }
-  const std::chrono::year_month_day ymd{std::chrono::sys_days{std::chrono::days{day}}};
-  const int ms_in_day = static_cast<int>(ms_of_day);
-  std::snprintf(buf, sizeof buf, "%04d-%02u-%02uT%02d:%02d:%02d.%03dZ", static_cast<int>(ymd.year()),
-                static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()), ms_in_day / 3'600'000,
-                ms_in_day / 60'000 % 60, ms_in_day / 1000 % 60, ms_in_day % 1000);
-}
-
-}  // namespace
-
-std::string format_utc_iso8601_ms(std::int64_t utc_ns) {
-  char buf[32];
-  write_utc(utc_ns, buf);
-  return buf;
-}
-
 void append_survey_json_line(const StationSurvey& s, std::string& out) {
   const std::size_t start = out.size();
   out += "{\"format\":\"";
@@ -294,9 +263,8 @@ void append_survey_json_line(const StationSurvey& s, std::string& out) {
   out += ",\"id\":";
   put_int(out, s.id);
   out += ",\"utc\":\"";
-  char utc[32];
-  write_utc(s.utc_ns, utc);
-  out += utc;
+  char utc[text::kUtcTextMax];
+  out.append(utc, text::format_utc_time(s.utc_ns, text::UtcForm::iso_milli, utc));
   out += "\",\"utc_ns\":";
   put_int(out, s.utc_ns);
   out += ",\"trigger\":\"";

@@ -8,7 +8,8 @@
 // surveys.jsonl of format version 2 the records follow the log's header
 // line (survey_log_header.hpp); the records themselves are unchanged. Numbers are written with
 // fixed decimals: angles 1e-4 deg, magnetic values 0.01 nT, gravity 1e-6 g,
-// depth 1 mm. A non-finite number is written as null and read back as NaN
+// depth 1 mm; "utc" is utc_ns as text (text/utc_time.hpp, milliseconds,
+// floored). A non-finite number is written as null and read back as NaN
 // (md_m and azimuth_vector_deg are NaN when unknown).
 #pragma once
 
@@ -36,8 +37,5 @@ struct SurveyLineParse {
 // Accepts the line with or without its trailing '\n'. Checks the CRC first,
 // then the JSON and every field; never throws.
 SurveyLineParse parse_survey_line(std::string_view line) noexcept;
-
-// 2026-07-02T14:03:21.123Z (milliseconds truncated toward the past).
-std::string format_utc_iso8601_ms(std::int64_t utc_ns);
 
 }  // namespace mwd::survey_log

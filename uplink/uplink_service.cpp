@@ -14,7 +14,7 @@
 #include "daemon/base/log.hpp"
 #include "drivers/clock.hpp"
 #include "survey_log/log_id.hpp"
-#include "survey_log/survey_record.hpp"
+#include "text/utc_time.hpp"
 
 namespace mwd::uplink {
 
@@ -30,7 +30,7 @@ constexpr double kRefetchIntervalS = 30.0;     // ask for surveys now and then e
 constexpr double kLinkIntervalS = 10.0;        // the backlog in `link`, at most this often
 constexpr double kLatestIntervalS = 1.0;       // survey/latest while a backlog drains
 
-std::string utc_now() { return survey_log::format_utc_iso8601_ms(realtime_ns()); }
+std::string utc_now() { return text::utc_time_text(realtime_ns(), text::UtcForm::iso_milli); }
 
 std::string_view member_text(std::string_view line, std::string_view key);
 

@@ -35,7 +35,7 @@ TEST(DisplayProtocol, SurveyLineIsOneJsonObjectWithTheDocumentedFields) {
   EXPECT_TRUE(j["fit_id"].is_null());
   EXPECT_EQ(j["flags"]["no_fit"], true);
   EXPECT_EQ(j["flags"]["fit_stale"], false);
-  EXPECT_EQ(j["time"].get<std::string>().size(), kUtcTextLength);
+  EXPECT_EQ(j["time"].get<std::string>().size(), 27u);  // 2026-12-14T04:05:06.789123Z
 }
 
 // With a reference field and a vector solution: the vector azimuth, the
@@ -103,14 +103,6 @@ TEST(DisplayProtocol, InvalidFrameSaysWhy) {
   const json j = json::parse(std::string_view(buf, format_survey(p, 0, buf, sizeof buf)));
   EXPECT_EQ(j["valid"], false);
   EXPECT_EQ(j["reason"], "accelerometer vector is zero");
-}
-
-TEST(DisplayProtocol, TimeIsUtcIso8601WithMicroseconds) {
-  char buf[kUtcTextLength + 1];
-  EXPECT_EQ(format_utc(1'765'000'000'123'456'789, buf), kUtcTextLength);
-  EXPECT_STREQ(buf, "2025-12-06T05:46:40.123456Z");
-  format_utc(-1'000, buf);  // just before the epoch
-  EXPECT_STREQ(buf, "1969-12-31T23:59:59.999999Z");
 }
 
 TEST(DisplayProtocol, StatusAndErrorLinesParse) {

@@ -249,13 +249,12 @@ TEST(SurveyRecord, RejectsValidlySignedLinesThatAreNotSurveys) {
   }
 }
 
-TEST(SurveyRecord, UtcIsIso8601WithMilliseconds) {
-  EXPECT_EQ(format_utc_iso8601_ms(0), "1970-01-01T00:00:00.000Z");
-  EXPECT_EQ(format_utc_iso8601_ms(-1), "1969-12-31T23:59:59.999Z");
-  EXPECT_EQ(format_utc_iso8601_ms(951'782'400'999'999'999), "2000-02-29T00:00:00.999Z");
-  EXPECT_EQ(format_utc_iso8601_ms(testing::kSampleBaseUtcNs), "2026-07-02T05:46:40.123Z");
-  EXPECT_EQ(format_utc_iso8601_ms(std::numeric_limits<std::int64_t>::max()), "2262-04-11T23:47:16.854Z");
-  EXPECT_EQ(format_utc_iso8601_ms(std::numeric_limits<std::int64_t>::min()), "1677-09-21T00:12:43.145Z");
+TEST(SurveyRecord, UtcIsTheTimeInMilliseconds) {
+  StationSurvey s = testing::sample_survey(1);
+  s.utc_ns = -1;
+  EXPECT_NE(survey_to_json_line(s).find("\"utc\":\"1969-12-31T23:59:59.999Z\",\"utc_ns\":-1,"), std::string::npos);
+  s.utc_ns = std::numeric_limits<std::int64_t>::max();
+  EXPECT_NE(survey_to_json_line(s).find("\"utc\":\"2262-04-11T23:47:16.854Z\""), std::string::npos);
 }
 
 }  // namespace

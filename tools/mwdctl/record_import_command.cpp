@@ -25,13 +25,13 @@
 
 #include "daemon/base/config_reader.hpp"
 #include "daemon/daemon_config.hpp"
-#include "daemon/display_protocol.hpp"
 #include "drivers/can/can_codec.hpp"
 #include "drivers/can/can_frame.hpp"
 #include "drivers/can/sample_pairer.hpp"
 #include "record/block_codec.hpp"
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
+#include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 
 #ifndef MWD_RELEASE
@@ -185,11 +185,6 @@ std::optional<std::int64_t> parse_utc(std::string_view t) {
   if (!date.ok() || h > 23 || mi > 59 || s > 60) return std::nullopt;
   const auto days = static_cast<std::int64_t>(std::chrono::sys_days(date).time_since_epoch().count());
   return (days * 86400 + h * 3600 + mi * 60 + s) * kNsPerS + frac;
-}
-
-std::string utc_text(std::int64_t utc_ns) {
-  char buf[daemon::kUtcTextLength + 1];
-  return std::string(buf, daemon::format_utc(utc_ns, buf));
 }
 
 std::string hex_id(std::uint32_t id) {
@@ -680,7 +675,9 @@ void import_csv(const Options& o, std::int64_t start_ns, std::istream& in, Recor
       t_ns = start_ns + static_cast<std::int64_t>(std::llround(static_cast<double>(row) * 1e9 / *o.rate_hz));
     }
     if (last_ns && t_ns < *last_ns) {
-      bad_rows.report(where, "time " + utc_text(t_ns) + " goes back from the previous row's " + utc_text(*last_ns));
+      bad_rows.report(where, "time " + text::utc_time_text(t_ns, text::UtcForm::iso_micro) +
+                                 " goes back from the previous row's " +
+                                 text::utc_time_text(*last_ns, text::UtcForm::iso_micro));
       continue;
     }
     last_ns = t_ns;
@@ -837,7 +834,9 @@ int run_import(const Options& o, std::ostream& err) {
              "clock); a frame's time is that of its first half. created_utc_ns is the first frame's time.";
     } else {
       std::string times;
-      if (o.rate_hz) times = "data row i at " + utc_text(start_ns) + " + i / " + number_text(*o.rate_hz) + " Hz";
+      if (o.rate_hz)
+        times = "data row i at " + text::utc_time_text(start_ns, text::UtcForm::iso_micro) + " + i / " +
+                number_text(*o.rate_hz) + " Hz";
       else times = "from the CSV's time column";
       link = "csv " + o.input;
       note = "mwdctl record-import of the " + kind_text + " " + o.input + " (columns " + layout_text + "; g " +

@@ -26,6 +26,7 @@
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
 #include "survey_log/survey_listing.hpp"
+#include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/surveys_command.hpp"
 
@@ -127,11 +128,6 @@ std::optional<std::int64_t> parse_utc(std::string_view t) {
   if (!date.ok() || h < 0 || h > 23 || mi < 0 || mi > 59 || !(s >= 0 && s < 61)) return std::nullopt;
   const std::int64_t days = std::chrono::sys_days(date).time_since_epoch().count();
   return (days * 86400 + h * 3600 + mi * 60) * 1'000'000'000LL + static_cast<std::int64_t>(std::llround(s * 1e9));
-}
-
-std::string utc_text(std::int64_t utc_ns) {
-  char buf[daemon::kUtcTextLength + 1];
-  return std::string(buf, daemon::format_utc(utc_ns, buf));
 }
 
 double decimal_year_of(std::int64_t utc_ns) {
@@ -250,8 +246,10 @@ class RunReplay {
     o << "run " << header_.run << " (" << header_.source << ", mwdd " << header_.release << "), link: " << header_.link
       << "\n";
     if (s.frames) {
-      std::snprintf(buf, sizeof buf, "  span: %s to %s (%.1f s)\n", utc_text(s.first_utc_ns).c_str(),
-                    utc_text(s.last_utc_ns).c_str(), static_cast<double>(s.last_utc_ns - s.first_utc_ns) * 1e-9);
+      std::snprintf(buf, sizeof buf, "  span: %s to %s (%.1f s)\n",
+                    text::utc_time_text(s.first_utc_ns, text::UtcForm::iso_micro).c_str(),
+                    text::utc_time_text(s.last_utc_ns, text::UtcForm::iso_micro).c_str(),
+                    static_cast<double>(s.last_utc_ns - s.first_utc_ns) * 1e-9);
       o << buf;
     }
     o << "  frames: " << s.frames << ", rejected " << s.bad_frames << ", gaps " << s.gaps << " (" << s.frames_missing
@@ -277,7 +275,7 @@ class RunReplay {
       const daemon::ReplayStation& st = s.stations[i];
       std::snprintf(buf, sizeof buf,
                     "    station %zu: from %s, inc %.2f, %llu sweeps, azimuth spread raw %.2f deg, corrected %.2f deg (%s)\n",
-                    i + 1, utc_text(st.first_utc_ns).c_str(), st.inclination_deg,
+                    i + 1, text::utc_time_text(st.first_utc_ns, text::UtcForm::iso_micro).c_str(), st.inclination_deg,
                     static_cast<unsigned long long>(st.sweeps), st.raw_spread_deg, st.corrected_spread_deg,
                     to_string(st.model));
       o << buf;

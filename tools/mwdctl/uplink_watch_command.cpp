@@ -14,12 +14,12 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <ostream>
 
+#include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 
 namespace mwd::tools {
@@ -488,13 +488,9 @@ double utc_now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// t in seconds since the epoch, shown to the second.
 std::string utc_text(double t) {
-  const auto s = static_cast<std::time_t>(t);
-  std::tm tm{};
-  gmtime_r(&s, &tm);
-  char b[32];
-  std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%SZ", &tm);
-  return b;
+  return text::utc_time_text(static_cast<std::int64_t>(t) * 1'000'000'000, text::UtcForm::spaced_seconds);
 }
 
 std::string seconds_text(double s) {
