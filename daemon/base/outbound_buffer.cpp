@@ -1,8 +1,8 @@
 #include "daemon/base/outbound_buffer.hpp"
 
-#include <sys/socket.h>
-
 #include <cerrno>
+
+#include "daemon/base/send_pending.hpp"
 
 namespace mwd::daemon {
 
@@ -34,22 +34,18 @@ EnqueueStatus OutboundBuffer::enqueue(std::string_view bytes) noexcept {
 
 SendOutcome OutboundBuffer::send_queued(int fd) noexcept {
   SendOutcome outcome;
-  while (sent_ < bytes_.size()) {
-    const ssize_t n = ::send(fd, bytes_.data() + sent_, bytes_.size() - sent_, MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (n > 0) {
-      sent_ += static_cast<std::size_t>(n);
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+  switch (send_pending(fd, bytes_, sent_)) {
+    case SendResult::would_block:
       outcome.status = SendStatus::would_block;
       outcome.interest_changed = !wants_writable_;
       wants_writable_ = true;
       return outcome;
-    }
-    outcome.status = SendStatus::peer_gone;
-    outcome.error = n < 0 ? errno : EPIPE;  // send() of a non-empty buffer returns 0 on no socket we use
-    return outcome;
+    case SendResult::peer_gone:
+      outcome.status = SendStatus::peer_gone;
+      outcome.error = errno != 0 ? errno : EPIPE;  // as the failed send() left it
+      return outcome;
+    case SendResult::done:
+      break;
   }
   bytes_.clear();
   sent_ = 0;

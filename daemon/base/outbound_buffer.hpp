@@ -47,7 +47,7 @@ class OutboundBuffer {
 
   // Queues all of `bytes` or none of them.
   EnqueueStatus enqueue(std::string_view bytes) noexcept;
-  // send(MSG_NOSIGNAL | MSG_DONTWAIT) on `fd` until done, full or broken.
+  // send_pending() (send_pending.hpp) on `fd`: until done, full or broken.
   SendOutcome send_queued(int fd) noexcept;
 
   // Whether `n` more bytes fit under the limit.

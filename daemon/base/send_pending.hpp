@@ -1,6 +1,7 @@
-// Writing a client's queued bytes on a non-blocking socket, shared by the
-// display server and the PLC server: send until done, the kernel buffer is
-// full, or the peer is gone. The caller owns the epoll interest.
+// Writing a client's queued bytes on a non-blocking socket: send until done,
+// the kernel buffer is full, or the peer is gone. The loop under
+// OutboundBuffer::send_queued() (outbound_buffer.hpp), which servers use; the
+// caller owns the epoll interest.
 #pragma once
 
 #include <sys/socket.h>
