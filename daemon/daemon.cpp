@@ -213,40 +213,52 @@ class Daemon {
   // connects now shows the correction in force at once; and the survey log's
   // id (empty: unknown).
   std::string state_line() {
-    auto object = [](const std::string& line) {
-      return line.empty() ? std::string("null") : line.substr(0, line.size() - 1);  // without its newline
+    // A FIT or VECTOR line as it was sent, without its newline; null before the first.
+    const auto line_field = [](text::JsonWriter& w, std::string_view key, std::string_view line) {
+      if (line.empty()) w.null_field(key);
+      else w.raw_field(key, line.substr(0, line.size() - 1));
     };
     char buf[OutputLine::kCapacity];
     const StatusReport s = status();
     const std::size_t n = format_status(s, buf, sizeof buf);
-    return "{\"class\":\"STATE\",\"fit\":" + object(last_fit_line_) + ",\"vector\":" + object(last_vector_line_) +
-           ",\"status\":" + object(std::string(buf, n)) + ",\"settings\":" + display_settings() +
-           ",\"log_id\":\"" + surveys_.log_id() + "\"}\n";
+    std::string out;
+    text::JsonWriter w(out);
+    w.begin().field("class", "STATE");
+    line_field(w, "fit", last_fit_line_);
+    line_field(w, "vector", last_vector_line_);
+    line_field(w, "status", std::string_view(buf, n));
+    w.object("settings");
+    display_settings(w);
+    w.end();
+    w.field("log_id", surveys_.log_id()).end();
+    w.finish_line();
+    return out;
   }
 
   // The settings a display needs to draw what mwdd's lines mean (the
   // toolface switch, the QC limits and the reference field they are checked
   // against, when a value counts as old), so that it needs no mwdd.toml.
-  std::string display_settings() const {
+  void display_settings(text::JsonWriter& w) const {
     const ProcessorConfig& p = config_.pipeline.processor;
-    char buf[768];
-    int n = std::snprintf(buf, sizeof buf,
-                          "{\"toolface_switch_inc_deg\":%.4f,\"azimuth_min_inc_deg\":%.4f,\"data_valid_ms\":%lld,"
-                          "\"qc\":{\"g_reference\":%.6f,\"g_limit\":%.6f,\"b_limit_nt\":%.2f,\"dip_limit_deg\":%.4f},"
-                          "\"declination_deg\":%.4f,\"grid_convergence_deg\":%.4f,\"reference\":",
-                          p.survey.gravity_toolface_min_inclination_deg, p.survey.azimuth_min_inclination_deg,
-                          static_cast<long long>(config_.plc.map.data_valid_ms), p.qc.gravity_reference_g,
-                          p.qc.gravity_tolerance_g, p.qc.field_tolerance_nt, p.qc.dip_tolerance_deg,
-                          p.north.declination_deg, p.north.grid_convergence_deg);
-    std::string out(buf, static_cast<std::size_t>(std::clamp(n, 0, static_cast<int>(sizeof buf) - 1)));
+    w.field("toolface_switch_inc_deg", p.survey.gravity_toolface_min_inclination_deg, 4)
+        .field("azimuth_min_inc_deg", p.survey.azimuth_min_inclination_deg, 4)
+        .field("data_valid_ms", static_cast<std::int64_t>(config_.plc.map.data_valid_ms));
+    w.object("qc")
+        .field("g_reference", p.qc.gravity_reference_g, 6)
+        .field("g_limit", p.qc.gravity_tolerance_g, 6)
+        .field("b_limit_nt", p.qc.field_tolerance_nt, 2)
+        .field("dip_limit_deg", p.qc.dip_tolerance_deg, 4)
+        .end();
+    w.field("declination_deg", p.north.declination_deg, 4)
+        .field("grid_convergence_deg", p.north.grid_convergence_deg, 4);
     if (p.reference_field) {
-      n = std::snprintf(buf, sizeof buf, "{\"total_nt\":%.2f,\"dip_deg\":%.4f}}", p.reference_field->total,
-                        p.reference_field->dip_deg);
-      out.append(buf, static_cast<std::size_t>(std::clamp(n, 0, static_cast<int>(sizeof buf) - 1)));
+      w.object("reference")
+          .field("total_nt", p.reference_field->total, 2)
+          .field("dip_deg", p.reference_field->dip_deg, 4)
+          .end();
     } else {
-      out += "null}";
+      w.null_field("reference");
     }
-    return out;
   }
 
   // Protocol 1.2 "surveys": the survey log's records after an id, each
@@ -264,16 +276,18 @@ class Daemon {
         more = true;
         break;
       }
-      std::string line = survey_log::survey_to_json_line(*r);
-      while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-      out += "{\"class\":\"SURVEY_RECORD\",\"survey\":" + line + "}\n";
+      const std::string record = survey_log::survey_to_json_line(*r);
+      text::JsonWriter w(out);
+      const std::string_view without_newline = std::string_view(record).substr(0, record.size() - 1);
+      w.begin().field("class", "SURVEY_RECORD").raw_field("survey", without_newline).end().finish_line();
       last = r->id;
       ++count;
     }
-    out += "{\"class\":\"SURVEYS\",\"since\":" + std::to_string(since) + ",\"count\":" +
-           std::to_string(count) + ",\"last_id\":" + std::to_string(last) + ",\"more\":" +
-           (more ? "true" : "false") + ",\"next_id\":" + std::to_string(surveys_.next_id()) + ",\"log_id\":\"" +
-           surveys_.log_id() + "\"}\n";
+    text::JsonWriter w(out);
+    w.begin().field("class", "SURVEYS").field("since", since).field("count", static_cast<std::uint64_t>(count))
+        .field("last_id", last).field("more", more).field("next_id", surveys_.next_id())
+        .field("log_id", surveys_.log_id()).end();
+    w.finish_line();
     return out;
   }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/reference_azimuth.hpp"
+#include "text/json_writer.hpp"
 
 namespace mwd::daemon {
 
@@ -14,45 +15,43 @@ constexpr std::string_view kCrcPrefix = "#crc32=";
 }
 
 std::string serialize_fit_state(const FitState& s) {
-  using nlohmann::ordered_json;
   const ActiveFit& f = s.fit;
-  ordered_json j;
-  j["format"] = "mwdd-fit";
-  j["version"] = kFitStateVersion;
-  ordered_json fit;
-  fit["id"] = f.id;
-  fit["order"] = f.polynomial.order;
-  ordered_json c = ordered_json::array();
+  std::string body;
+  text::JsonWriter w(body);
+  // One member a line, indented one space a level: the layout of the files
+  // mwdd has always written (nlohmann::json's dump(1) wrote them before).
+  w.pretty(1).begin().field("format", "mwdd-fit").field("version", kFitStateVersion);
+  w.object("fit").field("id", f.id).field("order", f.polynomial.order);
+  w.array("coefficients");
   for (int i = 0; i < trig_coefficient_count(f.polynomial.order); ++i)
-    c.push_back(f.polynomial.coefficients[static_cast<std::size_t>(i)]);
-  fit["coefficients"] = c;
-  fit["station"] = {{"inclination_deg", f.station_inclination_deg}, {"azimuth_deg", f.station_azimuth_deg}};
-  fit["reference"] = {{"mode", to_string(f.reference_mode)},
-                      {"azimuth_deg", f.reference_azimuth_deg},
-                      {"given", f.reference_given}};
-  fit["utc_ns"] = f.utc_ns;
-  fit["residual_before"] = {{"max_deg", f.residual_before_max_deg}, {"rms_deg", f.residual_before_rms_deg}};
-  fit["residual_after"] = {{"max_deg", f.residual_after_max_deg}, {"rms_deg", f.residual_after_rms_deg}};
-  fit["samples"] = f.samples;
-  fit["vector_id"] = f.vector_id;
-  j["fit"] = fit;
+    w.exact_element(f.polynomial.coefficients[static_cast<std::size_t>(i)]);
+  w.end_array();
+  w.object("station").exact_field("inclination_deg", f.station_inclination_deg)
+      .exact_field("azimuth_deg", f.station_azimuth_deg).end();
+  w.object("reference").field("mode", to_string(f.reference_mode)).exact_field("azimuth_deg", f.reference_azimuth_deg)
+      .field("given", f.reference_given).end();
+  w.field("utc_ns", f.utc_ns);
+  w.object("residual_before").exact_field("max_deg", f.residual_before_max_deg)
+      .exact_field("rms_deg", f.residual_before_rms_deg).end();
+  w.object("residual_after").exact_field("max_deg", f.residual_after_max_deg)
+      .exact_field("rms_deg", f.residual_after_rms_deg).end();
+  w.field("samples", f.samples).field("vector_id", f.vector_id).end();
   if (s.vector && s.vector->valid) {
     const VectorSolution& v = *s.vector;
-    j["vector"] = {{"id", v.id},
-                   {"bias", {v.bias.x(), v.bias.y(), v.bias.z()}},
-                   {"bias_sigma", {v.bias_sigma.x(), v.bias_sigma.y(), v.bias_sigma.z()}},
-                   {"stations", v.stations},
-                   {"residual_rms", v.residual_rms},
-                   {"utc_ns", v.utc_ns}};
+    const auto vec3 = [&w](std::string_view key, const Eigen::Vector3d& x) {
+      w.array(key).exact_element(x.x()).exact_element(x.y()).exact_element(x.z()).end_array();
+    };
+    w.object("vector").field("id", v.id);
+    vec3("bias", v.bias);
+    vec3("bias_sigma", v.bias_sigma);
+    w.field("stations", v.stations).exact_field("residual_rms", v.residual_rms).field("utc_ns", v.utc_ns).end();
   }
-  ordered_json sec = ordered_json::array();
+  w.array("sectors");
   for (const SectorMean& m : s.sectors)
-    sec.push_back({{"toolface_deg", m.toolface_deg},
-                   {"azimuth_raw_deg", m.azimuth_raw_deg},
-                   {"inclination_deg", m.inclination_deg},
-                   {"count", m.count}});
-  j["sectors"] = sec;
-  std::string body = j.dump(1) + "\n";
+    w.begin().exact_field("toolface_deg", m.toolface_deg).exact_field("azimuth_raw_deg", m.azimuth_raw_deg)
+        .exact_field("inclination_deg", m.inclination_deg).field("count", static_cast<std::uint64_t>(m.count)).end();
+  w.end_array().end();
+  w.finish_line();
   char line[32];
   std::snprintf(line, sizeof line, "%.*s%08x\n", static_cast<int>(kCrcPrefix.size()), kCrcPrefix.data(),
                 crc32(body));

@@ -5,25 +5,18 @@
 
 #include "core/survey.hpp"
 #include "survey_log/survey_record.hpp"
+#include "text/json_writer.hpp"
 
 namespace mwd::daemon {
 
 std::string format_station_line(const StationSurvey& s, bool logged, std::string_view error) {
-  std::string record = survey_log::survey_to_json_line(s);
-  while (!record.empty() && (record.back() == '\n' || record.back() == '\r')) record.pop_back();
-  std::string out = "{\"class\":\"STATION\",\"logged\":";
-  out += logged ? "true" : "false";
-  if (!logged) {
-    out += ",\"error\":\"";
-    for (const char c : error) {  // the message is ours, but keep the line valid JSON
-      if (c == '"' || c == '\\') out += '\\';
-      if (static_cast<unsigned char>(c) >= 0x20) out += c;
-    }
-    out += '"';
-  }
-  out += ",\"survey\":";
-  out += record;
-  out += "}\n";
+  const std::string record = survey_log::survey_to_json_line(s);
+  std::string out;
+  text::JsonWriter w(out);
+  w.begin().field("class", "STATION").field("logged", logged);
+  if (!logged) w.field("error", error);
+  w.raw_field("survey", std::string_view(record).substr(0, record.size() - 1)).end();  // the record without its '\n'
+  w.finish_line();
   return out;
 }
 

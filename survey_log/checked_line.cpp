@@ -14,7 +14,10 @@ constexpr std::size_t kCrcHexDigits = 8;
 // "crc32":"xxxxxxxx"}
 constexpr std::size_t kCrcTailSize = kCrcKey.size() + kCrcHexDigits + 2;
 
-char hex_digit(unsigned v) { return "0123456789abcdef"[v & 0xFu]; }
+// The checksum as written: 8 lower-case hex digits.
+void crc_hex(std::uint32_t crc, char (&hex)[kCrcHexDigits]) {
+  for (std::size_t i = 0; i < kCrcHexDigits; ++i) hex[i] = "0123456789abcdef"[(crc >> (28 - 4 * i)) & 0xFu];
+}
 
 bool parse_hex32(std::string_view hex, std::uint32_t& out) {
   if (hex.size() != kCrcHexDigits) return false;
@@ -33,10 +36,17 @@ bool parse_hex32(std::string_view hex, std::uint32_t& out) {
 
 }  // namespace
 
+void end_with_crc_member(text::JsonWriter& w) {
+  char hex[kCrcHexDigits];
+  crc_hex(crc32(w.written(), ","), hex);  // the ',' the writer puts before the member is covered too
+  w.field("crc32", std::string_view(hex, kCrcHexDigits)).end();
+}
+
 void append_crc_member(std::string& out, std::size_t start) {
-  const std::uint32_t crc = crc32(std::string_view(out).substr(start));
+  char hex[kCrcHexDigits];
+  crc_hex(crc32(std::string_view(out).substr(start)), hex);
   out += kCrcKey;
-  for (int shift = 28; shift >= 0; shift -= 4) out += hex_digit(crc >> shift);
+  out.append(hex, kCrcHexDigits);
   out += "\"}\n";
 }
 

@@ -11,10 +11,16 @@
 #include <string>
 #include <string_view>
 
+#include "text/json_writer.hpp"
+
 namespace mwd::survey_log {
 
-// Appends "crc32":"xxxxxxxx"}\n to out, the CRC covering out[start..]: the
-// caller has written the line from its '{' up to and including a ','.
+// Closes the object w is writing (begun with the line's '{') with the
+// checksum member and its '}'; the caller then finishes the line.
+void end_with_crc_member(text::JsonWriter& w);
+
+// Appends "crc32":"xxxxxxxx"}\n to out, the CRC covering out[start..]: for a
+// line written by hand from its '{' up to and including a ','.
 void append_crc_member(std::string& out, std::size_t start);
 
 // Checks the checksum member of a line (without its '\n'). Empty when it

@@ -1,11 +1,11 @@
 #include "survey_log/survey_listing.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <ostream>
 
 #include "survey_log/survey_record.hpp"
+#include "text/json_number.hpp"
 #include "text/utc_time.hpp"
 
 namespace mwd::survey_log {
@@ -16,12 +16,8 @@ const char* unit_suffix(LengthUnit u) noexcept { return u == LengthUnit::foot ? 
 
 std::string format_fixed(double v, int decimals) {
   if (!std::isfinite(v)) return {};
-  char buf[400];  // enough for any finite double in fixed notation
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  if (r.ec != std::errc{}) return {};
-  std::string s(buf, r.ptr);
-  if (s.front() == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
-  return s;
+  char buf[text::kJsonNumberMax];
+  return std::string(buf, text::format_json_fixed(v, decimals, buf));
 }
 
 std::vector<std::optional<WellpathPoint>> survey_wellpath(const std::vector<StationSurvey>& surveys,

@@ -8,6 +8,7 @@
 
 #include "survey_log/checked_line.hpp"
 #include "survey_log/log_id.hpp"
+#include "text/json_writer.hpp"
 #include "text/utc_time.hpp"
 
 namespace mwd::survey_log {
@@ -59,15 +60,12 @@ SurveyLogHeaderParse parse_checked(std::string_view line) {
 }  // namespace
 
 std::string survey_log_header_line(const SurveyLogHeader& h) {
-  std::string out(kHeaderStart);
-  out += ",\"version\":";
-  out += std::to_string(kSurveyLogFormatVersion);
-  out += ",\"log_id\":\"";
-  out += h.log_id;
-  out += "\",\"created_utc\":\"";
-  out += h.created_utc;
-  out += "\",";
-  append_crc_member(out, 0);
+  std::string out;
+  text::JsonWriter w(out);
+  w.begin().field("format", kSurveyLogFormat).field("version", kSurveyLogFormatVersion).field("log_id", h.log_id)
+      .field("created_utc", h.created_utc);
+  end_with_crc_member(w);
+  w.finish_line();
   return out;
 }
 

@@ -14,14 +14,18 @@ Topics::Topics(const std::string& rig, const std::string& well) {
   online = base + "online";
 }
 
-// Names hold only letters, digits, '.', '_' and '-': nothing to escape.
-Payloads::Payloads(const std::string& rig, const std::string& well)
-    : head_("{\"rig\":\"" + rig + "\",\"well\":\"" + well + "\",") {}
+Payloads::Payloads(const std::string& rig, const std::string& well) : rig_(rig), well_(well) {
+  text::JsonWriter w(head_);
+  w.begin().field("rig", rig_).field("well", well_).finish();
+  head_ += ',';  // a line's members follow
+}
 
 std::string Payloads::survey(std::string_view log_id, std::string_view record) const {
   std::string out;
   out.reserve(head_.size() + log_id.size() + record.size() + 24);
-  out.append(head_).append("\"log_id\":\"").append(log_id).append("\",\"survey\":").append(record).append("}");
+  text::JsonWriter w(out);
+  w.begin().field("rig", rig_).field("well", well_).field("log_id", log_id).raw_field("survey", record).end();
+  w.finish();
   return out;
 }
 
@@ -29,12 +33,6 @@ std::string Payloads::line(std::string_view display_line) const {
   if (display_line.size() < 2 || display_line.front() != '{') return std::string(display_line);
   std::string out(head_);
   out.append(display_line.substr(1));
-  return out;
-}
-
-std::string Payloads::object(std::string_view members) const {
-  std::string out(head_);
-  out.append(members).append("}");
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "text/json_writer.hpp"
+
 namespace mwd::uplink {
 
 inline constexpr const char* kTopicRoot = "mwd/v1";
@@ -29,10 +31,20 @@ class Payloads {
   std::string survey(std::string_view log_id, std::string_view record) const;
   // A display-protocol line ({"class":...}) with "rig" and "well" put first.
   std::string line(std::string_view display_line) const;
-  // {"rig":..,"well":.., then `members` (which start with "class")}.
-  std::string object(std::string_view members) const;
+  // {"rig":..,"well":.., then what members(w) writes (from "class" on)}.
+  template <typename Members>
+  std::string object(Members&& members) const {
+    std::string out;
+    text::JsonWriter w(out);
+    w.begin().field("rig", rig_).field("well", well_);
+    members(w);
+    w.end().finish();
+    return out;
+  }
 
  private:
+  std::string rig_;
+  std::string well_;
   std::string head_;  // {"rig":"R","well":"W",
 };
 

@@ -14,6 +14,7 @@
 #include "daemon/base/log.hpp"
 #include "drivers/clock.hpp"
 #include "survey_log/log_id.hpp"
+#include "text/json_writer.hpp"
 #include "text/utc_time.hpp"
 
 namespace mwd::uplink {
@@ -74,7 +75,10 @@ void UplinkService::on_display_connected() {
   // Live values at the configured rate (mwdd decimates); with live values off,
   // one a second still carries the QC flags.
   const double rate = config_.live_rate_hz > 0 ? config_.live_rate_hz : 1.0;
-  display_.send("{\"cmd\":\"watch\",\"rate_hz\":" + json(rate).dump() + "}\n");
+  std::string watch;
+  text::JsonWriter w(watch);
+  w.begin().field("cmd", "watch").exact_field("rate_hz", rate).end().finish_line();
+  display_.send(watch);
   display_.send("{\"cmd\":\"state\"}\n");
   last_state_request_ = monotonic_s();
   log_known_ = false;
@@ -143,17 +147,24 @@ void UplinkService::on_other_line(std::string_view line) {
     reply_poisoned_ = true;
   } else if (cls == "SURVEY") {
     if (j.value("valid", false)) {
-      json live = {{"pass", nullptr}, {"gravity", false}, {"field", false}, {"dip", false}};
-      if (j.contains("qc") && j["qc"].is_object() && j["qc"].contains("pass")) live["pass"] = j["qc"]["pass"];
+      // {"dip":..,"field":..,"gravity":..,"pass":..}: alphabetical, as subscribers have always had it.
+      bool gravity = false, field = false, dip = false;
       if (j.contains("flags") && j["flags"].is_object()) {
         const json& f = j["flags"];
-        live["gravity"] = f.value("qc_gravity", false);
-        live["field"] = f.value("qc_field", false);
-        live["dip"] = f.value("qc_dip", false);
+        gravity = f.value("qc_gravity", false);
+        field = f.value("qc_field", false);
+        dip = f.value("qc_dip", false);
       }
-      const std::string text = live.dump();
-      if (text != qc_live_) {
-        qc_live_ = text;
+      std::string live;
+      text::JsonWriter w(live);
+      w.begin().field("dip", dip).field("field", field).field("gravity", gravity);
+      if (j.contains("qc") && j["qc"].is_object() && j["qc"].contains("pass"))
+        w.raw_field("pass", j["qc"]["pass"].dump());
+      else
+        w.null_field("pass");
+      w.end().finish();
+      if (live != qc_live_) {
+        qc_live_ = live;
         publish_qc();
       }
     }
@@ -166,11 +177,16 @@ void UplinkService::on_other_line(std::string_view line) {
       want_fetch_ = true;
       if (j.contains("survey") && j["survey"].is_object()) {
         const json& s = j["survey"];
-        json st = {{"id", s.value("id", 0)}, {"pass", nullptr}};
-        if (s.contains("qc") && s["qc"].is_object() && s["qc"].contains("pass")) st["pass"] = s["qc"]["pass"];
-        const std::string text = st.dump();
-        if (text != qc_station_) {
-          qc_station_ = text;
+        std::string station;
+        text::JsonWriter w(station);
+        w.begin().field("id", s.value("id", 0));
+        if (s.contains("qc") && s["qc"].is_object() && s["qc"].contains("pass"))
+          w.raw_field("pass", s["qc"]["pass"].dump());
+        else
+          w.null_field("pass");
+        w.end().finish();
+        if (station != qc_station_) {
+          qc_station_ = station;
           publish_qc();
         }
       }
@@ -292,8 +308,10 @@ void UplinkService::request_surveys(double now) {
   if (awaiting_reply_) return;
   if (!want_fetch_ && now - last_fetch_ < kRefetchIntervalS) return;
   if (records_.size() >= kQueueLowWater) return;
-  display_.send("{\"cmd\":\"surveys\",\"since\":" + std::to_string(last_fetched_) +
-                ",\"limit\":" + std::to_string(kFetchLimit) + "}\n");
+  std::string cmd;
+  text::JsonWriter w(cmd);
+  w.begin().field("cmd", "surveys").field("since", last_fetched_).field("limit", kFetchLimit).end().finish_line();
+  display_.send(cmd);
   awaiting_reply_ = true;
   want_fetch_ = false;
   last_fetch_ = now;
@@ -348,8 +366,9 @@ void UplinkService::on_ack(int mid, bool accepted, int reason) {
 
 // The QC topic holds the live QC and the latest station survey's together.
 void UplinkService::publish_qc() {
-  set_retained(qc_, payloads_.object("\"class\":\"QC\",\"time\":\"" + utc_now() + "\",\"live\":" + qc_live_ +
-                                    ",\"station\":" + qc_station_));
+  set_retained(qc_, payloads_.object([this](text::JsonWriter& w) {
+    w.field("class", "QC").field("time", utc_now()).raw_field("live", qc_live_).raw_field("station", qc_station_);
+  }));
 }
 
 void UplinkService::set_retained(Retained& slot, std::string payload) {
@@ -363,12 +382,12 @@ void UplinkService::update_link(bool force, double now) {
   if (!force && (cursor_.acked_id == link_cursor_ || now - link_published_at_ < kLinkIntervalS)) return;
   link_published_at_ = now;
   link_cursor_ = cursor_.acked_id;
-  std::string m = "\"class\":\"LINK\",\"time\":\"" + utc_now() + "\",\"mwdd\":\"" +
-                  (display_.connected() ? "connected" : "disconnected") + "\",\"tool\":" +
-                  (tool_state_.empty() ? std::string("null") : "\"" + tool_state_ + "\"") + ",\"log_id\":\"" +
-                  cursor_.log_id + "\",\"acked_id\":" + std::to_string(cursor_.acked_id) +
-                  ",\"backlog\":" + std::to_string(backlog);
-  set_retained(link_, payloads_.object(m));
+  set_retained(link_, payloads_.object([&](text::JsonWriter& w) {
+    w.field("class", "LINK").field("time", utc_now()).field("mwdd", display_.connected() ? "connected" : "disconnected");
+    if (tool_state_.empty()) w.null_field("tool");
+    else w.field("tool", tool_state_);
+    w.field("log_id", cursor_.log_id).field("acked_id", cursor_.acked_id).field("backlog", backlog);
+  }));
 }
 
 void UplinkService::publish_pending(double now) {

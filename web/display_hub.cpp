@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/base/log.hpp"
+#include "text/json_writer.hpp"
 #include "web/page_command.hpp"
 #include "web/utf8_text.hpp"
 
@@ -25,9 +26,19 @@ std::string_view line_class(std::string_view line) {
 
 Message message_of(std::string text) { return std::make_shared<const std::string>(std::move(text)); }
 
-// A JSON string of text that may hold bad UTF-8 (dump() would throw on it).
-std::string json_text(const std::string& text) {
-  return json(text).dump(-1, ' ', false, json::error_handler_t::replace);
+// Text a page will see, with any byte that is not UTF-8 shown as '?' (a
+// browser closes a WebSocket on one).
+std::string valid_utf8(std::string s) {
+  repair_utf8(s);
+  return s;
+}
+
+Message error_message(const std::string& message) {
+  std::string m;
+  text::JsonWriter w(m);
+  w.begin().field("class", "ERROR").field("message", valid_utf8(message)).end();
+  w.finish();
+  return message_of(std::move(m));
 }
 
 bool is_reply_class(std::string_view cls) {
@@ -56,9 +67,10 @@ void DisplayHub::on_connected() {
   surveys_synced_ = false;
   // mwdd throttles SURVEY for this connection to the browsers' rate, so
   // neither side handles frames no page will show.
-  char watch[64];
-  std::snprintf(watch, sizeof watch, "{\"cmd\":\"watch\",\"rate_hz\":%g}\n", config_.survey_rate_hz);
-  send_upstream(watch, {Pending::Kind::watch, {}, {}});
+  std::string watch;
+  text::JsonWriter w(watch);
+  w.begin().field("cmd", "watch").exact_field("rate_hz", config_.survey_rate_hz).end().finish_line();
+  send_upstream(std::move(watch), {Pending::Kind::watch, {}, {}});
   send_upstream("{\"cmd\":\"state\"}\n", {Pending::Kind::state, {}, {}});
   request_surveys(table_.last_id());
   broadcast(web_message());
@@ -75,8 +87,10 @@ void DisplayHub::on_disconnected(const std::string& why) {
 }
 
 void DisplayHub::request_surveys(std::uint64_t since) {
-  send_upstream("{\"cmd\":\"surveys\",\"since\":" + std::to_string(since) + ",\"limit\":500}\n",
-                {Pending::Kind::surveys, {}, {}});
+  std::string cmd;
+  text::JsonWriter w(cmd);
+  w.begin().field("cmd", "surveys").field("since", since).field("limit", 500).end().finish_line();
+  send_upstream(std::move(cmd), {Pending::Kind::surveys, {}, {}});
 }
 
 void DisplayHub::send_upstream(std::string line, Pending pending) {
@@ -215,22 +229,29 @@ void DisplayHub::on_state_reply(std::string_view line) {
   broadcast(state_message());
 }
 
+// The members in the order pages have always seen them (alphabetical: they
+// were a std::map's once).
 Message DisplayHub::web_message() const {
-  json w = {{"class", "WEB"},
-            {"release", MWD_RELEASE},
-            {"upstream", upstream_.connected() ? "connected" : "connecting"},
-            {"upstream_error", upstream_.connected() ? "" : upstream_.error()},
-            {"commands", config_.commands_enabled},
-            {"survey_rate_hz", config_.survey_rate_hz},
-            {"north", config_.wellpath.north == survey_log::NorthReference::grid_north ? "grid" : "true"},
-            {"units", config_.wellpath.units == survey_log::LengthUnit::foot ? "ft" : "m"},
-            {"toolface_history", config_.toolface_history}};
-  return message_of(w.dump(-1, ' ', false, json::error_handler_t::replace));
+  std::string m;
+  text::JsonWriter w(m);
+  w.begin().field("class", "WEB").field("commands", config_.commands_enabled);
+  w.field("north", config_.wellpath.north == survey_log::NorthReference::grid_north ? "grid" : "true");
+  w.field("release", MWD_RELEASE).exact_field("survey_rate_hz", config_.survey_rate_hz);
+  w.field("toolface_history", config_.toolface_history);
+  w.field("units", config_.wellpath.units == survey_log::LengthUnit::foot ? "ft" : "m");
+  w.field("upstream", upstream_.connected() ? "connected" : "connecting");
+  w.field("upstream_error", upstream_.connected() ? std::string() : valid_utf8(upstream_.error())).end();
+  w.finish();
+  return message_of(std::move(m));
 }
 
 Message DisplayHub::state_message() const {
-  return message_of("{\"class\":\"STATE\",\"fit\":" + fit_ + ",\"vector\":" + vector_ + ",\"status\":" + status_ +
-                    ",\"settings\":" + settings_ + ",\"log_id\":" + log_id_ + "}");
+  std::string m;
+  text::JsonWriter w(m);
+  w.begin().field("class", "STATE").raw_field("fit", fit_).raw_field("vector", vector_).raw_field("status", status_);
+  w.raw_field("settings", settings_).raw_field("log_id", log_id_).end();
+  w.finish();
+  return message_of(std::move(m));
 }
 
 void DisplayHub::attach(const std::shared_ptr<BrowserSink>& b) {
@@ -272,10 +293,16 @@ void DisplayHub::tick(std::chrono::steady_clock::time_point now) {
 
 void DisplayHub::send_result(const std::shared_ptr<BrowserSink>& to, const std::optional<std::int64_t>& id, bool ok,
                              std::string_view reply_line, const std::string& error) {
-  std::string m = "{\"class\":\"COMMAND_RESULT\",\"id\":" + (id ? std::to_string(*id) : std::string("null")) +
-                  ",\"ok\":" + (ok ? "true" : "false") + ",\"reply\":" +
-                  (reply_line.empty() ? std::string("null") : std::string(reply_line)) + ",\"error\":" +
-                  json_text(error) + "}";
+  std::string m;
+  text::JsonWriter w(m);
+  w.begin().field("class", "COMMAND_RESULT");
+  if (id) w.field("id", *id);
+  else w.null_field("id");
+  w.field("ok", ok);
+  if (reply_line.empty()) w.null_field("reply");
+  else w.raw_field("reply", reply_line);
+  w.field("error", valid_utf8(error)).end();
+  w.finish();
   to->send(message_of(std::move(m)), false);
 }
 
@@ -295,7 +322,7 @@ void DisplayHub::handle_page_message(const std::shared_ptr<BrowserSink>& from, s
     case PageCommand::Outcome::invalid:
       ++counters_.bad_messages;
       log::limited(log::Level::warning, "bad-page-message", "refused a message from " + from->peer() + ": " + c.error);
-      from->send(message_of("{\"class\":\"ERROR\",\"message\":" + json_text(c.error) + "}"), false);
+      from->send(error_message(c.error), false);
       return;
     case PageCommand::Outcome::refused:
       ++counters_.commands_refused;
@@ -316,19 +343,19 @@ void DisplayHub::handle_page_message(const std::shared_ptr<BrowserSink>& from, s
   }
 }
 
+// Alphabetical, as web_message().
 std::string DisplayHub::health() const {
-  json h = {{"upstream", upstream_.connected() ? "connected" : "connecting"},
-            {"upstream_error", upstream_.connected() ? "" : upstream_.error()},
-            {"browsers", browsers_.size()},
-            {"browsers_total", counters_.browsers_total},
-            {"browsers_dropped", counters_.browsers_dropped},
-            {"commands", counters_.commands},
-            {"commands_refused", counters_.commands_refused},
-            {"bad_messages", counters_.bad_messages},
-            {"surveys", table_.size()},
-            {"bad_records", table_.bad_records()},
-            {"upstream_connects", counters_.upstream_connects}};
-  return h.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string h;
+  text::JsonWriter w(h);  // no newline: the body of /healthz
+  w.begin().field("bad_messages", counters_.bad_messages).field("bad_records", table_.bad_records());
+  w.field("browsers", browsers_.size()).field("browsers_dropped", counters_.browsers_dropped);
+  w.field("browsers_total", counters_.browsers_total).field("commands", counters_.commands);
+  w.field("commands_refused", counters_.commands_refused).field("surveys", table_.size());
+  w.field("upstream", upstream_.connected() ? "connected" : "connecting");
+  w.field("upstream_connects", counters_.upstream_connects);
+  w.field("upstream_error", upstream_.connected() ? std::string() : valid_utf8(upstream_.error())).end();
+  w.finish();
+  return h;
 }
 
 }  // namespace mwd::web

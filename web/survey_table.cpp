@@ -1,23 +1,11 @@
 #include "web/survey_table.hpp"
 
-#include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include "survey_log/survey_record.hpp"
+#include "text/json_writer.hpp"
 
 namespace mwd::web {
-
-namespace {
-
-void append_number(std::string& out, const char* key, double v, bool first = false) {
-  char buf[96];
-  if (std::isfinite(v)) std::snprintf(buf, sizeof buf, "%s\"%s\":%.2f", first ? "" : ",", key, v);
-  else std::snprintf(buf, sizeof buf, "%s\"%s\":null", first ? "" : ",", key);
-  out += buf;
-}
-
-}  // namespace
 
 std::string_view survey_member(std::string_view line) noexcept {
   // mwdd writes the record as the last member: ..."survey":{...}} (STATION
@@ -62,36 +50,25 @@ const std::string& SurveyTable::message() {
   if (!dirty_) return message_;
   const auto path = survey_log::survey_wellpath(surveys_, wellpath_);
   const bool feet = wellpath_.units == survey_log::LengthUnit::foot;
-  std::string& m = message_;
-  m.clear();
-  char head[256];
-  std::snprintf(head, sizeof head,
-                "{\"class\":\"SURVEY_TABLE\",\"units\":\"%s\",\"north\":\"%s\",\"vs_azimuth_deg\":%.2f,"
-                "\"dls_course\":\"%s\",\"total\":%zu,\"rows\":[",
-                feet ? "ft" : "m", wellpath_.north == survey_log::NorthReference::grid_north ? "grid" : "true",
-                wellpath_.vs_azimuth_deg, feet ? "100ft" : "30m", surveys_.size());
-  m += head;
+  message_.clear();
+  text::JsonWriter w(message_);
+  w.begin().field("class", "SURVEY_TABLE").field("units", feet ? "ft" : "m");
+  w.field("north", wellpath_.north == survey_log::NorthReference::grid_north ? "grid" : "true");
+  w.field("vs_azimuth_deg", wellpath_.vs_azimuth_deg, 2).field("dls_course", feet ? "100ft" : "30m");
+  w.field("total", surveys_.size()).array("rows");
   const std::size_t first = surveys_.size() > page_rows_ ? surveys_.size() - page_rows_ : 0;
   for (std::size_t i = first; i < surveys_.size(); ++i) {
-    if (i != first) m += ',';
-    m += "{\"survey\":";
-    m += records_[i];
-    m += ",\"wellpath\":";
-    if (!path[i]) {
-      m += "null}";
-      continue;
+    w.begin().raw_field("survey", records_[i]);
+    if (path[i]) {
+      const WellpathPoint& p = *path[i];
+      w.object("wellpath").field("md", p.md, 2).field("tvd", p.tvd, 2).field("north", p.north, 2);
+      w.field("east", p.east, 2).field("vs", p.vertical_section, 2).field("dls", p.dls_deg_per_course, 2).end();
+    } else {
+      w.null_field("wellpath");
     }
-    const WellpathPoint& w = *path[i];
-    m += '{';
-    append_number(m, "md", w.md, true);
-    append_number(m, "tvd", w.tvd);
-    append_number(m, "north", w.north);
-    append_number(m, "east", w.east);
-    append_number(m, "vs", w.vertical_section);
-    append_number(m, "dls", w.dls_deg_per_course);
-    m += "}}";
+    w.end();
   }
-  m += "]}";
+  w.end_array().end().finish();
   dirty_ = false;
   return message_;
 }

@@ -26,6 +26,7 @@
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
 #include "survey_log/survey_listing.hpp"
+#include "text/json_writer.hpp"
 #include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/surveys_command.hpp"
@@ -192,13 +193,14 @@ class RunReplay {
                             (opt.classes.empty() || opt.classes.count("survey") || opt.classes.count("sweep"));
     runner_.emplace(config_, start, window, live_lines, std::move(output));
     if (opt.has(OutputKind::lines) && (opt.classes.empty() || opt.classes.count("replay"))) {
-      std::ostringstream l;
-      l << "{\"class\":\"REPLAY\",\"run\":\"" << h.run << "\",\"source\":\"" << h.source << "\",\"config\":\""
-        << (opt.config ? "given" : (opt.sets.empty() ? "recorded" : "recorded with --set")) << "\",\"config_changes\":[";
-      for (std::size_t i = 0; i < changes_.size(); ++i)
-        l << (i ? "," : "") << "{\"key\":\"" << changes_[i].key << "\"}";
-      l << "]}\n";
-      out_ << l.str();
+      std::string l;
+      text::JsonWriter w(l);
+      w.begin().field("class", "REPLAY").field("run", h.run).field("source", h.source);
+      w.field("config", opt.config ? "given" : (opt.sets.empty() ? "recorded" : "recorded with --set"));
+      w.array("config_changes");
+      for (const auto& change : changes_) w.begin().field("key", change.key).end();
+      w.end_array().end().finish_line();
+      out_ << l;
     }
   }
 
@@ -224,9 +226,12 @@ class RunReplay {
       const daemon::Snapshot snap = runner_->last_snapshot();
       daemon::plc::build_register_image({snap, runner_->status("").link_state == drivers::LinkState::up, snap.mono_ns, counters},
                                         config_.plc.map, img);
-      out_ << "{\"class\":\"PLC\",\"registers\":[";
-      for (std::size_t i = 0; i < img.size(); ++i) out_ << (i ? "," : "") << img[i];
-      out_ << "]}\n";
+      std::string l;
+      text::JsonWriter w(l);
+      w.begin().field("class", "PLC").array("registers");
+      for (const std::uint16_t r : img) w.element(std::int64_t{r});
+      w.end_array().end().finish_line();
+      out_ << l;
     }
     all_surveys.insert(all_surveys.end(), surveys_.begin(), surveys_.end());
     summaries.push_back(summary_text());

@@ -2,11 +2,11 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <ostream>
 #include <string>
 
 #include "survey_log/survey_record.hpp"
+#include "text/json_writer.hpp"
 #include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/display_client.hpp"
 #include "tools/mwdctl/surveys_command.hpp"
@@ -51,14 +51,13 @@ int survey_request_main(int argc, char** argv, std::ostream& out, std::ostream& 
   }
   try {
     DisplayClient c(socket);
-    std::string cmd = "{\"cmd\":\"survey\"";
-    if (!std::isnan(md)) {
-      char v[48];
-      std::snprintf(v, sizeof v, ",\"md_m\":%.3f", md);
-      cmd += v;
-    }
-    if (force) cmd += ",\"force\":true";
-    c.send_line(cmd + "}");
+    std::string cmd;
+    text::JsonWriter w(cmd);
+    w.begin().field("cmd", "survey");
+    if (!std::isnan(md)) w.field("md_m", md, 3);
+    if (force) w.field("force", true);
+    w.end().finish();
+    c.send_line(cmd);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     bool requested = false;
     while (std::chrono::steady_clock::now() < deadline) {

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <string>
 
+#include "text/json_writer.hpp"
 #include "tools/cli/cli_args.hpp"
 #include "tools/mwdctl/display_client.hpp"
 
@@ -234,7 +235,10 @@ int watch_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   std::signal(SIGTERM, [](int) { g_interrupted = true; });
   try {
     DisplayClient c(socket);
-    c.send_line("{\"cmd\":\"watch\",\"rate_hz\":" + std::to_string(rate) + "}");
+    std::string watch;
+    text::JsonWriter w(watch);
+    w.begin().field("cmd", "watch").exact_field("rate_hz", rate).end().finish();
+    c.send_line(watch);
     View v;
     v.tty = !plain && ::isatty(STDOUT_FILENO);
     const auto start = std::chrono::steady_clock::now();
