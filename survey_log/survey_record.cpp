@@ -1,18 +1,26 @@
 #include "survey_log/survey_record.hpp"
 
-#include <charconv>
-#include <cmath>
-#include <cstdio>
 #include <limits>
+#include <new>
+#include <type_traits>
 #include <utility>
+#include <variant>
 #include <nlohmann/json.hpp>
 
 #include "survey_log/checked_line.hpp"
+#include "text/json_writer.hpp"
 #include "text/utc_time.hpp"
 
 namespace mwd::survey_log {
 
 namespace {
+
+// ---- the record's members -------------------------------------------------
+//
+// One table says, in the order of the line, each member's name, where its
+// value lives and how many decimals it is written with. The writer and the
+// reader both walk it, so they cannot disagree on a name, an order or a type.
+// Every member is required: format version 1 has no optional one.
 
 // Decimals per kind of quantity: enough to carry what the sensors resolve.
 constexpr int kAngleDecimals = 4;     // deg
@@ -20,65 +28,145 @@ constexpr int kFieldDecimals = 2;     // nT
 constexpr int kGravityDecimals = 6;   // g
 constexpr int kDepthDecimals = 3;     // m
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Members that are not a plain member of StationSurvey.
+struct FormatName {};     // "format": kSurveyFormat
+struct FormatVersion {};  // "version": kSurveyFormatVersion
+struct UtcText {};        // "utc": utc_ns as text; read as a string only (utc_ns is the value)
+struct QcObject {};       // "qc": the pass flag and the three checks (kQcMembers)
 
-void put_fixed(std::string& out, double v, int decimals) {
-  if (!std::isfinite(v)) {
-    out += "null";
-    return;
-  }
-  char buf[400];  // the largest double has 309 integer digits
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  if (r.ec != std::errc{}) {
-    out += "null";
-    return;
-  }
-  std::string_view text(buf, static_cast<std::size_t>(r.ptr - buf));
-  // A tiny negative value rounds to "-0.0000"; write it as a plain zero.
-  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string_view::npos) text.remove_prefix(1);
-  out += text;
+template <typename T>
+using Of = T StationSurvey::*;
+
+using Value = std::variant<FormatName, FormatVersion, UtcText, QcObject, Of<std::uint64_t>, Of<std::int64_t>,
+                           Of<std::uint32_t>, Of<double>, Of<bool>, Of<Eigen::Vector3d>, Of<SurveyTrigger>,
+                           Of<ToolfaceKind>, Of<CorrectionModel>>;
+
+struct Member {
+  const char* name;
+  Value value;
+  int decimals = 0;  // numbers
+};
+
+const Member kMembers[] = {
+    {"format", FormatName{}},
+    {"version", FormatVersion{}},
+    {"id", &StationSurvey::id},
+    {"utc", UtcText{}},
+    {"utc_ns", &StationSurvey::utc_ns},
+    {"trigger", &StationSurvey::trigger},
+    {"md_m", &StationSurvey::md_m, kDepthDecimals},
+    {"frames", &StationSurvey::frames},
+    {"g", &StationSurvey::g, kGravityDecimals},
+    {"h", &StationSurvey::h, kFieldDecimals},
+    {"inclination_deg", &StationSurvey::inclination_deg, kAngleDecimals},
+    {"azimuth_defined", &StationSurvey::azimuth_defined},
+    {"azimuth_raw_deg", &StationSurvey::azimuth_raw_deg, kAngleDecimals},
+    {"azimuth_vector_deg", &StationSurvey::azimuth_vector_deg, kAngleDecimals},
+    {"azimuth_compensated_deg", &StationSurvey::azimuth_compensated_deg, kAngleDecimals},
+    {"azimuth_true_deg", &StationSurvey::azimuth_true_deg, kAngleDecimals},
+    {"azimuth_grid_deg", &StationSurvey::azimuth_grid_deg, kAngleDecimals},
+    {"toolface_deg", &StationSurvey::toolface_deg, kAngleDecimals},
+    {"toolface_kind", &StationSurvey::toolface_kind},
+    {"total_gravity_g", &StationSurvey::total_gravity, kGravityDecimals},
+    {"total_field_nt", &StationSurvey::total_field, kFieldDecimals},
+    {"dip_deg", &StationSurvey::dip_deg, kAngleDecimals},
+    {"qc", QcObject{}},
+    {"model", &StationSurvey::model},
+    {"fit_id", &StationSurvey::fit_id},
+};
+
+// "qc": {"pass": whether every check made passed (derived from them; read
+// only to check its type), then each check, its numbers with the decimals of
+// its quantity}.
+struct QcMember {
+  const char* name;
+  QcCheck SurveyQc::*check;
+  int decimals;
+};
+const QcMember kQcMembers[] = {
+    {"gravity", &SurveyQc::gravity, kGravityDecimals},
+    {"field", &SurveyQc::field, kFieldDecimals},
+    {"dip", &SurveyQc::dip, kAngleDecimals},
+};
+
+// One check: {"checked":..,"pass":..,"value":..,"reference":..,"limit":..}.
+struct CheckMember {
+  const char* name;
+  std::variant<bool QcCheck::*, double QcCheck::*> value;
+};
+const CheckMember kCheckMembers[] = {
+    {"checked", &QcCheck::checked}, {"pass", &QcCheck::pass},          {"value", &QcCheck::value},
+    {"reference", &QcCheck::reference}, {"limit", &QcCheck::limit},
+};
+
+// The names an enumeration is written as (to_string) and read from.
+constexpr SurveyTrigger kTriggers[] = {SurveyTrigger::still, SurveyTrigger::command};
+constexpr ToolfaceKind kToolfaceKinds[] = {ToolfaceKind::gravity, ToolfaceKind::magnetic};
+constexpr CorrectionModel kModels[] = {CorrectionModel::none, CorrectionModel::polynomial, CorrectionModel::vector,
+                                       CorrectionModel::vector_polynomial};
+template <typename E>
+constexpr auto& names_of() {
+  if constexpr (std::is_same_v<E, SurveyTrigger>) return kTriggers;
+  else if constexpr (std::is_same_v<E, ToolfaceKind>) return kToolfaceKinds;
+  else return kModels;
 }
 
-template <typename Int>
-void put_int(std::string& out, Int v) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, static_cast<std::size_t>(r.ptr - buf));
+template <typename... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <typename... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+// ---- writing ---------------------------------------------------------------
+
+void write_check(text::JsonWriter& w, const QcMember& m, const QcCheck& c) {
+  w.object(m.name);
+  for (const CheckMember& cm : kCheckMembers)
+    std::visit(Overloaded{[&](bool QcCheck::*b) { w.field(cm.name, c.*b); },
+                          [&](double QcCheck::*d) { w.field(cm.name, c.*d, m.decimals); }},
+               cm.value);
+  w.end();
 }
 
-void put_bool(std::string& out, bool v) { out += v ? "true" : "false"; }
-
-void put_vec3(std::string& out, const Eigen::Vector3d& v, int decimals) {
-  out += '[';
-  for (int i = 0; i < 3; ++i) {
-    if (i) out += ',';
-    put_fixed(out, v[i], decimals);
-  }
-  out += ']';
-}
-
-void put_check(std::string& out, const char* name, const QcCheck& c, int decimals) {
-  out += '"';
-  out += name;
-  out += "\":{\"checked\":";
-  put_bool(out, c.checked);
-  out += ",\"pass\":";
-  put_bool(out, c.pass);
-  out += ",\"value\":";
-  put_fixed(out, c.value, decimals);
-  out += ",\"reference\":";
-  put_fixed(out, c.reference, decimals);
-  out += ",\"limit\":";
-  put_fixed(out, c.limit, decimals);
-  out += '}';
+void write_member(text::JsonWriter& w, const Member& m, const StationSurvey& s) {
+  std::visit(Overloaded{
+                 [&](FormatName) { w.field(m.name, kSurveyFormat); },
+                 [&](FormatVersion) { w.field(m.name, kSurveyFormatVersion); },
+                 [&](UtcText) {
+                   char utc[text::kUtcTextMax];
+                   const std::size_t n = text::format_utc_time(s.utc_ns, text::UtcForm::iso_milli, utc);
+                   w.field(m.name, std::string_view(utc, n));
+                 },
+                 [&](QcObject) {
+                   w.object(m.name).field("pass", s.qc.pass());
+                   for (const QcMember& q : kQcMembers) write_check(w, q, s.qc.*q.check);
+                   w.end();
+                 },
+                 [&](Of<std::uint64_t> p) { w.field(m.name, s.*p); },
+                 [&](Of<std::int64_t> p) { w.field(m.name, s.*p); },
+                 [&](Of<std::uint32_t> p) { w.field(m.name, static_cast<std::uint64_t>(s.*p)); },
+                 [&](Of<double> p) { w.field(m.name, s.*p, m.decimals); },
+                 [&](Of<bool> p) { w.field(m.name, s.*p); },
+                 [&](Of<Eigen::Vector3d> p) {
+                   w.array(m.name);
+                   for (int i = 0; i < 3; ++i) w.element((s.*p)[i], m.decimals);
+                   w.end_array();
+                 },
+                 [&](auto p) { w.field(m.name, to_string(s.*p)); },  // an enumeration, by name
+             },
+             m.value);
 }
 
 // ---- reading ---------------------------------------------------------------
 
 using nlohmann::json;
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 // Each getter leaves a reason in err and returns false when the member is
-// missing or of the wrong type.
+// missing or of the wrong type. The reasons are part of the format's
+// behaviour (mwdctl and the journal show them): keep their words.
 const json* member(const json& obj, const char* key, std::string& err) {
   const auto it = obj.find(key);
   if (it == obj.end()) {
@@ -156,35 +244,85 @@ bool get_vec3(const json& obj, const char* key, Eigen::Vector3d& out, std::strin
   return true;
 }
 
-bool get_check(const json& qc, const char* key, QcCheck& c, std::string& err) {
-  const json* v = member(qc, key, err);
+template <typename E>
+bool get_enum(const json& obj, const char* key, E& out, std::string& err) {
+  std::string text;
+  if (!get_string(obj, key, text, err)) return false;
+  for (const E e : names_of<E>())
+    if (text == to_string(e)) return out = e, true;
+  err = std::string("unknown ") + key + " \"" + text + "\"";
+  return false;
+}
+
+bool read_check(const json& qc, const QcMember& m, QcCheck& c, std::string& err) {
+  const json* v = member(qc, m.name, err);
   if (!v) return false;
-  if (!v->is_object()) return wrong(key, "an object", err);
-  if (get_bool(*v, "checked", c.checked, err) && get_bool(*v, "pass", c.pass, err) &&
-      get_number(*v, "value", c.value, err) && get_number(*v, "reference", c.reference, err) &&
-      get_number(*v, "limit", c.limit, err))
-    return true;
-  err = std::string("qc.") + key + ": " + err;
-  return false;
+  if (!v->is_object()) return wrong(m.name, "an object", err);
+  for (const CheckMember& cm : kCheckMembers) {
+    const bool ok = std::visit(Overloaded{[&](bool QcCheck::*b) { return get_bool(*v, cm.name, c.*b, err); },
+                                          [&](double QcCheck::*d) { return get_number(*v, cm.name, c.*d, err); }},
+                               cm.value);
+    if (!ok) {
+      err = std::string("qc.") + m.name + ": " + err;
+      return false;
+    }
+  }
+  return true;
 }
 
-bool parse_trigger(std::string_view s, SurveyTrigger& t) {
-  for (const SurveyTrigger c : {SurveyTrigger::still, SurveyTrigger::command})
-    if (s == to_string(c)) return t = c, true;
-  return false;
-}
-
-bool parse_toolface_kind(std::string_view s, ToolfaceKind& k) {
-  for (const ToolfaceKind c : {ToolfaceKind::gravity, ToolfaceKind::magnetic})
-    if (s == to_string(c)) return k = c, true;
-  return false;
-}
-
-bool parse_model(std::string_view s, CorrectionModel& m) {
-  for (const CorrectionModel c : {CorrectionModel::none, CorrectionModel::polynomial, CorrectionModel::vector,
-                                  CorrectionModel::vector_polynomial})
-    if (s == to_string(c)) return m = c, true;
-  return false;
+bool read_member(const json& doc, const Member& m, StationSurvey& s, std::string& err) {
+  return std::visit(
+      Overloaded{
+          [&](FormatName) {
+            std::string text;
+            if (!get_string(doc, m.name, text, err)) return false;
+            if (text == kSurveyFormat) return true;
+            err = "format is \"" + text + "\", not \"mwdd-survey\"";
+            return false;
+          },
+          [&](FormatVersion) {
+            std::int64_t version = 0;
+            if (!get_i64(doc, m.name, version, err)) return false;
+            if (version == kSurveyFormatVersion) return true;
+            err = "format version " + std::to_string(version) + " is not supported (this build reads " +
+                  std::to_string(kSurveyFormatVersion) + ")";
+            return false;
+          },
+          [&](UtcText) {
+            std::string text;
+            return get_string(doc, m.name, text, err);
+          },
+          [&](QcObject) {
+            const json* qc = member(doc, m.name, err);
+            if (!qc) return false;
+            if (!qc->is_object()) return wrong(m.name, "an object", err);
+            bool pass = false;
+            if (!get_bool(*qc, "pass", pass, err)) {
+              err = "qc: " + err;
+              return false;
+            }
+            for (const QcMember& q : kQcMembers)
+              if (!read_check(*qc, q, s.qc.*q.check, err)) return false;
+            return true;
+          },
+          [&](Of<std::uint64_t> p) { return get_u64(doc, m.name, s.*p, err); },
+          [&](Of<std::int64_t> p) { return get_i64(doc, m.name, s.*p, err); },
+          [&](Of<std::uint32_t> p) {
+            std::uint64_t v = 0;
+            if (!get_u64(doc, m.name, v, err)) return false;
+            if (v > std::numeric_limits<std::uint32_t>::max()) {
+              err = std::string("\"") + m.name + "\" is out of range";
+              return false;
+            }
+            s.*p = static_cast<std::uint32_t>(v);
+            return true;
+          },
+          [&](Of<double> p) { return get_number(doc, m.name, s.*p, err); },
+          [&](Of<bool> p) { return get_bool(doc, m.name, s.*p, err); },
+          [&](Of<Eigen::Vector3d> p) { return get_vec3(doc, m.name, s.*p, err); },
+          [&](auto p) { return get_enum(doc, m.name, s.*p, err); },
+      },
+      m.value);
 }
 
 SurveyLineParse fail(std::string reason) {
@@ -201,52 +339,10 @@ SurveyLineParse parse_checked(std::string_view line) {
   if (doc.is_discarded()) return fail("checksum matches but the line is not valid JSON");
   if (!doc.is_object()) return fail("not a JSON object");
 
-  std::string err;
-  std::string text;
-  if (!get_string(doc, "format", text, err)) return fail(err);
-  if (text != kSurveyFormat) return fail("format is \"" + text + "\", not \"mwdd-survey\"");
-  std::int64_t version = 0;
-  if (!get_i64(doc, "version", version, err)) return fail(err);
-  if (version != kSurveyFormatVersion)
-    return fail("format version " + std::to_string(version) + " is not supported (this build reads " +
-                std::to_string(kSurveyFormatVersion) + ")");
-
   StationSurvey s;
-  std::uint64_t frames = 0;
-  if (!get_u64(doc, "id", s.id, err) || !get_string(doc, "utc", text, err) ||
-      !get_i64(doc, "utc_ns", s.utc_ns, err))
-    return fail(err);
-  if (!get_string(doc, "trigger", text, err)) return fail(err);
-  if (!parse_trigger(text, s.trigger)) return fail("unknown trigger \"" + text + "\"");
-  if (!get_number(doc, "md_m", s.md_m, err) || !get_u64(doc, "frames", frames, err)) return fail(err);
-  if (frames > std::numeric_limits<std::uint32_t>::max()) return fail("\"frames\" is out of range");
-  s.frames = static_cast<std::uint32_t>(frames);
-  if (!get_vec3(doc, "g", s.g, err) || !get_vec3(doc, "h", s.h, err) ||
-      !get_number(doc, "inclination_deg", s.inclination_deg, err) ||
-      !get_bool(doc, "azimuth_defined", s.azimuth_defined, err) ||
-      !get_number(doc, "azimuth_raw_deg", s.azimuth_raw_deg, err) ||
-      !get_number(doc, "azimuth_vector_deg", s.azimuth_vector_deg, err) ||
-      !get_number(doc, "azimuth_compensated_deg", s.azimuth_compensated_deg, err) ||
-      !get_number(doc, "azimuth_true_deg", s.azimuth_true_deg, err) ||
-      !get_number(doc, "azimuth_grid_deg", s.azimuth_grid_deg, err) ||
-      !get_number(doc, "toolface_deg", s.toolface_deg, err) || !get_string(doc, "toolface_kind", text, err))
-    return fail(err);
-  if (!parse_toolface_kind(text, s.toolface_kind)) return fail("unknown toolface_kind \"" + text + "\"");
-  if (!get_number(doc, "total_gravity_g", s.total_gravity, err) ||
-      !get_number(doc, "total_field_nt", s.total_field, err) || !get_number(doc, "dip_deg", s.dip_deg, err))
-    return fail(err);
-  const json* qc = member(doc, "qc", err);
-  if (!qc) return fail(err);
-  if (!qc->is_object()) return fail("\"qc\" is not an object");
-  bool qc_pass = false;  // derived from the checks; read only to validate the type
-  if (!get_bool(*qc, "pass", qc_pass, err)) return fail("qc: " + err);
-  if (!get_check(*qc, "gravity", s.qc.gravity, err) || !get_check(*qc, "field", s.qc.field, err) ||
-      !get_check(*qc, "dip", s.qc.dip, err))
-    return fail(err);
-  if (!get_string(doc, "model", text, err)) return fail(err);
-  if (!parse_model(text, s.model)) return fail("unknown model \"" + text + "\"");
-  if (!get_u64(doc, "fit_id", s.fit_id, err)) return fail(err);
-
+  std::string err;
+  for (const Member& m : kMembers)
+    if (!read_member(doc, m, s, err)) return fail(std::move(err));
   SurveyLineParse r;
   r.survey = s;
   return r;
@@ -255,66 +351,11 @@ SurveyLineParse parse_checked(std::string_view line) {
 }  // namespace
 
 void append_survey_json_line(const StationSurvey& s, std::string& out) {
-  const std::size_t start = out.size();
-  out += "{\"format\":\"";
-  out += kSurveyFormat;
-  out += "\",\"version\":";
-  put_int(out, kSurveyFormatVersion);
-  out += ",\"id\":";
-  put_int(out, s.id);
-  out += ",\"utc\":\"";
-  char utc[text::kUtcTextMax];
-  out.append(utc, text::format_utc_time(s.utc_ns, text::UtcForm::iso_milli, utc));
-  out += "\",\"utc_ns\":";
-  put_int(out, s.utc_ns);
-  out += ",\"trigger\":\"";
-  out += to_string(s.trigger);
-  out += "\",\"md_m\":";
-  put_fixed(out, s.md_m, kDepthDecimals);
-  out += ",\"frames\":";
-  put_int(out, s.frames);
-  out += ",\"g\":";
-  put_vec3(out, s.g, kGravityDecimals);
-  out += ",\"h\":";
-  put_vec3(out, s.h, kFieldDecimals);
-  out += ",\"inclination_deg\":";
-  put_fixed(out, s.inclination_deg, kAngleDecimals);
-  out += ",\"azimuth_defined\":";
-  put_bool(out, s.azimuth_defined);
-  out += ",\"azimuth_raw_deg\":";
-  put_fixed(out, s.azimuth_raw_deg, kAngleDecimals);
-  out += ",\"azimuth_vector_deg\":";
-  put_fixed(out, s.azimuth_vector_deg, kAngleDecimals);
-  out += ",\"azimuth_compensated_deg\":";
-  put_fixed(out, s.azimuth_compensated_deg, kAngleDecimals);
-  out += ",\"azimuth_true_deg\":";
-  put_fixed(out, s.azimuth_true_deg, kAngleDecimals);
-  out += ",\"azimuth_grid_deg\":";
-  put_fixed(out, s.azimuth_grid_deg, kAngleDecimals);
-  out += ",\"toolface_deg\":";
-  put_fixed(out, s.toolface_deg, kAngleDecimals);
-  out += ",\"toolface_kind\":\"";
-  out += to_string(s.toolface_kind);
-  out += "\",\"total_gravity_g\":";
-  put_fixed(out, s.total_gravity, kGravityDecimals);
-  out += ",\"total_field_nt\":";
-  put_fixed(out, s.total_field, kFieldDecimals);
-  out += ",\"dip_deg\":";
-  put_fixed(out, s.dip_deg, kAngleDecimals);
-  out += ",\"qc\":{\"pass\":";
-  put_bool(out, s.qc.pass());
-  out += ',';
-  put_check(out, "gravity", s.qc.gravity, kGravityDecimals);
-  out += ',';
-  put_check(out, "field", s.qc.field, kFieldDecimals);
-  out += ',';
-  put_check(out, "dip", s.qc.dip, kAngleDecimals);
-  out += "},\"model\":\"";
-  out += to_string(s.model);
-  out += "\",\"fit_id\":";
-  put_int(out, s.fit_id);
-  out += ',';
-  append_crc_member(out, start);
+  text::JsonWriter w(out);
+  w.begin();
+  for (const Member& m : kMembers) write_member(w, m, s);
+  end_with_crc_member(w);
+  if (w.finish_line() == 0) throw std::bad_alloc();
 }
 
 std::string survey_to_json_line(const StationSurvey& s) {
