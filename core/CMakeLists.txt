@@ -6,6 +6,7 @@ add_library(mwd_core STATIC
   sweep_collector.cpp
   reference_azimuth.cpp
   compensator.cpp
+  config_problem.cpp
   correction_rule.cpp
   fit_status.cpp
   sweep_fit.cpp

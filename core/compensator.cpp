@@ -1,20 +1,17 @@
 #include "core/compensator.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 namespace mwd {
 
-void StationTolerance::validate() const {
-  if (!(inclination_deg > 0.0 && inclination_deg <= 90.0))
-    throw std::invalid_argument("station.inclination_tolerance_deg must be in (0, 90]");
-  if (!(azimuth_deg > 0.0 && azimuth_deg <= 180.0))
-    throw std::invalid_argument("station.azimuth_tolerance_deg must be in (0, 180]");
-  if (!(hysteresis > 0.0 && hysteresis < 1.0))
-    throw std::invalid_argument("station.hysteresis must be in (0, 1)");
-  if (window_frames < 1 || window_frames > 100000)
-    throw std::invalid_argument("station.window_frames must be in [1, 100000]");
+std::optional<ConfigProblem> StationTolerance::check() const noexcept {
+  if (auto p = check_range(Setting::station_inclination_deg, inclination_deg, 0.0, 90.0, Ends::open_low)) return p;
+  if (auto p = check_range(Setting::station_azimuth_deg, azimuth_deg, 0.0, 180.0, Ends::open_low)) return p;
+  if (auto p = check_range(Setting::station_hysteresis, hysteresis, 0.0, 1.0, Ends::open)) return p;
+  return check_range(Setting::station_window_frames, window_frames, 1.0, 100000.0, Ends::closed);
 }
+
+void StationTolerance::validate() const { throw_if(check()); }
 
 const char* to_string(InstallResult r) noexcept {
   switch (r) {

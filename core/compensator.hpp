@@ -13,9 +13,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/angles.hpp"
+#include "core/config_problem.hpp"
 #include "core/fit_status.hpp"
 #include "core/reference_azimuth.hpp"
 #include "core/survey.hpp"
@@ -29,7 +31,9 @@ struct StationTolerance {
   double hysteresis = 0.5;       // back within this fraction of the tolerances clears it
   std::uint32_t window_frames = 100;  // running-mean window (about one rotation)
 
-  void validate() const;  // throws std::invalid_argument
+  // The first setting out of its bound, or nothing (core/config_problem.hpp).
+  std::optional<ConfigProblem> check() const noexcept;
+  void validate() const;  // throws std::invalid_argument naming the setting
 };
 
 struct ActiveFit {

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 #include "core/angles.hpp"
 #include "core/correction_rule.hpp"
@@ -16,39 +15,44 @@ double NorthReference::to_grid(double magnetic_deg) const noexcept {
   return wrap_360(magnetic_deg + declination_deg - grid_convergence_deg);
 }
 
-void ProcessorConfig::validate() const {
-  sweep.validate();
-  station.validate();
-  if (!(survey.azimuth_min_inclination_deg >= 0.0 && survey.azimuth_min_inclination_deg < 45.0))
-    throw std::invalid_argument("survey.azimuth_min_inclination_deg must be in [0, 45)");
-  if (!(survey.gravity_toolface_min_inclination_deg >= 0.0 &&
-        survey.gravity_toolface_min_inclination_deg < 45.0))
-    throw std::invalid_argument("survey.gravity_toolface_min_inclination_deg must be in [0, 45)");
-  if (!(fit_limits.max_condition >= 1.0))
-    throw std::invalid_argument("fit.max_condition must be at least 1");
-  if (!(max_fit_residual_rms_deg > 0.0))
-    throw std::invalid_argument("fit.max_residual_rms_deg must be positive");
-  if (reference_azimuth_deg && !std::isfinite(*reference_azimuth_deg))
-    throw std::invalid_argument("reference.azimuth_deg must be a finite number");
-  if (!std::isfinite(north.declination_deg) || std::abs(north.declination_deg) > 180.0)
-    throw std::invalid_argument("north.declination_deg must be in [-180, 180]");
-  if (!std::isfinite(north.grid_convergence_deg) || std::abs(north.grid_convergence_deg) > 10.0)
-    throw std::invalid_argument("north.grid_convergence_deg must be in [-10, 10]");
-  qc.validate();
+std::optional<ConfigProblem> ProcessorConfig::check() const noexcept {
+  if (auto p = sweep.check()) return p;
+  if (auto p = station.check()) return p;
+  if (auto p = check_range(Setting::survey_azimuth_min_inclination_deg, survey.azimuth_min_inclination_deg, 0.0, 45.0,
+                           Ends::open_high))
+    return p;
+  if (auto p = check_range(Setting::survey_gravity_toolface_min_inclination_deg,
+                           survey.gravity_toolface_min_inclination_deg, 0.0, 45.0, Ends::open_high))
+    return p;
+  if (auto p = check_at_least(Setting::fit_max_condition, fit_limits.max_condition, 1.0)) return p;
+  if (auto p = check_positive(Setting::max_fit_residual_rms_deg, max_fit_residual_rms_deg)) return p;
+  if (reference_azimuth_deg)
+    if (auto p = check_finite(Setting::reference_azimuth_deg, *reference_azimuth_deg)) return p;
+  if (auto p = check_range(Setting::north_declination_deg, north.declination_deg, -180.0, 180.0, Ends::closed))
+    return p;
+  if (auto p = check_range(Setting::north_grid_convergence_deg, north.grid_convergence_deg, -10.0, 10.0, Ends::closed))
+    return p;
+  if (auto p = qc.check()) return p;
   if (reference_field) {
-    if (!std::isfinite(reference_field->total) || !(reference_field->total > 0.0))
-      throw std::invalid_argument("field.total_nt must be a positive number");
-    if (!std::isfinite(reference_field->dip_deg) || std::abs(reference_field->dip_deg) >= 90.0)
-      throw std::invalid_argument("field.dip_deg must be in (-90, 90)");
-    if (vector_enabled) vector.validate();
+    if (auto p = check_positive_number(Setting::reference_field_total, reference_field->total)) return p;
+    if (auto p = check_range(Setting::reference_field_dip_deg, reference_field->dip_deg, -90.0, 90.0, Ends::open))
+      return p;
+    if (vector_enabled)
+      if (auto p = vector.check()) return p;
   }
-  if (station_surveys) still.validate();
-  if (!(max_frame_rate_hz > 0.0 && max_frame_rate_hz <= 10000.0))
-    throw std::invalid_argument("max_frame_rate_hz must be in (0, 10000]");
-  if (reference_mode == ReferenceMode::vector && !(reference_field && vector_enabled))
-    throw std::invalid_argument(
-        "reference.mode = \"vector\" needs a reference field ([field]) and the vector model enabled");
+  if (station_surveys)
+    if (auto p = still.check()) return p;
+  if (auto p = check_range(Setting::max_frame_rate_hz, max_frame_rate_hz, 0.0, 10000.0, Ends::open_low)) return p;
+  if (reference_mode == ReferenceMode::vector && !(reference_field && vector_enabled)) {
+    ConfigProblem p;
+    p.setting = Setting::reference_mode;
+    p.bound = reference_field ? Bound::needs_vector_model : Bound::needs_reference_field;
+    return p;
+  }
+  return std::nullopt;
 }
+
+void ProcessorConfig::validate() const { throw_if(check()); }
 
 const char* to_string(FitEvent e) noexcept {
   switch (e) {

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/compensator.hpp"
+#include "core/config_problem.hpp"
 #include "core/correction_rule.hpp"
 #include "core/fit_status.hpp"
 #include "core/frame.hpp"
@@ -54,6 +55,8 @@ struct ProcessorConfig {
   StillConfig still;
   double max_frame_rate_hz = StationDetector::kDefaultMaxRateHz;
 
+  // The first setting out of its bound, or nothing (core/config_problem.hpp).
+  std::optional<ConfigProblem> check() const noexcept;
   void validate() const;  // throws std::invalid_argument naming the setting
 };
 

@@ -21,19 +21,22 @@ std::int64_t elapsed_ns(std::int64_t later, std::int64_t earlier) noexcept {
 
 }  // namespace
 
-void StillConfig::validate() const {
-  auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
+std::optional<ConfigProblem> StillConfig::check() const noexcept {
   // The upper bounds catch unit mistakes (mg for g, ms for s) as much as nonsense.
-  if (!(still_time_s > 0.0 && still_time_s <= 3600.0)) fail("still_time_s must be in (0, 3600] seconds");
-  if (!(max_toolface_change_deg > 0.0 && max_toolface_change_deg < 180.0))
-    fail("max_toolface_change_deg must be in (0, 180) degrees");
-  if (!(gravity_tolerance_g > 0.0 && gravity_tolerance_g <= 0.1))
-    fail("gravity_tolerance_g must be in (0, 0.1] g");
-  if (!(max_gravity_axis_change_g > 0.0 && max_gravity_axis_change_g <= 0.1))
-    fail("max_gravity_axis_change_g must be in (0, 0.1] g");
+  if (auto p = check_range(Setting::still_time_s, still_time_s, 0.0, 3600.0, Ends::open_low, "seconds")) return p;
+  if (auto p = check_range(Setting::still_max_toolface_change_deg, max_toolface_change_deg, 0.0, 180.0, Ends::open,
+                           "degrees"))
+    return p;
+  if (auto p = check_range(Setting::still_gravity_tolerance_g, gravity_tolerance_g, 0.0, 0.1, Ends::open_low, "g"))
+    return p;
+  if (auto p = check_range(Setting::still_max_gravity_axis_change_g, max_gravity_axis_change_g, 0.0, 0.1,
+                           Ends::open_low, "g"))
+    return p;
   // The command ring is sized from this window: keep it bounded.
-  if (!(command_window_s > 0.0 && command_window_s <= 10.0)) fail("command_window_s must be in (0, 10] seconds");
+  return check_range(Setting::still_command_window_s, command_window_s, 0.0, 10.0, Ends::open_low, "seconds");
 }
+
+void StillConfig::validate() const { throw_if(check()); }
 
 const char* to_string(StationEvent e) noexcept {
   switch (e) {

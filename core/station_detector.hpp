@@ -21,11 +21,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "core/angles.hpp"
+#include "core/config_problem.hpp"
 #include "core/frame.hpp"
 #include "core/station_survey.hpp"
 #include "core/survey.hpp"
@@ -70,8 +72,9 @@ struct StillConfig {
   // of a turn at 10 rpm; a long window would smear a rotating tool's axes.
   double command_window_s = 2.0;
 
-  // Throws std::invalid_argument naming the setting.
-  void validate() const;
+  // The first setting out of its bound, or nothing (core/config_problem.hpp).
+  std::optional<ConfigProblem> check() const noexcept;
+  void validate() const;  // throws std::invalid_argument naming the setting
 };
 
 enum class StationEvent : std::uint8_t {

@@ -1,20 +1,17 @@
 #include "core/survey_qc.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
 namespace mwd {
 
-void QcLimits::validate() const {
-  if (!(gravity_reference_g > 0.5 && gravity_reference_g < 2.0))
-    throw std::invalid_argument("qc.gravity_reference_g must be in (0.5, 2)");
-  if (!(gravity_tolerance_g > 0.0 && gravity_tolerance_g < 0.5))
-    throw std::invalid_argument("qc.gravity_tolerance_g must be in (0, 0.5)");
-  if (!(field_tolerance_nt > 0.0 && field_tolerance_nt < 100000.0))
-    throw std::invalid_argument("qc.field_tolerance_nt must be in (0, 100000)");
-  if (!(dip_tolerance_deg > 0.0 && dip_tolerance_deg < 90.0))
-    throw std::invalid_argument("qc.dip_tolerance_deg must be in (0, 90)");
+std::optional<ConfigProblem> QcLimits::check() const noexcept {
+  if (auto p = check_range(Setting::qc_gravity_reference_g, gravity_reference_g, 0.5, 2.0, Ends::open)) return p;
+  if (auto p = check_range(Setting::qc_gravity_tolerance_g, gravity_tolerance_g, 0.0, 0.5, Ends::open)) return p;
+  if (auto p = check_range(Setting::qc_field_tolerance_nt, field_tolerance_nt, 0.0, 100000.0, Ends::open)) return p;
+  return check_range(Setting::qc_dip_tolerance_deg, dip_tolerance_deg, 0.0, 90.0, Ends::open);
 }
+
+void QcLimits::validate() const { throw_if(check()); }
 
 namespace {
 QcCheck check(double value, double reference, double limit) noexcept {

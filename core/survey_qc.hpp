@@ -7,6 +7,7 @@
 
 #include <optional>
 
+#include "core/config_problem.hpp"
 #include "core/sensor_model.hpp"
 #include "core/station_survey.hpp"
 
@@ -18,6 +19,8 @@ struct QcLimits {
   double field_tolerance_nt = 300.0;
   double dip_tolerance_deg = 0.25;
 
+  // The first setting out of its bound, or nothing (core/config_problem.hpp).
+  std::optional<ConfigProblem> check() const noexcept;
   void validate() const;  // throws std::invalid_argument naming the setting
 };
 

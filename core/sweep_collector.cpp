@@ -2,32 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include "core/trig_polynomial.hpp"
 
 namespace mwd {
 
-void SweepConfig::validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (sectors < 3 || sectors > kMaxSectors)
-    fail("sweep.sectors must be between 3 and " + std::to_string(kMaxSectors) + ", got " +
-         std::to_string(sectors));
-  if (order < kMinTrigOrder || order > kMaxTrigOrder)
-    fail("fit.order must be between 1 and 6, got " + std::to_string(order));
-  if (trig_coefficient_count(order) > sectors)
-    fail("fit.order " + std::to_string(order) + " needs " +
-         std::to_string(trig_coefficient_count(order)) + " sectors (2N+1) but sweep.sectors is " +
-         std::to_string(sectors));
-  if (min_samples_per_sector < 1) fail("sweep.min_samples_per_sector must be at least 1");
-  if (!(inclination_tolerance_deg > 0.0 && inclination_tolerance_deg <= 30.0))
-    fail("sweep.inclination_tolerance_deg must be in (0, 30]");
-  if (!(gravity_tolerance > 0.0 && gravity_tolerance <= 0.5))
-    fail("sweep.gravity_tolerance must be in (0, 0.5]");
-  if (!(max_duration_s > 0.0 && max_duration_s <= 86400.0))
-    fail("sweep.max_duration_s must be in (0, 86400]");
+std::optional<ConfigProblem> SweepConfig::check() const noexcept {
+  if (auto p = check_whole_range(Setting::sweep_sectors, sectors, 3, kMaxSectors)) return p;
+  if (auto p = check_whole_range(Setting::sweep_order, order, kMinTrigOrder, kMaxTrigOrder)) return p;
+  if (trig_coefficient_count(order) > sectors) {
+    ConfigProblem p;
+    p.setting = Setting::sweep_order;
+    p.bound = Bound::enough_sectors;
+    p.value = order;
+    p.lo = trig_coefficient_count(order);
+    p.hi = sectors;
+    return p;
+  }
+  if (auto p = check_at_least(Setting::sweep_min_samples_per_sector, min_samples_per_sector, 1)) return p;
+  if (auto p = check_range(Setting::sweep_inclination_tolerance_deg, inclination_tolerance_deg, 0.0, 30.0, Ends::open_low))
+    return p;
+  if (auto p = check_range(Setting::sweep_gravity_tolerance, gravity_tolerance, 0.0, 0.5, Ends::open_low)) return p;
+  return check_range(Setting::sweep_max_duration_s, max_duration_s, 0.0, 86400.0, Ends::open_low);
 }
+
+void SweepConfig::validate() const { throw_if(check()); }
 
 const char* to_string(SweepEvent e) noexcept {
   switch (e) {

@@ -7,9 +7,11 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "core/angles.hpp"
+#include "core/config_problem.hpp"
 #include "core/survey.hpp"
 
 namespace mwd {
@@ -24,8 +26,9 @@ struct SweepConfig {
   double gravity_tolerance = 0.02;             // max spread of |g|, as a fraction of |g|
   double max_duration_s = 300.0;               // a sweep taking longer starts again
 
-  // Throws std::invalid_argument naming the setting and the reason.
-  void validate() const;
+  // The first setting out of its bound, or nothing (core/config_problem.hpp).
+  std::optional<ConfigProblem> check() const noexcept;
+  void validate() const;  // throws std::invalid_argument naming the setting and the reason
   double sector_width_deg() const noexcept { return 360.0 / sectors; }
 };
 

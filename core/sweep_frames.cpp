@@ -10,9 +10,9 @@ namespace mwd {
 SweepFrameStore::SweepFrameStore(int sectors, int frames_per_sector)
     : sectors_(sectors), per_sector_(frames_per_sector) {
   if (sectors < 1 || sectors > kMaxSectors)
-    throw std::invalid_argument("sweep sectors must be in [1, " + std::to_string(kMaxSectors) + "]");
+    throw std::invalid_argument("SweepFrameStore: sectors must be in [1, " + std::to_string(kMaxSectors) + "]");
   if (frames_per_sector < 1 || frames_per_sector > 4096)
-    throw std::invalid_argument("vector.frames_per_sector must be in [1, 4096]");
+    throw std::invalid_argument("SweepFrameStore: frames_per_sector must be in [1, 4096]");
   slots_.resize(static_cast<std::size_t>(sectors) * static_cast<std::size_t>(frames_per_sector));
   state_.resize(static_cast<std::size_t>(sectors));
 }

@@ -9,20 +9,20 @@
 
 namespace mwd {
 
-void VectorTrackerConfig::validate() const {
-  if (max_stations < 1 || max_stations > 20)
-    throw std::invalid_argument("vector.max_stations must be in [1, 20]");
-  if (!(same_station_inclination_deg > 0.0 && same_station_inclination_deg <= 20.0))
-    throw std::invalid_argument("vector.same_station_inclination_deg must be in (0, 20]");
-  if (!(same_station_azimuth_deg > 0.0 && same_station_azimuth_deg <= 90.0))
-    throw std::invalid_argument("vector.same_station_azimuth_deg must be in (0, 90]");
-  if (frames_per_sector < 1 || frames_per_sector > 4096)
-    throw std::invalid_argument("vector.frames_per_sector must be in [1, 4096]");
-  if (!(limits.max_bias_sigma_nt > 0.0) || !std::isfinite(limits.max_bias_sigma_nt))
-    throw std::invalid_argument("vector.max_bias_sigma_nt must be a positive number");
-  if (!(limits.max_azimuth_sigma_deg > 0.0) || !std::isfinite(limits.max_azimuth_sigma_deg))
-    throw std::invalid_argument("vector.max_azimuth_sigma_deg must be a positive number");
+std::optional<ConfigProblem> VectorTrackerConfig::check() const noexcept {
+  if (auto p = check_range(Setting::vector_max_stations, max_stations, 1.0, 20.0, Ends::closed)) return p;
+  if (auto p = check_range(Setting::vector_same_station_inclination_deg, same_station_inclination_deg, 0.0, 20.0,
+                           Ends::open_low))
+    return p;
+  if (auto p = check_range(Setting::vector_same_station_azimuth_deg, same_station_azimuth_deg, 0.0, 90.0,
+                           Ends::open_low))
+    return p;
+  if (auto p = check_range(Setting::vector_frames_per_sector, frames_per_sector, 1.0, 4096.0, Ends::closed)) return p;
+  if (auto p = check_positive_number(Setting::vector_max_bias_sigma_nt, limits.max_bias_sigma_nt)) return p;
+  return check_positive_number(Setting::vector_max_azimuth_sigma_deg, limits.max_azimuth_sigma_deg);
 }
+
+void VectorTrackerConfig::validate() const { throw_if(check()); }
 
 const char* to_string(VectorEvent e) noexcept {
   switch (e) {

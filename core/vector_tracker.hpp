@@ -8,10 +8,12 @@
 
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
 
+#include "core/config_problem.hpp"
 #include "core/sensor_model.hpp"
 #include "core/vector_model.hpp"
 
@@ -24,6 +26,8 @@ struct VectorTrackerConfig {
   int frames_per_sector = 32;            // frames kept per toolface sector for the solve
   VectorModelLimits limits;
 
+  // The first setting out of its bound, or nothing (core/config_problem.hpp).
+  std::optional<ConfigProblem> check() const noexcept;
   void validate() const;  // throws std::invalid_argument naming the setting
 };
 

@@ -27,6 +27,49 @@ void validated(const ConfigReader& r, std::string_view table, F&& check) {
   }
 }
 
+[[noreturn]] void fail_from_field(const ConfigReader& r, const FieldSetup& field, FieldValue v, const char* what,
+                                  const ConfigProblem& p) {
+  r.fail("field", field_key_of(field, v), std::string("the ") + what + " it gives " + describe(p));
+}
+
+// What core found wrong with the processing settings, said as the reader
+// says it: file, line, key and reason. The relations between settings
+// (order and sectors, the vector mode's needs) are core's rules; their
+// wording for the file is here.
+[[noreturn]] void fail_processing(const ConfigReader& r, const FieldSetup& field, const ConfigProblem& p) {
+  const auto whole = [](double v) { return std::to_string(static_cast<long long>(v)); };
+  switch (p.bound) {
+    case Bound::enough_sectors:
+      r.fail("fit", "order",
+             "order " + whole(p.value) + " needs at least " + whole(p.lo) + " sectors (2N+1), but sweep.sectors is " +
+                 whole(p.hi));
+    case Bound::needs_reference_field:
+      r.fail("reference", "mode",
+             "\"vector\" needs a reference field: give [field] latitude_deg and longitude_deg (WMM2025), "
+             "or total_nt and dip_deg");
+    case Bound::needs_vector_model:
+      r.fail("vector", "enabled", "reference.mode = \"vector\" needs the vector model");
+    default:
+      break;
+  }
+  // The reference field, and [north] values that [north] does not give, come from [field].
+  switch (p.setting) {
+    case Setting::reference_field_total: fail_from_field(r, field, FieldValue::total, "total field", p);
+    case Setting::reference_field_dip_deg: fail_from_field(r, field, FieldValue::dip, "dip", p);
+    case Setting::north_declination_deg:
+      if (!r.has("north", "declination_deg")) fail_from_field(r, field, FieldValue::declination, "declination", p);
+      break;
+    case Setting::north_grid_convergence_deg:
+      if (!r.has("north", "grid_convergence_deg"))
+        fail_from_field(r, field, FieldValue::grid_convergence, "grid convergence", p);
+      break;
+    default:
+      break;
+  }
+  if (const auto key = config_key_of(p.setting)) r.fail(key->table, key->key, describe(p));
+  throw ConfigError(r.name() + ": [processing]: " + to_string(p));
+}
+
 std::uint32_t can_id(ConfigReader& r, std::string_view key, std::uint32_t fallback) {
   return static_cast<std::uint32_t>(r.integer("can", key, fallback, 0, 0x7FF));
 }
@@ -211,11 +254,6 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
   p.sweep.max_duration_s = r.number("sweep", "max_duration_s", p.sweep.max_duration_s, 0.1, 86400.0);
 
   p.sweep.order = static_cast<int>(r.integer("fit", "order", p.sweep.order, kMinTrigOrder, kMaxTrigOrder));
-  if (trig_coefficient_count(p.sweep.order) > p.sweep.sectors)
-    r.fail("fit", "order",
-           "order " + std::to_string(p.sweep.order) + " needs at least " +
-               std::to_string(trig_coefficient_count(p.sweep.order)) + " sectors (2N+1), but sweep.sectors is " +
-               std::to_string(p.sweep.sectors));
   p.fit_limits.max_condition = r.number("fit", "max_condition", p.fit_limits.max_condition, 1.0, 1e12);
   p.max_fit_residual_rms_deg = r.number("fit", "max_residual_rms_deg", p.max_fit_residual_rms_deg, 0.001, 90.0);
 
@@ -228,12 +266,6 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
   if (!m) r.fail("reference", "mode", "must be \"fixed\", \"sweep-mean\" or \"vector\", got \"" + mode + "\"");
   p.reference_mode = *m;
   p.vector_enabled = r.boolean("vector", "enabled", p.vector_enabled);
-  if (p.reference_mode == ReferenceMode::vector && !c.field.configured)
-    r.fail("reference", "mode",
-           "\"vector\" needs a reference field: give [field] latitude_deg and longitude_deg (WMM2025), "
-           "or total_nt and dip_deg");
-  if (p.reference_mode == ReferenceMode::vector && !p.vector_enabled)
-    r.fail("vector", "enabled", "reference.mode = \"vector\" needs the vector model");
   VectorTrackerConfig& vc = p.vector;
   vc.max_stations = static_cast<int>(r.integer("vector", "max_stations", vc.max_stations, 1, 20));
   vc.frames_per_sector = static_cast<int>(r.integer("vector", "frames_per_sector", vc.frames_per_sector, 1, 4096));
@@ -319,12 +351,56 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
   if (recorded_processing) apply_recorded_processing(r, c);
 
   r.finish();
-  validated(r, "processing", [&] { p.validate(); });
+  if (const auto problem = p.check()) fail_processing(r, c.field, *problem);
   c.resolved_toml = r.resolved_toml();
   return c;
 }
 
 }  // namespace
+
+std::optional<ConfigKey> config_key_of(Setting s) noexcept {
+  switch (s) {
+    case Setting::survey_azimuth_min_inclination_deg: return ConfigKey{"survey", "azimuth_min_inclination_deg"};
+    case Setting::survey_gravity_toolface_min_inclination_deg:
+      return ConfigKey{"survey", "gravity_toolface_min_inclination_deg"};
+    case Setting::sweep_sectors: return ConfigKey{"sweep", "sectors"};
+    case Setting::sweep_order: return ConfigKey{"fit", "order"};
+    case Setting::sweep_min_samples_per_sector: return ConfigKey{"sweep", "min_samples_per_sector"};
+    case Setting::sweep_inclination_tolerance_deg: return ConfigKey{"sweep", "inclination_tolerance_deg"};
+    case Setting::sweep_gravity_tolerance: return ConfigKey{"sweep", "gravity_tolerance"};
+    case Setting::sweep_max_duration_s: return ConfigKey{"sweep", "max_duration_s"};
+    case Setting::fit_max_condition: return ConfigKey{"fit", "max_condition"};
+    case Setting::max_fit_residual_rms_deg: return ConfigKey{"fit", "max_residual_rms_deg"};
+    case Setting::station_inclination_deg: return ConfigKey{"station", "inclination_tolerance_deg"};
+    case Setting::station_azimuth_deg: return ConfigKey{"station", "azimuth_tolerance_deg"};
+    case Setting::station_hysteresis: return ConfigKey{"station", "hysteresis"};
+    case Setting::station_window_frames: return ConfigKey{"station", "window_frames"};
+    case Setting::reference_azimuth_deg: return ConfigKey{"reference", "azimuth_deg"};
+    case Setting::reference_mode: return ConfigKey{"reference", "mode"};
+    case Setting::north_declination_deg: return ConfigKey{"north", "declination_deg"};
+    case Setting::north_grid_convergence_deg: return ConfigKey{"north", "grid_convergence_deg"};
+    case Setting::reference_field_total: return ConfigKey{"field", "total_nt"};
+    case Setting::reference_field_dip_deg: return ConfigKey{"field", "dip_deg"};
+    case Setting::qc_gravity_tolerance_g: return ConfigKey{"qc", "gravity_tolerance_g"};
+    case Setting::qc_field_tolerance_nt: return ConfigKey{"qc", "field_tolerance_nt"};
+    case Setting::qc_dip_tolerance_deg: return ConfigKey{"qc", "dip_tolerance_deg"};
+    case Setting::vector_max_stations: return ConfigKey{"vector", "max_stations"};
+    case Setting::vector_same_station_inclination_deg: return ConfigKey{"vector", "same_station_inclination_deg"};
+    case Setting::vector_same_station_azimuth_deg: return ConfigKey{"vector", "same_station_azimuth_deg"};
+    case Setting::vector_frames_per_sector: return ConfigKey{"vector", "frames_per_sector"};
+    case Setting::vector_max_bias_sigma_nt: return ConfigKey{"vector", "max_bias_sigma_nt"};
+    case Setting::vector_max_azimuth_sigma_deg: return ConfigKey{"vector", "max_azimuth_sigma_deg"};
+    case Setting::still_time_s: return ConfigKey{"station_survey", "still_time_s"};
+    case Setting::still_max_toolface_change_deg: return ConfigKey{"station_survey", "max_toolface_change_deg"};
+    case Setting::still_gravity_tolerance_g: return ConfigKey{"station_survey", "gravity_tolerance_g"};
+    case Setting::still_max_gravity_axis_change_g: return ConfigKey{"station_survey", "max_gravity_axis_change_g"};
+    case Setting::still_command_window_s: return ConfigKey{"station_survey", "command_window_s"};
+    case Setting::qc_gravity_reference_g:  // not configurable: 1 g
+    case Setting::max_frame_rate_hz:       // not configurable: core's default
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
 
 DaemonConfig load_config_file(const std::string& path, std::optional<double> today_decimal_year) {
   ConfigReader r = ConfigReader::from_file(path);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "core/config_problem.hpp"
 #include "daemon/display_server.hpp"
 #include "daemon/field_config.hpp"
 #include "daemon/base/log.hpp"
@@ -50,6 +51,16 @@ struct DaemonConfig {
   // that loads back to this configuration: what a recording keeps.
   std::string resolved_toml;
 };
+
+// Where a core setting (core/config_problem.hpp) is given in mwdd.toml, for
+// the messages about it; nothing for a setting the file does not set (it is
+// then reported under [processing]). [north] values may come from [field]
+// instead: the message then names the [field] key (daemon/field_config.hpp).
+struct ConfigKey {
+  const char* table;
+  const char* key;
+};
+std::optional<ConfigKey> config_key_of(Setting s) noexcept;
 
 // Throws ConfigError (from daemon/base/config_reader.hpp). today_decimal_year is
 // the date the WMM2025 is evaluated for when [field] gives none (default:

@@ -100,4 +100,17 @@ FieldSetup read_field_config(ConfigReader& r, double today_decimal_year) {
   return s;
 }
 
+const char* field_key_of(const FieldSetup& s, FieldValue v) noexcept {
+  const auto given = [](FieldValueSource source, const char* key) {
+    return source == FieldValueSource::configured ? key : "latitude_deg";
+  };
+  switch (v) {
+    case FieldValue::total: return given(s.reference.total_source, "total_nt");
+    case FieldValue::dip: return given(s.reference.dip_source, "dip_deg");
+    case FieldValue::declination: return given(s.reference.declination_source, "declination_deg");
+    case FieldValue::grid_convergence: return "utm_zone";
+  }
+  return "latitude_deg";
+}
+
 }  // namespace mwd::daemon

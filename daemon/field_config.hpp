@@ -32,4 +32,10 @@ struct FieldSetup {
 // total_nt and dip_deg must be given). today_decimal_year is used when no date is configured.
 FieldSetup read_field_config(ConfigReader& r, double today_decimal_year);
 
+// The [field] key a value of the resolved field came from, for a message
+// about it: the value's own key when the file gave it, latitude_deg (the
+// rig's position) when the WMM2025 did; grid convergence comes from utm_zone.
+enum class FieldValue { total, dip, declination, grid_convergence };
+const char* field_key_of(const FieldSetup& s, FieldValue v) noexcept;
+
 }  // namespace mwd::daemon

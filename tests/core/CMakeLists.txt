@@ -8,6 +8,7 @@ add_executable(core_tests
   sweep_collector_test.cpp
   reference_azimuth_test.cpp
   compensator_test.cpp
+  config_problem_test.cpp
   correction_rule_test.cpp
   fit_status_test.cpp
   frame_processor_test.cpp

@@ -147,5 +147,53 @@ TEST(DaemonConfig, FieldErrorsNameTheKey) {
   EXPECT_NE(error_of("[vector]\nmax_stations = 0\n").find("vector.max_stations"), std::string::npos);
 }
 
+// Bounds and rules that core checks (core/config_problem.hpp) come back as
+// the reader's own errors: file, line, key and reason.
+TEST(DaemonConfig, CoreProblemsNameFileLineAndKey) {
+  // The reader allows 45; core's bound excludes it.
+  EXPECT_EQ(error_of("[survey]\nazimuth_min_inclination_deg = 45.0\n"),
+            "test.toml:2: survey.azimuth_min_inclination_deg: must be in [0, 45)");
+  EXPECT_EQ(error_of("[survey]\ngravity_toolface_min_inclination_deg = 45\n"),
+            "test.toml:2: survey.gravity_toolface_min_inclination_deg: must be in [0, 45)");
+  EXPECT_EQ(error_of("[fit]\norder = 6\n"),
+            "test.toml:2: fit.order: order 6 needs at least 13 sectors (2N+1), but sweep.sectors is 12");
+  EXPECT_EQ(error_of("[sweep]\nsectors = 8\n[fit]\norder = 4\n"),
+            "test.toml:4: fit.order: order 4 needs at least 9 sectors (2N+1), but sweep.sectors is 8");
+  EXPECT_EQ(error_of("\n[reference]\nmode = \"vector\"\n"),
+            "test.toml:3: reference.mode: \"vector\" needs a reference field: give [field] latitude_deg and "
+            "longitude_deg (WMM2025), or total_nt and dip_deg");
+  EXPECT_EQ(error_of("[field]\ntotal_nt = 50000.0\ndip_deg = 60.0\n[vector]\nenabled = false\n"),
+            "test.toml:5: vector.enabled: reference.mode = \"vector\" needs the vector model");
+}
+
+// Every setting core checks has its key in mwdd.toml, one the reader knows,
+// except the two the file does not set.
+TEST(DaemonConfig, EveryCoreSettingHasAKeyTheReaderKnows) {
+  for (int i = 0; i < kSettingCount; ++i) {
+    const auto s = static_cast<Setting>(i);
+    const auto key = config_key_of(s);
+    if (s == Setting::qc_gravity_reference_g || s == Setting::max_frame_rate_hz) {
+      EXPECT_FALSE(key) << to_string(s);
+      continue;
+    }
+    ASSERT_TRUE(key) << to_string(s);
+    const std::string dotted = std::string(key->table) + "." + key->key;
+    // A value of the wrong type: the reader names the key (an unknown one would say so).
+    const std::string error = error_of("[" + std::string(key->table) + "]\n" + key->key + " = [1]\n");
+    EXPECT_NE(error.find("test.toml:2: " + dotted + ": "), std::string::npos) << to_string(s) << ": " << error;
+    EXPECT_EQ(error.find("unknown key"), std::string::npos) << to_string(s) << ": " << error;
+  }
+}
+
+// A message about a value the [field] table resolved names the key it came from.
+TEST(DaemonConfig, FieldValuesNameTheKeyTheyCameFrom) {
+  const DaemonConfig c = load_config_string(
+      "[field]\nlatitude_deg = 57.0\nlongitude_deg = 2.0\ntotal_nt = 50500.0\nutm_zone = \"31N\"\n", "f.toml");
+  EXPECT_STREQ(field_key_of(c.field, FieldValue::total), "total_nt");
+  EXPECT_STREQ(field_key_of(c.field, FieldValue::dip), "latitude_deg");
+  EXPECT_STREQ(field_key_of(c.field, FieldValue::declination), "latitude_deg");
+  EXPECT_STREQ(field_key_of(c.field, FieldValue::grid_convergence), "utm_zone");
+}
+
 }  // namespace
 }  // namespace mwd::daemon
