@@ -16,6 +16,7 @@
 #include "drivers/clock.hpp"
 #include "record/block_codec.hpp"
 #include "record/recording_header.hpp"
+#include "text/errno_text.hpp"
 #include "text/utc_time.hpp"
 
 namespace mwd::daemon {
@@ -153,7 +154,7 @@ void Recorder::enforce_limits() noexcept {
       if (f.name == current) continue;
       const std::string path = directory_ + "/" + f.name;
       if (::unlink(path.c_str()) != 0) {
-        log::limited(log::Level::warning, "record-retention", "cannot remove " + path + ": " + std::strerror(errno));
+        log::limited(log::Level::warning, "record-retention", "cannot remove " + path + ": " + text::errno_text(errno));
         break;
       }
       total -= f.bytes;
@@ -187,7 +188,7 @@ bool Recorder::ensure_file(std::int64_t now_mono_ns, std::string& error) {
     file_.close();
   }
   if (::mkdir(directory_.c_str(), 0750) != 0 && errno != EEXIST) {
-    error = "cannot create " + directory_ + ": " + std::strerror(errno);
+    error = "cannot create " + directory_ + ": " + text::errno_text(errno);
     return false;
   }
   const std::int64_t utc = clock_ns(CLOCK_REALTIME);

@@ -31,6 +31,7 @@
 #include "record/block_codec.hpp"
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
+#include "text/errno_text.hpp"
 #include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 
@@ -790,7 +791,7 @@ int run_import(const Options& o, std::ostream& err) {
   std::error_code ec;
   if (std::filesystem::is_directory(o.input, ec)) throw ImportError(o.input + ": is a directory, not a file");
   std::ifstream in(o.input, std::ios::binary);
-  if (!in) throw ImportError(o.input + ": cannot open: " + std::strerror(errno));
+  if (!in) throw ImportError(o.input + ": cannot open: " + text::errno_text(errno));
 
   struct stat st_out{};
   if (::lstat(o.output.c_str(), &st_out) == 0)
@@ -801,7 +802,7 @@ int run_import(const Options& o, std::ostream& err) {
     const std::filesystem::path parent = std::filesystem::path(o.output).parent_path();
     const std::string dir = parent.empty() ? std::string(".") : parent.string();
     if (::access(dir.c_str(), W_OK | X_OK) != 0)
-      throw ImportError(o.output + ": cannot create it in " + dir + ": " + std::strerror(errno));
+      throw ImportError(o.output + ": cannot create it in " + dir + ": " + text::errno_text(errno));
   }
 
   const bool candump = o.kind == InputKind::candump;

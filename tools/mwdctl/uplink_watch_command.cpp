@@ -19,6 +19,7 @@
 #include <limits>
 #include <ostream>
 
+#include "text/errno_text.hpp"
 #include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 
@@ -646,7 +647,7 @@ class Subscription {
     attempt_started_ = now;
     const std::string id = "mwdctl-watch-" + std::to_string(::getpid()) + "-" + std::to_string(attempts_);
     mosq_ = mosquitto_new(id.c_str(), true, this);  // clean session: retained values come again on each connect
-    if (!mosq_) return fail(std::string("cannot create an MQTT client: ") + std::strerror(errno), now);
+    if (!mosq_) return fail(std::string("cannot create an MQTT client: ") + text::errno_text(errno), now);
     mosquitto_int_option(mosq_, MOSQ_OPT_PROTOCOL_VERSION, protocol_);
     mosquitto_connect_v5_callback_set(mosq_, &Subscription::on_connect);
     mosquitto_subscribe_v5_callback_set(mosq_, &Subscription::on_subscribe);
@@ -671,7 +672,7 @@ class Subscription {
     state_ = State::connecting;
     rc = mosquitto_connect_async(mosq_, o_.broker.host.c_str(), o_.broker.port, kKeepaliveS);
     if (rc != MOSQ_ERR_SUCCESS) {
-      std::string why = rc == MOSQ_ERR_ERRNO ? std::string(std::strerror(errno)) : mosquitto_strerror(rc);
+      std::string why = rc == MOSQ_ERR_ERRNO ? std::string(text::errno_text(errno)) : mosquitto_strerror(rc);
       if (rc == MOSQ_ERR_EAI) why = "cannot resolve " + o_.broker.host;
       if (rc == MOSQ_ERR_TLS && !library_error_.empty()) why = "TLS failed: " + library_error_;
       return fail(why, now);
@@ -690,7 +691,7 @@ class Subscription {
     if (!lost_ && rc != MOSQ_ERR_SUCCESS) {
       if (rc == MOSQ_ERR_TLS || rc == MOSQ_ERR_TLS_HANDSHAKE)
         lose("TLS failed: " + (library_error_.empty() ? std::string(mosquitto_strerror(rc)) : library_error_));
-      else if (rc == MOSQ_ERR_ERRNO) lose(std::strerror(errno));
+      else if (rc == MOSQ_ERR_ERRNO) lose(text::errno_text(errno));
       else if (rc == MOSQ_ERR_CONN_LOST) lose(handshake ? "the broker closed the connection" : "connection lost");
       else lose(mosquitto_strerror(rc));
     }
@@ -768,7 +769,7 @@ void print_table(const Table& t, double now, std::ostream& out) {
 
 std::string read_password(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read the password file " + path + ": " + std::strerror(errno));
+  if (!f) throw std::runtime_error("cannot read the password file " + path + ": " + text::errno_text(errno));
   std::string line;
   std::getline(f, line);
   while (!line.empty() && (line.back() == '\r' || line.back() == '\n')) line.pop_back();
