@@ -2,7 +2,7 @@
 # mwd-sim's still-period options as a user gives them: help text, the "well"
 # scenario, --still-seconds, and the reasons for refusing bad values.
 # Needs MWD_SIM (the binary).
-source "$(dirname "$0")/../support/cli_checks.sh"
+source "$(dirname "$0")/../../support/cli_checks.sh"
 
 expect_exit "help" 0 "$MWD_SIM" --help
 grep -q -- "--still-seconds S" "$tmp/out"; check "help names --still-seconds" $?

@@ -2,7 +2,7 @@
 # mwdctl field as a user runs it: one of NOAA's published WMM2025 test values
 # through --json, the validity warning, and exit codes for bad arguments.
 # Needs MWDCTL (the binary) and DATA (the project's data folder).
-source "$(dirname "$0")/../support/cli_checks.sh"
+source "$(dirname "$0")/../../support/cli_checks.sh"
 
 # Published row: 2027.5, 100 km, lat -80, lon 240.
 expect_exit "published value, JSON" 0 "$MWDCTL" field --lat -80 --lon 240 --height-km 100 --date 2027.5 --json

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mwdctl fit as a user runs it: output, JSON document and exit codes.
 # Needs MWDCTL (the binary) and DATA (the project's data folder).
-source "$(dirname "$0")/../support/cli_checks.sh"
+source "$(dirname "$0")/../../support/cli_checks.sh"
 T1="$DATA/paper/paper_table1.csv"
 
 expect_exit "paper, limb and column" 0 "$MWDCTL" fit "$T1" --angle limb --azimuth column

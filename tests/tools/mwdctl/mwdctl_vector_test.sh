@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mwdctl vector as a user runs it: JSON document, weak solutions and exit codes.
 # Needs MWDCTL (the binary) and DATA (the project's data folder).
-source "$(dirname "$0")/../support/cli_checks.sh"
+source "$(dirname "$0")/../../support/cli_checks.sh"
 
 # Synthetic sweeps with known truth: R = Rz(A) Ry(I) Rz(phi), field 50000 nT dip 60,
 # bias (4000, 6200, 2000) nT, 0.5 mg and 20 nT of seeded noise, 360 frames per sweep.
