@@ -46,6 +46,15 @@ bool wait_processed(const Pipeline& p, std::uint64_t frames) {
   return false;
 }
 
+bool wait_link_up(const Pipeline& p) {
+  for (int i = 0; i < 20'000; ++i) {  // 20 s
+    if (p.link_up()) return true;
+    const timespec ts{0, 1'000'000};
+    ::nanosleep(&ts, nullptr);
+  }
+  return false;
+}
+
 TEST(PipelineAllocation, RejectedFramesAllocateNothingWhetherTheirWarningIsLoggedOrDropped) {
   auto link = std::make_unique<test::ScriptedLink>(false);  // every survey rejected: zero gravity
   test::ScriptedLink& frames = *link;
@@ -56,9 +65,12 @@ TEST(PipelineAllocation, RejectedFramesAllocateNothingWhetherTheirWarningIsLogge
   pipeline.set_output_plan(Pipeline::output_plan_for(1, std::numeric_limits<double>::infinity()));
   pipeline.start();
 
-  // The first rejection registers its cause with the rate limiter, once.
+  // The first rejection registers its cause with the rate limiter, once; so
+  // does the link's first state change ("up"), which the acquisition thread
+  // logs a few polls after the first frame: wait for both before counting.
   frames.release(1);
   ASSERT_TRUE(wait_processed(pipeline, 1));
+  ASSERT_TRUE(wait_link_up(pipeline));
   const long before = g_allocations.load();
   // The next four warnings are logged, the fifth notes the burst's end, the
   // rest are counted: every branch of the limiter, one frame at a time and
