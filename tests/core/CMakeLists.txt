@@ -16,6 +16,14 @@ add_executable(core_tests
   minimum_curvature_test.cpp
   geomagnetic_model_test.cpp
   field_overrides_test.cpp
+  survey_qc_test.cpp
+  sweep_fit_test.cpp
+  sweep_frames_test.cpp
+  vector_tracker_test.cpp
+  sensor_model_test.cpp
+  station_survey_test.cpp
+  crc16_test.cpp
+  crc32_test.cpp
 )
 # paper_reproduction_test runs mwdctl fit's own reader and fit on the paper's tables.
 target_link_libraries(core_tests PRIVATE mwd::core mwd_wmm_embedded mwd_test_support mwdctl_lib GTest::gtest_main)

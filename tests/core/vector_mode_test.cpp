@@ -10,7 +10,6 @@
 
 #include "core/angles.hpp"
 #include "core/frame_processor.hpp"
-#include "core/sweep_frames.hpp"
 #include "tests/support/synthetic_tool.hpp"
 
 namespace mwd {
@@ -326,48 +325,6 @@ TEST(StationSurveys, QcOfASurveyFailsOnAWrongReference) {
   EXPECT_TRUE(s.qc.field.pass);
   EXPECT_EQ(s.model, CorrectionModel::none);
   EXPECT_TRUE(std::isnan(s.azimuth_vector_deg));
-}
-
-TEST(SweepFrameStore, KeepsFramesSpreadOverTheSectorAndRecomputesTheMeans) {
-  SweepFrameStore store(12, 4);
-  // 10 frames into sector 0: slots fill 0..3, then compaction keeps every other.
-  for (int i = 0; i < 10; ++i) store.add(0, Eigen::Vector3d(i, 0, 1), Eigen::Vector3d(0, 0, 1));
-  const VectorSweep kept = store.to_vector_sweep();
-  ASSERT_EQ(kept.frames.size(), 3u);  // seen 0, 4, 8 with stride 4
-  EXPECT_EQ(kept.frames[0].g.x(), 0.0);
-  EXPECT_EQ(kept.frames[1].g.x(), 4.0);
-  EXPECT_EQ(kept.frames[2].g.x(), 8.0);
-  store.add(-1, Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones());  // out of range: ignored
-  store.add(12, Eigen::Vector3d::Ones(), Eigen::Vector3d::Ones());
-  EXPECT_EQ(store.frames(), 3u);
-  store.reset();
-  EXPECT_EQ(store.frames(), 0u);
-  EXPECT_THROW(SweepFrameStore(12, 0), std::invalid_argument);
-}
-
-TEST(SweepFrameStore, ZeroBiasGivesTheCollectorsSectorMeans) {
-  SyntheticTool tool(30);
-  SweepConfig sc;
-  SweepCollector collector(sc);
-  SweepFrameStore store(sc.sectors, 64);
-  for (const Frame& f : tool.rotation(station(70.0, 140.0), 360, 0.37)) {
-    const Survey s = compute_survey(f.g, f.h);
-    const SweepEvent e = collector.add(s, f.mono_ns);
-    store.add(collector.sector_of(s.toolface_deg), f.g, f.h);
-    if (e == SweepEvent::complete) break;
-  }
-  ASSERT_EQ(collector.sweeps_completed(), 1u);
-  const Sweep& collected = collector.sweep();
-  const Sweep same = store.corrected_sweep(collected, Eigen::Vector3d::Zero(), SurveyLimits{});
-  for (int k = 0; k < collected.sectors; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    EXPECT_NEAR(angle_diff(same.sector[i].azimuth_raw_deg, collected.sector[i].azimuth_raw_deg), 0.0, 1e-9);
-    EXPECT_NEAR(angle_diff(same.sector[i].toolface_deg, collected.sector[i].toolface_deg), 0.0, 1e-9);
-  }
-  // With the true bias the corrected sector azimuths sit at the truth.
-  const Sweep corrected = store.corrected_sweep(collected, kBias, SurveyLimits{});
-  for (int k = 0; k < collected.sectors; ++k)
-    EXPECT_LT(std::abs(angle_diff(corrected.sector[static_cast<std::size_t>(k)].azimuth_raw_deg, 140.0)), 0.3);
 }
 
 }  // namespace
