@@ -1,5 +1,4 @@
 #include "daemon/display_server.hpp"
-#include "daemon/base/send_pending.hpp"
 #include "drivers/clock.hpp"
 
 #include <fcntl.h>
@@ -14,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 #include "daemon/base/log.hpp"
@@ -107,10 +107,10 @@ void DisplayServer::accept_clients() noexcept {
       continue;
     }
     try {
-      auto c = std::make_unique<Client>();
+      auto c = std::make_unique<Client>(config_.client_buffer_bytes);
       c->fd = fd;
       c->connected_mono_ns = monotonic_ns();
-      c->out.reserve(4096);
+      if (!c->out.reserve_bytes(4096)) throw std::bad_alloc();
       Client& ref = *c;
       clients_.emplace(fd, std::move(c));
       loop_.add(fd, EPOLLIN | EPOLLRDHUP, [this, fd](std::uint32_t ev) { on_client(fd, ev); });
@@ -148,28 +148,15 @@ void DisplayServer::drop(int fd, bool overflow) noexcept {
 }
 
 bool DisplayServer::queue(Client& c, std::string_view bytes) noexcept {
-  // Compact what has been written before growing.
-  if (c.out_off > 0 && c.out_off == c.out.size()) {
-    c.out.clear();
-    c.out_off = 0;
-  }
-  if (c.out.size() - c.out_off + bytes.size() > config_.client_buffer_bytes) {
+  EnqueueStatus st = c.out.enqueue(bytes);
+  if (st == EnqueueStatus::over_limit) {
     // Full: the client may have read since the last flush (a long drain of
     // the output ring queues many lines before the loop sees EPOLLOUT), so
     // try the socket once before calling it stuck.
     if (!write_some(c)) return false;  // peer gone: already dropped
-    if (c.out.size() - c.out_off + bytes.size() > config_.client_buffer_bytes) {
-      drop(c.fd, true);
-      return false;
-    }
+    st = c.out.enqueue(bytes);
   }
-  if (c.out_off > config_.client_buffer_bytes / 2) {
-    c.out.erase(0, c.out_off);
-    c.out_off = 0;
-  }
-  try {
-    c.out.append(bytes);
-  } catch (...) {
+  if (st != EnqueueStatus::queued) {  // still full, or no memory for it
     drop(c.fd, true);
     return false;
   }
@@ -177,24 +164,14 @@ bool DisplayServer::queue(Client& c, std::string_view bytes) noexcept {
 }
 
 bool DisplayServer::write_some(Client& c) noexcept {
-  switch (send_pending(c.fd, c.out, c.out_off)) {
-    case SendResult::would_block:
-      if (!c.want_write) {
-        c.want_write = true;
-        loop_.modify(c.fd, c.read_closed ? EPOLLOUT : (EPOLLIN | EPOLLRDHUP | EPOLLOUT));
-      }
-      return true;
-    case SendResult::peer_gone:
-      drop(c.fd, false);  // peer gone
-      return false;
-    case SendResult::done:
-      break;
+  const SendOutcome sent = c.out.send_queued(c.fd);
+  if (sent.status == SendStatus::peer_gone) {
+    drop(c.fd, false);
+    return false;
   }
-  c.out.clear();
-  c.out_off = 0;
-  if (c.want_write) {
-    c.want_write = false;
-    loop_.modify(c.fd, c.read_closed ? 0u : (EPOLLIN | EPOLLRDHUP));
+  if (sent.interest_changed) {
+    const std::uint32_t read = c.read_closed ? 0u : (EPOLLIN | EPOLLRDHUP);
+    loop_.modify(c.fd, c.out.wants_writable() ? (read | EPOLLOUT) : read);
   }
   return true;
 }
@@ -231,7 +208,7 @@ void DisplayServer::flush() noexcept {
     // Clients waiting for EPOLLOUT too: during a burst the loop drains the
     // output ring before it next looks at epoll, and their sockets may have
     // room again by now (a send that finds none costs one EAGAIN).
-    if (c.out_off < c.out.size()) write_some(c);
+    if (!c.out.empty()) write_some(c);
   }
 }
 
@@ -281,7 +258,7 @@ void DisplayServer::on_client(int fd, std::uint32_t events) noexcept {
         // A partial command line is discarded.
         c->read_closed = true;
         c->in.clear();
-        loop_.modify(fd, c->want_write ? EPOLLOUT : 0u);
+        loop_.modify(fd, c->out.wants_writable() ? EPOLLOUT : 0u);
         break;
       }
       if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {

@@ -16,6 +16,7 @@
 #include "daemon/display_command.hpp"
 #include "daemon/display_protocol.hpp"
 #include "daemon/base/event_loop.hpp"
+#include "daemon/base/outbound_buffer.hpp"
 
 namespace mwd::daemon {
 
@@ -59,12 +60,11 @@ class DisplayServer {
 
  private:
   struct Client {
+    explicit Client(std::size_t buffer_bytes) noexcept : out(buffer_bytes) {}
     int fd = -1;
-    std::string out;          // queued bytes
-    std::size_t out_off = 0;  // already written
+    OutboundBuffer out;       // queued bytes, at most display.client_buffer_bytes
     std::string in;           // partial command line
     bool discarding = false;  // inside an over-long line
-    bool want_write = false;
     bool read_closed = false;  // the client shut down its sending side
     double rate_hz = 0.0;
     std::int64_t last_survey_ns = 0;
