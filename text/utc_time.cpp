@@ -64,4 +64,54 @@ std::string utc_time_text(std::int64_t utc_ns, UtcForm form) {
   return std::string(buf, format_utc_time(utc_ns, form, buf));
 }
 
+namespace {
+// n digits at `at`, as a number; false if any is not a digit.
+bool utc_digits(std::string_view t, std::size_t at, std::size_t n, int& v) noexcept {
+  if (at + n > t.size()) return false;
+  v = 0;
+  for (std::size_t i = at; i < at + n; ++i) {
+    if (t[i] < '0' || t[i] > '9') return false;
+    v = v * 10 + (t[i] - '0');
+  }
+  return true;
+}
+}  // namespace
+
+std::optional<std::int64_t> parse_utc_time(std::string_view t) noexcept {
+  int y = 0, mo = 0, d = 0, h = 0, mi = 0, s = 0;
+  if (t.size() < 20 || !utc_digits(t, 0, 4, y) || t[4] != '-' || !utc_digits(t, 5, 2, mo) || t[7] != '-' ||
+      !utc_digits(t, 8, 2, d) || (t[10] != 'T' && t[10] != 't') || !utc_digits(t, 11, 2, h) || t[13] != ':' ||
+      !utc_digits(t, 14, 2, mi) || t[16] != ':' || !utc_digits(t, 17, 2, s))
+    return std::nullopt;
+  std::size_t i = 19;
+  std::int64_t fraction_ns = 0;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    std::size_t n = 0;
+    for (; i < t.size() && t[i] >= '0' && t[i] <= '9'; ++i, ++n)
+      if (n < 9) fraction_ns = fraction_ns * 10 + (t[i] - '0');
+    if (n == 0) return std::nullopt;
+    for (; n < 9; ++n) fraction_ns *= 10;
+  }
+  const std::string_view zone = t.substr(i);
+  if (zone != "Z" && zone != "z" && zone != "+00:00") return std::nullopt;
+  const std::chrono::year_month_day date{std::chrono::year{y}, std::chrono::month{static_cast<unsigned>(mo)},
+                                         std::chrono::day{static_cast<unsigned>(d)}};
+  if (!date.ok() || h > 23 || mi > 59 || s > 60) return std::nullopt;
+  const auto days = static_cast<std::int64_t>(std::chrono::sys_days(date).time_since_epoch().count());
+  // A date outside 1677..2262 does not fit the int64 of ns: checked, not wrapped.
+  // Before 1970 the fraction is taken from the next whole second, so that
+  // the earliest representable times do not overflow on the way.
+  std::int64_t seconds = days * 86400 + h * 3600 + mi * 60 + s;
+  if (seconds < 0 && fraction_ns > 0) {
+    ++seconds;
+    fraction_ns -= 1'000'000'000;
+  }
+  std::int64_t ns = 0;
+  if (__builtin_mul_overflow(seconds, std::int64_t{1'000'000'000}, &ns) ||
+      __builtin_add_overflow(ns, fraction_ns, &ns))
+    return std::nullopt;
+  return ns;
+}
+
 }  // namespace mwd::text

@@ -1,11 +1,13 @@
-// The one formatter of UTC times as text. Every form floors the time to its
+// The one formatter of UTC times as text, and the one reader of them. Every form floors the time to its
 // last digit (a time is never shown later than it was), and reaches over the
 // whole range of nanoseconds since the epoch in an int64 (1677 to 2262).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace mwd::text {
 
@@ -23,5 +25,12 @@ inline constexpr std::size_t kUtcTextMax = 32;
 // No allocation, no time zone database: it runs on the daemon's output path.
 std::size_t format_utc_time(std::int64_t utc_ns, UtcForm form, char* out) noexcept;
 std::string utc_time_text(std::int64_t utc_ns, UtcForm form);
+
+// Reads "YYYY-MM-DDTHH:MM:SS[.fraction]Z" (RFC 3339 in UTC: the T and Z in
+// either case, or "+00:00" for the Z; a leap second's :60 is taken as the
+// next second) into ns since the epoch. The fraction's digits beyond the
+// ninth are dropped (floored, as the formatter does). Anything else, or a
+// date that does not exist, gives nullopt.
+std::optional<std::int64_t> parse_utc_time(std::string_view text) noexcept;
 
 }  // namespace mwd::text

@@ -33,6 +33,7 @@
 #include "record/recording_header.hpp"
 #include "text/errno_text.hpp"
 #include "text/utc_time.hpp"
+#include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 
 #ifndef MWD_RELEASE
@@ -155,38 +156,7 @@ int hex_value(char c) noexcept {
 }
 
 // "2025-01-01T00:00:00Z", seconds optionally with up to 9 decimals, to ns since the epoch.
-std::optional<std::int64_t> parse_utc(std::string_view t) {
-  const auto field = [&t](std::size_t at, std::size_t n, int& v) {
-    if (at + n > t.size()) return false;
-    v = 0;
-    for (std::size_t i = at; i < at + n; ++i) {
-      if (!is_digit(t[i])) return false;
-      v = v * 10 + (t[i] - '0');
-    }
-    return true;
-  };
-  int y = 0, mo = 0, d = 0, h = 0, mi = 0, s = 0;
-  if (!field(0, 4, y) || t.size() < 20 || t[4] != '-' || !field(5, 2, mo) || t[7] != '-' || !field(8, 2, d) ||
-      (t[10] != 'T' && t[10] != 't') || !field(11, 2, h) || t[13] != ':' || !field(14, 2, mi) || t[16] != ':' ||
-      !field(17, 2, s))
-    return std::nullopt;
-  std::size_t i = 19;
-  std::int64_t frac = 0;
-  if (i < t.size() && t[i] == '.') {
-    ++i;
-    std::size_t n = 0;
-    for (; i < t.size() && is_digit(t[i]); ++i, ++n)
-      if (n < 9) frac = frac * 10 + (t[i] - '0');
-    if (n == 0) return std::nullopt;
-    for (; n < 9; ++n) frac *= 10;
-  }
-  if (i + 1 != t.size() || (t[i] != 'Z' && t[i] != 'z')) return std::nullopt;
-  const std::chrono::year_month_day date{std::chrono::year{y}, std::chrono::month{static_cast<unsigned>(mo)},
-                                         std::chrono::day{static_cast<unsigned>(d)}};
-  if (!date.ok() || h > 23 || mi > 59 || s > 60) return std::nullopt;
-  const auto days = static_cast<std::int64_t>(std::chrono::sys_days(date).time_since_epoch().count());
-  return (days * 86400 + h * 3600 + mi * 60 + s) * kNsPerS + frac;
-}
+std::optional<std::int64_t> parse_utc(std::string_view t) { return text::parse_utc_time(t); }
 
 std::string hex_id(std::uint32_t id) {
   char buf[16];

@@ -117,19 +117,7 @@ const char* class_name(daemon::LineClass c) {
 }
 
 // "2026-12-16T02:13:00Z" (seconds may have a fraction) to ns since the epoch.
-std::optional<std::int64_t> parse_utc(std::string_view t) {
-  int y, mo, d, h, mi;
-  double s;
-  char z = 0;
-  const std::string text(t);
-  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%c", &y, &mo, &d, &h, &mi, &s, &z) != 7 || z != 'Z')
-    return std::nullopt;
-  const std::chrono::year_month_day date{std::chrono::year{y}, std::chrono::month{static_cast<unsigned>(mo)},
-                                         std::chrono::day{static_cast<unsigned>(d)}};
-  if (!date.ok() || h < 0 || h > 23 || mi < 0 || mi > 59 || !(s >= 0 && s < 61)) return std::nullopt;
-  const std::int64_t days = std::chrono::sys_days(date).time_since_epoch().count();
-  return (days * 86400 + h * 3600 + mi * 60) * 1'000'000'000LL + static_cast<std::int64_t>(std::llround(s * 1e9));
-}
+std::optional<std::int64_t> parse_utc(std::string_view t) { return text::parse_utc_time(t); }
 
 double decimal_year_of(std::int64_t utc_ns) {
   const auto tp = std::chrono::sys_time<std::chrono::nanoseconds>(std::chrono::nanoseconds(utc_ns));

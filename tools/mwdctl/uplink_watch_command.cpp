@@ -35,26 +35,6 @@ namespace {
 constexpr std::string_view kRoot = "mwd/v1/";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Days from 1970-01-01 to y-m-d (proleptic Gregorian; H. Hinnant's algorithm).
-std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
-  y -= m <= 2;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const auto yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = (153 * (m > 2 ? m - 3 : m + 9) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
-}
-
-bool digits(std::string_view s, std::size_t at, std::size_t n, unsigned& v) {
-  if (at + n > s.size()) return false;
-  v = 0;
-  for (std::size_t i = at; i < at + n; ++i) {
-    if (s[i] < '0' || s[i] > '9') return false;
-    v = v * 10 + static_cast<unsigned>(s[i] - '0');
-  }
-  return true;
-}
-
 const json* member(const json& j, const char* key) {
   const auto it = j.find(key);
   return it == j.end() ? nullptr : &*it;
@@ -147,28 +127,12 @@ std::optional<std::uint64_t> RigRow::fit_in_force() const {
 }
 
 std::optional<double> parse_utc(std::string_view s) {
-  unsigned y = 0, mo = 0, d = 0, h = 0, mi = 0, se = 0;
-  if (!digits(s, 0, 4, y) || s.size() < 20 || s[4] != '-' || !digits(s, 5, 2, mo) || s[7] != '-' ||
-      !digits(s, 8, 2, d) || s[10] != 'T' || !digits(s, 11, 2, h) || s[13] != ':' || !digits(s, 14, 2, mi) ||
-      s[16] != ':' || !digits(s, 17, 2, se))
-    return std::nullopt;
-  if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || se > 60) return std::nullopt;
-  std::size_t at = 19;
-  double fraction = 0.0, scale = 0.1;
-  if (at < s.size() && s[at] == '.') {
-    ++at;
-    const std::size_t first = at;
-    while (at < s.size() && s[at] >= '0' && s[at] <= '9') {
-      fraction += scale * (s[at] - '0');
-      scale /= 10.0;
-      ++at;
-    }
-    if (at == first) return std::nullopt;
-  }
-  const std::string_view zone = s.substr(at);
-  if (zone != "Z" && zone != "+00:00") return std::nullopt;
-  const std::int64_t days = days_from_civil(y, mo, d);
-  return static_cast<double>(days * 86400 + h * 3600 + mi * 60 + se) + fraction;
+  const std::optional<std::int64_t> ns = text::parse_utc_time(s);
+  if (!ns) return std::nullopt;
+  // Whole seconds and the fraction apart: whole seconds stay exact (the
+  // division is meant to be an integer one).
+  const std::int64_t whole_s = *ns / 1'000'000'000;
+  return static_cast<double>(whole_s) + static_cast<double>(*ns % 1'000'000'000) / 1e9;
 }
 
 std::string age_text(double age_s) {
