@@ -122,7 +122,7 @@ void DisplayHub::handle_line(std::string_view line) {
   if (is_reply_class(cls) && !pending_.empty()) {
     Pending p = std::move(pending_.front());
     pending_.pop_front();
-    on_reply(std::move(p), cls, line);
+    on_reply(p, cls, line);
     return;
   }
   if (cls == "SURVEY") {
@@ -144,7 +144,7 @@ void DisplayHub::handle_line(std::string_view line) {
   }
 }
 
-void DisplayHub::on_reply(Pending p, std::string_view cls, std::string_view line) {
+void DisplayHub::on_reply(const Pending& p, std::string_view cls, std::string_view line) {
   switch (p.kind) {
     case Pending::Kind::watch:
       if (cls == "ERROR") log::warning("mwdd refused the watch command: " + std::string(line));

@@ -71,7 +71,7 @@ class DisplayHub {
   void on_line(std::string_view line);
   void handle_line(std::string_view line);
   void handle_page_message(const std::shared_ptr<BrowserSink>& from, std::string_view text);
-  void on_reply(Pending pending, std::string_view cls, std::string_view line);
+  void on_reply(const Pending& pending, std::string_view cls, std::string_view line);
   void on_state_reply(std::string_view line);
   void request_surveys(std::uint64_t since);
   void send_upstream(std::string line, Pending pending);

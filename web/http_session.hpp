@@ -137,7 +137,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
     res.set("X-Frame-Options", "DENY");
   }
 
-  void write(std::shared_ptr<Response> res) {
+  void write(const std::shared_ptr<Response>& res) {
     boost::beast::http::async_write(stream_, *res,
                                     [self = this->shared_from_this(), res](boost::beast::error_code ec, std::size_t) {
                                       if (ec) return;

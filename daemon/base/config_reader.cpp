@@ -25,7 +25,7 @@ ConfigReader ConfigReader::from_file(const std::string& path) {
   }
 }
 
-ConfigReader ConfigReader::from_string(std::string_view text, std::string name) {
+ConfigReader ConfigReader::from_string(std::string_view text, const std::string& name) {
   try {
     return ConfigReader(toml::parse(text, name), name);
   } catch (const toml::parse_error& e) {

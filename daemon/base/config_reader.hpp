@@ -23,7 +23,7 @@ class ConfigReader {
  public:
   // Throws ConfigError for an unreadable file or a TOML syntax error.
   static ConfigReader from_file(const std::string& path);
-  static ConfigReader from_string(std::string_view text, std::string name);
+  static ConfigReader from_string(std::string_view text, const std::string& name);
 
   bool has_table(std::string_view table) const;
   bool has(std::string_view table, std::string_view key) const;  // the file gives this key

@@ -216,9 +216,12 @@ void SocketCanLink::update_state(std::int64_t now) noexcept {
   if (!opened_) next = LinkState::closed;
   else if (!socket_.is_open() || bus_off_) next = LinkState::down;
   else if (now - last_heartbeat_ns_ > heartbeat_timeout_ns_) next = LinkState::tool_offline;
-  else if (tool_state_ && *tool_state_ != NmtState::operational) next = LinkState::connecting;  // booting or stopped
-  else if (any_frame_ && now - last_frame_ns_ <= heartbeat_timeout_ns_) next = LinkState::up;
-  else next = LinkState::connecting;
+  else {
+    // Up only when the tool is operational (not booting or stopped) and a frame is recent.
+    const bool operational = !tool_state_ || *tool_state_ == NmtState::operational;
+    const bool recent_frame = any_frame_ && now - last_frame_ns_ <= heartbeat_timeout_ns_;
+    next = operational && recent_frame ? LinkState::up : LinkState::connecting;
+  }
   if (next == LinkState::tool_offline && state_ != LinkState::tool_offline) {
     ++counters_.timeouts;
     tool_state_.reset();

@@ -28,6 +28,7 @@ RtuSimOptions parse_rtu_sim_options(const std::vector<std::string>& args) {
   RtuSimOptions o;
   std::vector<std::string> copy = args;
   std::vector<char*> argv;
+  argv.reserve(copy.size());
   for (std::string& s : copy) argv.push_back(s.data());
   try {
     mwd::tools::ArgCursor a(static_cast<int>(argv.size()), argv.data());
