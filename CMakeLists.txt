@@ -12,6 +12,7 @@ endif()
 
 option(MWD_WERROR   "Treat compiler warnings as errors" OFF)
 option(MWD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MWD_TSAN     "Build with ThreadSanitizer (not with MWD_SANITIZE)" OFF)
 option(MWD_BENCH    "Build the Google Benchmark programs in bench/" ON)
 option(MWD_FUZZ     "Build libFuzzer targets (needs clang)" OFF)
 

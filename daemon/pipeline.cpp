@@ -1,6 +1,7 @@
 #include "daemon/pipeline.hpp"
 
 #include <linux/futex.h>
+#include <pthread.h>
 #include <sys/eventfd.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -76,8 +77,15 @@ void Pipeline::start() {
   std::string error;
   if (!link_->open(error)) log::warning("tool link " + link_description_ + ": " + error + "; retrying");
   started_ = true;
-  proc_thread_ = std::thread([this] { processing_loop(); });
-  acq_thread_ = std::thread([this] { acquisition_loop(); });
+  // Named for top -H and the benchmark's per-thread figures.
+  proc_thread_ = std::thread([this] {
+    ::pthread_setname_np(::pthread_self(), "mwdd-process");
+    processing_loop();
+  });
+  acq_thread_ = std::thread([this] {
+    ::pthread_setname_np(::pthread_self(), "mwdd-acquire");
+    acquisition_loop();
+  });
 }
 
 void Pipeline::stop() noexcept {
@@ -102,15 +110,25 @@ void Pipeline::calibrate(double reference_azimuth_deg) noexcept {
   wake_processing();
 }
 
-// The producer half of the sleep handshake: the caller has published its
-// data (ring commit, a release store); the fence orders that before reading
-// the flag, pairing with the fence in processing_loop() between setting the
-// flag and re-checking the rings. Either the sleeper sees the data, or this
-// sees the flag. The exchange makes one waker per sleep.
+// The producer half of the sleep handshake (any thread; the consumer half
+// is at the end of processing_loop()). Memory ordering: every write of
+// proc_sleeping_ is an acq_rel read-modify-write, so the writes are totally
+// ordered, each reads the one just before it, and each synchronises with
+// all earlier ones (they form one release sequence). The caller published
+// its data D (a ring commit) before its exchange P; the consumer's exchange
+// C (to 1) comes before its last look at the rings. Either
+//   - P is earlier than C: C synchronises with P, so that look sees D and
+//     the consumer does not sleep; or
+//   - C is earlier than P: P reads C's 1 and wakes the consumer (if it is
+//     not yet in futex_wait, the kernel finds the word no longer 1 and
+//     returns at once), unless an exchange between them took the 1 first:
+//     another waker (which made the call), or the consumer's own reset on
+//     waking, after which it looks at the rings again behind a new C.
+// The wake-up cannot be lost. Only the exchange that takes the 1 makes the
+// system call: one per sleep, none while the consumer is awake.
+// (Read-modify-writes, not stand-alone fences: ThreadSanitizer models them.)
 void Pipeline::wake_processing() noexcept {
-  std::atomic_thread_fence(std::memory_order_seq_cst);
-  if (proc_sleeping_.load(std::memory_order_relaxed) == 1 && proc_sleeping_.exchange(0) == 1)
-    futex_wake(proc_sleeping_);
+  if (proc_sleeping_.exchange(0, std::memory_order_acq_rel) == 1) futex_wake(proc_sleeping_);
 }
 
 std::optional<FitState> Pipeline::take_new_fit() {
@@ -318,12 +336,11 @@ void Pipeline::processing_loop() noexcept {
     if (stop_.load(std::memory_order_acquire) && frames_.size() == 0) break;
     // Sleep until woken, or for the batch (see acquisition_loop()), or 100 ms
     // for the heartbeat. See wake_processing().
-    proc_sleeping_.store(1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_seq_cst);
+    proc_sleeping_.exchange(1, std::memory_order_acq_rel);
     // Survey requests wait for frames, so they are no reason to stay awake.
     if (frames_.size() == 0 && calibrations_.size() == 0 && !stop_.load(std::memory_order_relaxed))
       futex_wait(proc_sleeping_, 1, batch_ns_.load(std::memory_order_relaxed));
-    proc_sleeping_.store(0, std::memory_order_relaxed);
+    proc_sleeping_.exchange(0, std::memory_order_acq_rel);
   }
   signal_eventfd(output_efd_);
 }

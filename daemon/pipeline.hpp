@@ -134,7 +134,8 @@ class Pipeline final : private LineSink {
   SpscRing<double> calibrations_;
   SpscRing<SurveyRequest> survey_requests_;
   SpscRing<StationSurvey> surveys_;
-  // 1 while the processing thread is (about to be) asleep in futex_wait.
+  // 1 while the processing thread is (about to be) asleep in futex_wait;
+  // written only by exchanges (see wake_processing()).
   alignas(64) std::atomic<std::uint32_t> proc_sleeping_{0};
   int output_efd_ = -1;
   std::atomic<bool> stop_acquisition_{false};

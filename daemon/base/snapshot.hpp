@@ -52,43 +52,53 @@ struct Snapshot {
 };
 static_assert(std::is_trivially_copyable_v<Snapshot>);
 
-// Single writer, any number of readers. The writer never waits; a reader
-// retries while a write is in progress (a write is a few hundred bytes).
+// Single writer, any number of readers: a seqlock. The writer never waits
+// (the processing thread must not be held up by a reader the scheduler has
+// preempted); a reader retries while a write is in progress (a write is a
+// few hundred bytes, well under a microsecond) and takes no lock.
+//
+// Memory ordering. Every access is atomic (the snapshot is copied word by
+// word), so there is no data race, and ThreadSanitizer sees the ordering
+// below (it does not model stand-alone fences, so none is used):
+//   writer: version = v + 1 (relaxed); each word stored with release;
+//           version = v + 2 (release).
+//   reader: before = version (acquire); each word loaded with acquire;
+//           after = version (relaxed); the copy stands if before == after
+//           and before is even.
+// A copy that stands is whole. Its first load read v + 2 of some write W
+// (acquire after W's last release store), so it sees every word of W or of
+// a later write. If a word came from a later write W' (v' + 1 ...), that
+// word's acquire load read one of W''s release stores, which come after W''s
+// "v' + 1" store in the writer's order: the reader's later version load
+// then reads v' + 1 or more, not `before`, and the copy is retried. On
+// x86-64 release stores and acquire loads are plain moves: the per-word
+// ordering costs nothing there.
 class SnapshotCell {
  public:
   void publish(const Snapshot& s) noexcept {
-    const std::uint32_t v = version_.load(std::memory_order_relaxed);
-    version_.store(v + 1, std::memory_order_relaxed);  // odd: writing
-    std::atomic_thread_fence(std::memory_order_release);
-    copy_in(s);
+    const std::uint32_t v = version_.load(std::memory_order_relaxed);  // the only writer
+    version_.store(v + 1, std::memory_order_relaxed);                   // odd: writing
+    std::uint64_t words[kWords] = {};
+    std::memcpy(words, &s, sizeof s);
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(words[i], std::memory_order_release);
     version_.store(v + 2, std::memory_order_release);  // even: stable
   }
 
   Snapshot read() const noexcept {
-    Snapshot out;
+    std::uint64_t words[kWords];
     while (true) {
       const std::uint32_t before = version_.load(std::memory_order_acquire);
-      if (before & 1u) continue;
-      copy_out(out);
-      std::atomic_thread_fence(std::memory_order_acquire);
-      if (version_.load(std::memory_order_relaxed) == before) return out;
+      if (before & 1u) continue;  // a write in progress
+      for (std::size_t i = 0; i < kWords; ++i) words[i] = words_[i].load(std::memory_order_acquire);
+      if (version_.load(std::memory_order_relaxed) == before) break;
     }
+    Snapshot out;
+    std::memcpy(&out, words, sizeof out);
+    return out;
   }
 
  private:
-  // Word-wise relaxed atomic copies keep the seqlock free of data races.
   static constexpr std::size_t kWords = (sizeof(Snapshot) + 7) / 8;
-  void copy_in(const Snapshot& s) noexcept {
-    std::uint64_t tmp[kWords] = {};
-    std::memcpy(tmp, &s, sizeof s);
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(tmp[i], std::memory_order_relaxed);
-  }
-  void copy_out(Snapshot& s) const noexcept {
-    std::uint64_t tmp[kWords];
-    for (std::size_t i = 0; i < kWords; ++i) tmp[i] = words_[i].load(std::memory_order_relaxed);
-    std::memcpy(&s, tmp, sizeof s);
-  }
-
   std::atomic<std::uint32_t> version_{0};
   std::atomic<std::uint64_t> words_[kWords] = {};
 };
