@@ -9,13 +9,17 @@
 
   poll100c    the same with one display client reading every line
   poll100w    the same with `mwdctl watch` (throttled to its default 5 Hz), the rig display
+  client      poll100 and poll100c alternated --repeat times, side by side: what one client
+              reading every line costs (median and range), with the wake-ups per poll of each
+              thread (voluntary context switches), and the frame-to-line latency of a client
+              reading every line of the simulated link at 100 Hz (p50 / p99)
 
 The reading client is bench/daemon/display_reader (C++; --reader BIN): a Python
 client cannot read 150 MB/s of JSON and would itself be dropped.
 
 usage: pipeline_bench.py --mwdd BIN --mwd-sim BIN [--reader BIN] [--mwdctl BIN] [--seconds S] [--rate HZ]
                          [--ring N] [--out-lines N] [--client-buffer BYTES] [--no-rtu-pipeline]
-                         [--repeat N]
+                         [--repeat N] [--only MODE]
 """
 import argparse
 import datetime
@@ -111,8 +115,21 @@ def thread_cpu(pid):
     return out
 
 
-def latency(args):
-    d = Daemon(args.mwdd, tempfile.mkdtemp(prefix="mwdd-lat-"), sim_config(1000, 4096, 2048, 1 << 20)).start()
+def thread_switches(pid):
+    """Voluntary context switches per thread so far (each is one sleep, and so one wake-up), by name:tid."""
+    out = {}
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            lines = open(f"/proc/{pid}/task/{tid}/status").read().splitlines()
+        except OSError:
+            continue
+        fields = dict(l.split(":", 1) for l in lines if ":" in l)
+        out[f"{fields['Name'].strip()}:{tid}"] = int(fields["voluntary_ctxt_switches"])
+    return out
+
+
+def latency(args, rate=1000):
+    d = Daemon(args.mwdd, tempfile.mkdtemp(prefix="mwdd-lat-"), sim_config(rate, 4096, 2048, 1 << 20)).start()
     r = run_reader(args, d.socket, args.seconds, 1.0, "--latency")
     d.stop()
     return {"n": r["latency_n"], "p50_ms": r["p50_ms"], "p99_ms": r["p99_ms"], "max_ms": r["max_ms"]}
@@ -147,8 +164,10 @@ directory = "{{state}}"
         f = open(f"/proc/{d.proc.pid}/stat").read().rsplit(")", 1)[1].split()
         return int(f[11]) + int(f[12])
     c0, t0, th0, r0 = cpu_ticks(), time.time(), thread_cpu(d.proc.pid), thread_runtime_ns(d.proc.pid)
+    w0 = thread_switches(d.proc.pid)
     time.sleep(args.seconds)
     c1, t1, th1, r1 = cpu_ticks(), time.time(), thread_cpu(d.proc.pid), thread_runtime_ns(d.proc.pid)
+    w1 = thread_switches(d.proc.pid)
     rss_kib = max(int(l.split()[1]) for l in open(f"/proc/{d.proc.pid}/status") if l.startswith("VmRSS"))
     hwm_kib = max(int(l.split()[1]) for l in open(f"/proc/{d.proc.pid}/status") if l.startswith("VmHWM"))
     st = status_of(d.socket)
@@ -159,10 +178,38 @@ directory = "{{state}}"
     sim.terminate()
     per_thread = {k: round((th1[k] - th0.get(k, 0.0)) / (t1 - t0) * 100.0, 2) for k in th1}
     run_ns = sum(r1[k] - r0.get(k, 0) for k in r1)
-    return {"cpu_percent": (c1 - c0) / CLK_TCK / (t1 - t0) * 100.0, "rss_mib": rss_kib / 1024,
+    polls = 100.0 * (t1 - t0)  # the link polls at 100 Hz (timeouts: none, see "timeouts")
+    wakeups = {k: round((w1[k] - w0.get(k, 0)) / polls, 2) for k in w1 if w1[k] != w0.get(k, 0)}
+    return {"wakeups_per_poll": wakeups, "wakeups_total": round(sum(wakeups.values()), 2),"cpu_percent": (c1 - c0) / CLK_TCK / (t1 - t0) * 100.0, "rss_mib": rss_kib / 1024,
             "sched_percent": run_ns / 1e9 / (t1 - t0) * 100.0,
             "threads": per_thread,
             "peak_rss_mib": hwm_kib / 1024, "frames": st["frames"], "timeouts": st["link"]["timeouts"]}
+
+
+def median_range(values):
+    v = sorted(values)
+    return f"{v[len(v) // 2]:.2f} % ({v[0]:.2f} .. {v[-1]:.2f})"
+
+
+def client_cost(args):
+    """No client and one client reading every line, alternated (the machine drifts), side by side."""
+    runs = {None: [], "all": []}
+    for i in range(args.repeat):
+        for client in (None, "all"):
+            r = poll100(args, client=client)
+            runs[client].append(r)
+            print(f"  run {i + 1} {'one client' if client else 'no client '}: CPU {r['sched_percent']:.2f} % "
+                  f"(utime+stime {r['cpu_percent']:.2f} %), wake-ups per poll {r['wakeups_total']}: "
+                  f"{r['wakeups_per_poll']}", flush=True)
+    lat = latency(args, rate=100)
+    none, one = runs[None], runs["all"]
+    print(f"100 Hz Modbus-RTU polling, CPU % of one core (schedstat), median (range) over {args.repeat} runs:")
+    print(f"  no client {median_range([r['sched_percent'] for r in none])}   "
+          f"one client reading every line {median_range([r['sched_percent'] for r in one])}")
+    print(f"  wake-ups per poll (median): no client {sorted(r['wakeups_total'] for r in none)[len(none) // 2]}   "
+          f"one client {sorted(r['wakeups_total'] for r in one)[len(one) // 2]}")
+    print(f"  frame-to-line latency of a client reading every line (simulated link, 100 Hz): "
+          f"p50 {lat['p50_ms']:.3f} ms, p99 {lat['p99_ms']:.3f} ms, max {lat['max_ms']:.3f} ms over {lat['n']} frames")
 
 
 def main():
@@ -180,7 +227,7 @@ def main():
     ap.add_argument("--ring", type=int, default=4096, help="pipeline.ring_frames for throughput")
     ap.add_argument("--out-lines", type=int, default=2048, help="pipeline.output_lines for throughput")
     ap.add_argument("--client-buffer", type=int, default=1 << 20, help="display.client_buffer_bytes for throughput")
-    ap.add_argument("--only", choices=["throughput", "latency", "poll100", "poll100c", "poll100w"])
+    ap.add_argument("--only", choices=["throughput", "latency", "poll100", "poll100c", "poll100w", "client"])
     args = ap.parse_args()
     if args.mwdctl is None:
         args.mwdctl = os.path.join(os.path.dirname(os.path.abspath(args.mwdd)), "..", "tools", "mwdctl", "mwdctl")
@@ -193,6 +240,9 @@ def main():
               f"(ring {r['ring']} frames, output {r['out_lines']} lines, client buffer {r['client_buffer'] / 2**20:g} MiB); "
               f"reader: {r['seq_missing']} SURVEY seq missing, {'EOF (dropped)' if r['reader_eof'] else 'not dropped'}")
         print(f"  thread CPU s: {r['threads']}")
+    if args.only == "client":
+        client_cost(args)
+        return
     if args.only in (None, "latency"):
         r = latency(args)
         print(f"latency at 1 kHz: frame receive -> line read by a client: p50 {r['p50_ms']:.3f} ms, "
@@ -210,7 +260,8 @@ def main():
             print(f"100 Hz Modbus-RTU polling of mwd-sim on a pty, {what}: "
                   f"CPU {r['cpu_percent']:.2f} % of one core (utime+stime; schedstat run time {r['sched_percent']:.2f} %), "
                   f"RSS {r['rss_mib']:.1f} MiB (peak {r['peak_rss_mib']:.1f} MiB), {r['frames']} frames, "
-                  f"{r['timeouts']} timeouts; per thread %: {r['threads']}", flush=True)
+                  f"{r['timeouts']} timeouts; per thread %: {r['threads']}; wake-ups per poll "
+                  f"{r['wakeups_total']}: {r['wakeups_per_poll']}", flush=True)
         if len(runs) > 1:
             runs.sort()
             print(f"  {what}: median {runs[len(runs) // 2]:.2f} %, range {runs[0]:.2f} .. {runs[-1]:.2f} % "
