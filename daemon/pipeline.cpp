@@ -1,13 +1,12 @@
 #include "daemon/pipeline.hpp"
 
-#include <linux/futex.h>
 #include <pthread.h>
 #include <sys/eventfd.h>
-#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -24,18 +23,6 @@ void signal_eventfd(int fd) noexcept {
   ssize_t unused = ::write(fd, &one, sizeof one);  // EAGAIN means it is already signalled
   (void)unused;
 }
-
-void futex_wait(std::atomic<std::uint32_t>& word, std::uint32_t expected, std::int64_t timeout_ns) noexcept {
-  const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
-  // Returns at once (EAGAIN) if word is no longer `expected`.
-  ::syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAIT_PRIVATE, expected, &ts, nullptr, 0);
-}
-
-void futex_wake(std::atomic<std::uint32_t>& word) noexcept {
-  ::syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAKE_PRIVATE, 1, nullptr, nullptr, 0);
-}
-
-static_assert(std::atomic<std::uint32_t>::is_always_lock_free && sizeof(std::atomic<std::uint32_t>) == 4);
 
 int make_eventfd() {
   const int fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
@@ -111,24 +98,26 @@ void Pipeline::calibrate(double reference_azimuth_deg) noexcept {
 }
 
 // The producer half of the sleep handshake (any thread; the consumer half
-// is at the end of processing_loop()). Memory ordering: every write of
-// proc_sleeping_ is an acq_rel read-modify-write, so the writes are totally
-// ordered, each reads the one just before it, and each synchronises with
-// all earlier ones (they form one release sequence). The caller published
-// its data D (a ring commit) before its exchange P; the consumer's exchange
-// C (to 1) comes before its last look at the rings. Either
-//   - P is earlier than C: C synchronises with P, so that look sees D and
-//     the consumer does not sleep; or
-//   - C is earlier than P: P reads C's 1 and wakes the consumer (if it is
-//     not yet in futex_wait, the kernel finds the word no longer 1 and
-//     returns at once), unless an exchange between them took the 1 first:
-//     another waker (which made the call), or the consumer's own reset on
-//     waking, after which it looks at the rings again behind a new C.
-// The wake-up cannot be lost. Only the exchange that takes the 1 makes the
-// system call: one per sleep, none while the consumer is awake.
-// (Read-modify-writes, not stand-alone fences: ThreadSanitizer models them.)
+// is at the end of processing_loop()). A mutex and a condition variable:
+// bench/daemon/handoff_bench measured them against a hand-written flag and
+// futex at the rates that matter (100 Hz and 1 kHz, one hand-off per frame)
+// and found no cost that the machine's noise does not swamp (about 41 against
+// 48 us of CPU per hand-off at 100 Hz), so the standard pair, which
+// ThreadSanitizer understands, replaces the futex. The caller has published
+// its data (a ring commit) before it takes the mutex; the consumer looks at
+// the rings under the same mutex before it waits, and the wait releases the
+// mutex atomically. So either the consumer's look comes after this and sees
+// the data, or the consumer is already waiting when this finds it asleep and
+// notifies it. Only a sleeping consumer is notified: a busy one costs the
+// producer a lock and an unlock, no system call.
 void Pipeline::wake_processing() noexcept {
-  if (proc_sleeping_.exchange(0, std::memory_order_acq_rel) == 1) futex_wake(proc_sleeping_);
+  bool sleeping = false;
+  {
+    std::lock_guard lock(wake_mutex_);
+    wake_pending_ = true;
+    sleeping = proc_sleeping_;
+  }
+  if (sleeping) wake_cv_.notify_one();
 }
 
 std::optional<FitState> Pipeline::take_new_fit() {
@@ -336,11 +325,18 @@ void Pipeline::processing_loop() noexcept {
     if (stop_.load(std::memory_order_acquire) && frames_.size() == 0) break;
     // Sleep until woken, or for the batch (see acquisition_loop()), or 100 ms
     // for the heartbeat. See wake_processing().
-    proc_sleeping_.exchange(1, std::memory_order_acq_rel);
-    // Survey requests wait for frames, so they are no reason to stay awake.
-    if (frames_.size() == 0 && calibrations_.size() == 0 && !stop_.load(std::memory_order_relaxed))
-      futex_wait(proc_sleeping_, 1, batch_ns_.load(std::memory_order_relaxed));
-    proc_sleeping_.exchange(0, std::memory_order_acq_rel);
+    {
+      std::unique_lock lock(wake_mutex_);
+      // Survey requests wait for frames, so they are no reason to stay awake.
+      if (!wake_pending_ && frames_.size() == 0 && calibrations_.size() == 0 &&
+          !stop_.load(std::memory_order_relaxed)) {
+        proc_sleeping_ = true;
+        wake_cv_.wait_for(lock, std::chrono::nanoseconds(batch_ns_.load(std::memory_order_relaxed)),
+                          [this] { return wake_pending_; });
+        proc_sleeping_ = false;
+      }
+      wake_pending_ = false;
+    }
   }
   signal_eventfd(output_efd_);
 }

@@ -7,12 +7,13 @@
 //                FIT) into a second SPSC ring read by the I/O loop.
 // The I/O loop talks to the processing thread only through rings, an
 // eventfd and a mutex-guarded slot for a new fit (rare). The acquisition
-// thread wakes the processing thread through a futex, and only when it is
-// actually asleep: a busy consumer costs the producer no system call.
+// thread wakes the processing thread through a condition variable, and only
+// when it is actually asleep: a busy consumer costs the producer no system call.
 #pragma once
 
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -134,9 +135,11 @@ class Pipeline final : private LineSink {
   SpscRing<double> calibrations_;
   SpscRing<SurveyRequest> survey_requests_;
   SpscRing<StationSurvey> surveys_;
-  // 1 while the processing thread is (about to be) asleep in futex_wait;
-  // written only by exchanges (see wake_processing()).
-  alignas(64) std::atomic<std::uint32_t> proc_sleeping_{0};
+  // The processing thread's sleep (see wake_processing()); both flags under wake_mutex_.
+  std::mutex wake_mutex_;
+  std::condition_variable wake_cv_;
+  bool wake_pending_ = false;   // a wake-up asked for since the thread last looked
+  bool proc_sleeping_ = false;  // the thread is waiting on wake_cv_
   int output_efd_ = -1;
   std::atomic<bool> stop_acquisition_{false};
   std::atomic<bool> stop_{false};  // processing: set once acquisition has ended, so no frame is left behind

@@ -1,5 +1,5 @@
 // The pipeline's three threads together: the acquisition thread hands
-// frames over (SPSC ring + futex), the processing thread publishes snapshots
+// frames over (SPSC ring + condition variable), the processing thread publishes snapshots
 // (seqlock) and lines (SPSC ring + eventfd), and this test plays the I/O
 // loop. Run under ThreadSanitizer too (the tsan preset).
 #include "daemon/pipeline.hpp"
