@@ -49,9 +49,7 @@ class CircularMean {
 
   std::size_t count() const noexcept { return count_; }
   // Mean direction in [0, 360); 0 when empty.
-  double mean_deg() const noexcept {
-    return count_ == 0 ? 0.0 : wrap_360(rad_to_deg(std::atan2(sum_sin_, sum_cos_)));
-  }
+  double mean_deg() const noexcept { return count_ == 0 ? 0.0 : wrap_360(rad_to_deg(std::atan2(sum_sin_, sum_cos_))); }
   // Mean resultant length in [0, 1]: 1 when all angles agree, near 0 when spread evenly.
   double resultant_length() const noexcept {
     return count_ == 0 ? 0.0 : std::hypot(sum_cos_, sum_sin_) / static_cast<double>(count_);

@@ -10,15 +10,14 @@ AxisMap AxisMap::parse(const std::array<std::string_view, 3>& spec) {
   std::array<bool, 3> used{false, false, false};
   for (std::size_t i = 0; i < 3; ++i) {
     std::string_view s = spec[i];
-    const std::string where = "axis map entry for tool " + std::string(1, kToolAxis[i]) + " (\"" +
-                              std::string(s) + "\")";
+    const std::string where =
+        "axis map entry for tool " + std::string(1, kToolAxis[i]) + " (\"" + std::string(s) + "\")";
     double sign = 1.0;
     if (!s.empty() && (s.front() == '+' || s.front() == '-')) {
       sign = s.front() == '-' ? -1.0 : 1.0;
       s.remove_prefix(1);
     }
-    if (s.size() != 1 || (s[0] != 'x' && s[0] != 'y' && s[0] != 'z' && s[0] != 'X' &&
-                          s[0] != 'Y' && s[0] != 'Z')) {
+    if (s.size() != 1 || (s[0] != 'x' && s[0] != 'y' && s[0] != 'z' && s[0] != 'X' && s[0] != 'Y' && s[0] != 'Z')) {
       throw std::invalid_argument(where + ": expected a sensor axis such as \"+x\" or \"-z\"");
     }
     const int source = (s[0] | 0x20) - 'x';

@@ -24,8 +24,7 @@ class AxisMap {
   static AxisMap parse(const std::array<std::string_view, 3>& spec);
 
   Eigen::Vector3d apply(const Eigen::Vector3d& sensor) const noexcept {
-    return {sign_[0] * sensor[source_[0]], sign_[1] * sensor[source_[1]],
-            sign_[2] * sensor[source_[2]]};
+    return {sign_[0] * sensor[source_[0]], sign_[1] * sensor[source_[1]], sign_[2] * sensor[source_[2]]};
   }
   std::string to_string() const;  // e.g. "[+y, -x, +z]"
 
@@ -39,9 +38,7 @@ struct AxisCalibration {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
 
-  Eigen::Vector3d apply(const Eigen::Vector3d& raw) const noexcept {
-    return (raw - offset).cwiseProduct(scale);
-  }
+  Eigen::Vector3d apply(const Eigen::Vector3d& raw) const noexcept { return (raw - offset).cwiseProduct(scale); }
 };
 
 struct SensorCalibration {
@@ -49,12 +46,8 @@ struct SensorCalibration {
   AxisCalibration magnetometer;   // counts -> nT
   AxisMap axes;                   // sensor axes -> tool axes, same for both sensors
 
-  Eigen::Vector3d gravity(const Eigen::Vector3d& raw) const noexcept {
-    return axes.apply(accelerometer.apply(raw));
-  }
-  Eigen::Vector3d field(const Eigen::Vector3d& raw) const noexcept {
-    return axes.apply(magnetometer.apply(raw));
-  }
+  Eigen::Vector3d gravity(const Eigen::Vector3d& raw) const noexcept { return axes.apply(accelerometer.apply(raw)); }
+  Eigen::Vector3d field(const Eigen::Vector3d& raw) const noexcept { return axes.apply(magnetometer.apply(raw)); }
 };
 
 }  // namespace mwd

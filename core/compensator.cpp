@@ -92,12 +92,10 @@ void Compensator::push(const Survey& s, double azimuth_deg) noexcept {
 void Compensator::update_stale() noexcept {
   const double d_inc = std::abs(window_inclination_deg() - fit_.station_inclination_deg);
   // Near vertical there is no azimuth to compare; inclination alone decides.
-  const double d_az =
-      az_.count() > 0 ? std::abs(angle_diff(az_.mean_deg(), fit_.station_azimuth_deg)) : 0.0;
+  const double d_az = az_.count() > 0 ? std::abs(angle_diff(az_.mean_deg(), fit_.station_azimuth_deg)) : 0.0;
   if (status() == FitStatus::active) {
     if (d_inc > tol_.inclination_deg || d_az > tol_.azimuth_deg) lifecycle_.set_status(FitStatus::stale);
-  } else if (d_inc < tol_.inclination_deg * tol_.hysteresis &&
-             d_az < tol_.azimuth_deg * tol_.hysteresis) {
+  } else if (d_inc < tol_.inclination_deg * tol_.hysteresis && d_az < tol_.azimuth_deg * tol_.hysteresis) {
     lifecycle_.set_status(FitStatus::active);
   }
 }

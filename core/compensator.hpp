@@ -28,7 +28,7 @@ namespace mwd {
 struct StationTolerance {
   double inclination_deg = 2.0;  // leaving by more than this marks the fit stale
   double azimuth_deg = 5.0;
-  double hysteresis = 0.5;       // back within this fraction of the tolerances clears it
+  double hysteresis = 0.5;            // back within this fraction of the tolerances clears it
   std::uint32_t window_frames = 100;  // running-mean window (about one rotation)
 
   // The first setting out of its bound, or nothing (core/config_problem.hpp).
@@ -57,9 +57,9 @@ struct ActiveFit {
 
 struct Correction {
   bool has_fit = false;
-  bool stale = false;         // tool has left the fit's station
-  double delta_deg = 0.0;     // delta(phi) applied (0 without a fit)
-  double azimuth_deg = 0.0;   // compensated magnetic azimuth, [0, 360)
+  bool stale = false;        // tool has left the fit's station
+  double delta_deg = 0.0;    // delta(phi) applied (0 without a fit)
+  double azimuth_deg = 0.0;  // compensated magnetic azimuth, [0, 360)
 };
 
 enum class InstallResult : std::uint8_t {

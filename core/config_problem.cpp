@@ -114,8 +114,7 @@ std::optional<ConfigProblem> check_range(Setting s, double value, double lo, dou
 
 std::optional<ConfigProblem> check_whole_range(Setting s, long long value, long long lo, long long hi) noexcept {
   if (value >= lo && value <= hi) return std::nullopt;
-  return problem(s, Bound::whole_range, static_cast<double>(value), static_cast<double>(lo),
-                 static_cast<double>(hi));
+  return problem(s, Bound::whole_range, static_cast<double>(value), static_cast<double>(lo), static_cast<double>(hi));
 }
 
 std::optional<ConfigProblem> check_at_least(Setting s, double value, double lo) noexcept {

@@ -53,8 +53,7 @@ CorrectionChoice choose_correction(const CorrectionInputs& in) noexcept {
 
     case FitStatus::no_fit:
     case FitStatus::fitting:
-    case FitStatus::refused:
-      break;
+    case FitStatus::refused: break;
   }
   if (!in.vector_in_force) return {M::none, R::no_correction};
   if (!live) return {M::vector, R::vector_without_fit};

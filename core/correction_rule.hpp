@@ -48,18 +48,18 @@ struct CorrectionInputs {
 };
 
 enum class CorrectionReason : std::uint8_t {
-  no_correction,             // no fit in force and no vector model to use
-  fit_at_station,            // the polynomial at its station, on the raw azimuths
-  fit_on_vector_at_station,  // the polynomial at its station, on top of the vector model it was made with
-  fit_basis_not_in_force,    // made on a vector solution that is not in force: applied to the raw azimuths
-  vector_mode_over_raw_fit,  // live, vector mode: the vector model instead of a polynomial fitted to raw azimuths
-  vector_mode_without_fit,   // live, vector mode: the vector model, no fit in force
-  stale_fit_on_vector,       // stale, made on the vector model: the vector model alone
-  stale_fit_kept,            // live: the stale polynomial stays applied (flagged stale)
+  no_correction,                 // no fit in force and no vector model to use
+  fit_at_station,                // the polynomial at its station, on the raw azimuths
+  fit_on_vector_at_station,      // the polynomial at its station, on top of the vector model it was made with
+  fit_basis_not_in_force,        // made on a vector solution that is not in force: applied to the raw azimuths
+  vector_mode_over_raw_fit,      // live, vector mode: the vector model instead of a polynomial fitted to raw azimuths
+  vector_mode_without_fit,       // live, vector mode: the vector model, no fit in force
+  stale_fit_on_vector,           // stale, made on the vector model: the vector model alone
+  stale_fit_kept,                // live: the stale polynomial stays applied (flagged stale)
   stale_fit_dropped_for_vector,  // survey: the stale polynomial is not applied; the vector model is
-  stale_fit_dropped,         // survey: the stale polynomial is not applied, and there is no vector model
-  vector_without_fit,        // survey: no fit in force, the vector model
-  vector_not_applied,        // live, not vector mode: no fit in force; the vector model is shown, not applied
+  stale_fit_dropped,             // survey: the stale polynomial is not applied, and there is no vector model
+  vector_without_fit,            // survey: no fit in force, the vector model
+  vector_not_applied,            // live, not vector mode: no fit in force; the vector model is shown, not applied
 };
 const char* to_string(CorrectionReason r) noexcept;
 

@@ -32,8 +32,7 @@ struct ReferenceField {
   FieldValueSource declination_source = FieldValueSource::model;
 };
 
-inline ReferenceField apply_field_overrides(const GeomagneticField& model,
-                                            const FieldOverrides& overrides) noexcept {
+inline ReferenceField apply_field_overrides(const GeomagneticField& model, const FieldOverrides& overrides) noexcept {
   auto pick = [](const std::optional<double>& configured, double modelled, FieldValueSource& source) {
     source = configured ? FieldValueSource::configured : FieldValueSource::model;
     return configured.value_or(modelled);
@@ -41,8 +40,7 @@ inline ReferenceField apply_field_overrides(const GeomagneticField& model,
   ReferenceField reference;
   reference.total_nt = pick(overrides.total_nt, model.total_nt, reference.total_source);
   reference.dip_deg = pick(overrides.dip_deg, model.inclination_deg, reference.dip_source);
-  reference.declination_deg =
-      pick(overrides.declination_deg, model.declination_deg, reference.declination_source);
+  reference.declination_deg = pick(overrides.declination_deg, model.declination_deg, reference.declination_source);
   return reference;
 }
 

@@ -16,14 +16,12 @@ const char* to_string(FitStatus s) noexcept {
 bool fit_transition_allowed(FitStatus from, FitStatus to) noexcept {
   if (from == to) return true;
   switch (to) {
-    case FitStatus::no_fit:
-      return true;  // the fit cleared, or the sweep that was under way restarted
+    case FitStatus::no_fit: return true;  // the fit cleared, or the sweep that was under way restarted
     case FitStatus::fitting:
       return from == FitStatus::no_fit;  // a fit in force, or a refusal, is not hidden by a new sweep
     case FitStatus::active:
       return true;  // a fit installed (or restored) from any status; stale -> active: back at the station
-    case FitStatus::stale:
-      return from == FitStatus::active;  // only a fit in force can go stale
+    case FitStatus::stale: return from == FitStatus::active;  // only a fit in force can go stale
     case FitStatus::refused:
       // A sweep's fit refused with no fit in force (usually from fitting, but a
       // sweep may complete on the frame its first sector fills), or together

@@ -10,9 +10,9 @@ namespace mwd {
 // y to the right of it, z down the tool axis (downhole). g is the gravity
 // (down) direction as the accelerometers see it, h the magnetic field.
 struct Frame {
-  std::int64_t mono_ns = 0;  // CLOCK_MONOTONIC receive time
-  std::int64_t utc_ns = 0;   // CLOCK_REALTIME receive time (Unix epoch)
-  std::uint64_t seq = 0;     // sequence number assigned by the link
+  std::int64_t mono_ns = 0;                     // CLOCK_MONOTONIC receive time
+  std::int64_t utc_ns = 0;                      // CLOCK_REALTIME receive time (Unix epoch)
+  std::uint64_t seq = 0;                        // sequence number assigned by the link
   Eigen::Vector3d g = Eigen::Vector3d::Zero();  // accelerometers, calibrated units (g or counts)
   Eigen::Vector3d h = Eigen::Vector3d::Zero();  // fluxgates, calibrated units (nT or counts)
 };

@@ -8,9 +8,7 @@
 
 namespace mwd {
 
-double NorthReference::to_true(double magnetic_deg) const noexcept {
-  return wrap_360(magnetic_deg + declination_deg);
-}
+double NorthReference::to_true(double magnetic_deg) const noexcept { return wrap_360(magnetic_deg + declination_deg); }
 double NorthReference::to_grid(double magnetic_deg) const noexcept {
   return wrap_360(magnetic_deg + declination_deg - grid_convergence_deg);
 }
@@ -60,8 +58,7 @@ const char* to_string(FitEvent e) noexcept {
     case FitEvent::installed: return "installed";
     case FitEvent::refused_fit: return "refused: fit not determined";
     case FitEvent::refused_residual: return "refused: residual above bound";
-    case FitEvent::refused_given_reference:
-      return "refused: would replace a fit made with a given reference";
+    case FitEvent::refused_given_reference: return "refused: would replace a fit made with a given reference";
   }
   return "unknown";
 }
@@ -85,8 +82,7 @@ FrameProcessor::FrameProcessor(const ProcessorConfig& config)
   }
   if (config_.station_surveys) detector_.emplace(config_.still, config_.max_frame_rate_hz);
   if (config_.reference_azimuth_deg)
-    reference_.give(*config_.reference_azimuth_deg, last_inclination_deg_,
-                    config_.station.inclination_deg);
+    reference_.give(*config_.reference_azimuth_deg, last_inclination_deg_, config_.station.inclination_deg);
 }
 
 void FrameProcessor::give_reference(double azimuth_deg) noexcept {
@@ -168,8 +164,8 @@ InstallResult FrameProcessor::restore(const ActiveFit& fit) noexcept {
 VectorEvent FrameProcessor::solve_vector(const Frame& frame) noexcept {
   const Sweep& sweep = collector_.sweep();
   try {
-    return tracker_->add_sweep(frames_->to_vector_sweep(), sweep.inclination_deg,
-                               sweep.azimuth_raw_mean_deg, frame.utc_ns);
+    return tracker_->add_sweep(frames_->to_vector_sweep(), sweep.inclination_deg, sweep.azimuth_raw_mean_deg,
+                               frame.utc_ns);
   } catch (const std::bad_alloc&) {
     // Once per sweep the solve needs memory; without it the sweep is not solved.
     return VectorEvent::failed;
@@ -183,24 +179,24 @@ FitEvent FrameProcessor::refit(const Frame& frame, VectorEvent vector_event) noe
   // model leaves at this station. Without a solution it falls back (and says so).
   const bool vector_mode = config_.reference_mode == ReferenceMode::vector;
   const bool vector_basis = vector_mode && tracker_ && tracker_->solution().valid;
-  fitted_sweep_ = vector_basis
-                     ? frames_->corrected_sweep(collected, tracker_->solution().bias, config_.survey)
-                     : collected;
+  fitted_sweep_ =
+      vector_basis ? frames_->corrected_sweep(collected, tracker_->solution().bias, config_.survey) : collected;
   const Sweep& sweep = fitted_sweep_;
   double vector_azimuth = std::numeric_limits<double>::quiet_NaN();
   const char* why = nullptr;
   if (vector_basis) {
-    vector_azimuth = vector_event == VectorEvent::installed ? tracker_->last_station_azimuth_deg()
-                                                            : sweep.azimuth_raw_mean_deg;
+    vector_azimuth =
+        vector_event == VectorEvent::installed ? tracker_->last_station_azimuth_deg() : sweep.azimuth_raw_mean_deg;
   } else if (vector_mode && tracker_ && !tracker_->last_reason().empty()) {
     why = tracker_->last_reason().c_str();  // lives until the next sweep
   }
-  last_fit_ = fit_sweep(sweep, reference_.for_sweep(sweep, vector_azimuth, why), config_.sweep.order,
-                        config_.fit_limits);
+  last_fit_ =
+      fit_sweep(sweep, reference_.for_sweep(sweep, vector_azimuth, why), config_.sweep.order, config_.fit_limits);
   const std::uint64_t basis_id = vector_basis ? tracker_->solution().id : 0;
   const FitEvent event = !last_fit_.fit.ok() ? FitEvent::refused_fit
-                         : last_fit_.fit.residual_rms > config_.max_fit_residual_rms_deg ? FitEvent::refused_residual
-                         : install_fit(frame, sweep, basis_id);
+                         : last_fit_.fit.residual_rms > config_.max_fit_residual_rms_deg
+                             ? FitEvent::refused_residual
+                             : install_fit(frame, sweep, basis_id);
   if (event == FitEvent::installed) {
     ++fits_installed_;
   } else {
@@ -260,8 +256,7 @@ ProcessedFrame FrameProcessor::process(const Frame& frame) noexcept {
   if (frames_) {
     // The frame store mirrors the collector's open sweep.
     if (is_restart(out.sweep_event)) frames_->reset();
-    if (out.sweep_event == SweepEvent::added || out.sweep_event == SweepEvent::complete ||
-        is_restart(out.sweep_event))
+    if (out.sweep_event == SweepEvent::added || out.sweep_event == SweepEvent::complete || is_restart(out.sweep_event))
       frames_->add(collector_.sector_of(out.survey.toolface_deg), frame.g, frame.h);
   }
   if (out.sweep_event == SweepEvent::complete) {

@@ -36,7 +36,7 @@ struct NorthReference {
 
 struct ProcessorConfig {
   SurveyLimits survey;
-  SweepConfig sweep;                 // sweep.order is the fit order
+  SweepConfig sweep;  // sweep.order is the fit order
   TrigFitLimits fit_limits;
   double max_fit_residual_rms_deg = 1.0;  // a refit leaving more than this is refused
   StationTolerance station;
@@ -62,9 +62,9 @@ struct ProcessorConfig {
 
 enum class FitEvent : std::uint8_t {
   none,
-  installed,            // a new fit is active
-  refused_fit,          // rank, condition or too few angles: see last_sweep_fit()
-  refused_residual,     // residual rms above the configured bound
+  installed,                // a new fit is active
+  refused_fit,              // rank, condition or too few angles: see last_sweep_fit()
+  refused_residual,         // residual rms above the configured bound
   refused_given_reference,  // sweep-mean fit would replace a given-reference fit
 };
 const char* to_string(FitEvent e) noexcept;
@@ -86,11 +86,11 @@ struct ProcessedFrame {
   Survey vector_survey;
   double azimuth_vector_true_deg = 0.0;
   double azimuth_vector_grid_deg = 0.0;
-  VectorEvent vector_event = VectorEvent::none;  // a sweep was solved on this frame
+  VectorEvent vector_event = VectorEvent::none;   // a sweep was solved on this frame
   CorrectionModel model = CorrectionModel::none;  // what correction.azimuth_deg is
   SurveyQc qc;
   FitStatus fit_status = FitStatus::no_fit;  // after this frame (a refit on it included)
-  bool station_survey = false;  // this frame completed a station survey: see last_station_survey()
+  bool station_survey = false;               // this frame completed a station survey: see last_station_survey()
 };
 
 class FrameProcessor {

@@ -94,8 +94,7 @@ GeomagneticModel parse_wmm_coefficients(std::string_view text) {
     const int m = parse_index(fields[1], line_number);
     if (n < 1 || n > kGeomagneticMaxDegree || m < 0 || m > n)
       fail(line_number, "degree " + std::to_string(n) + " order " + std::to_string(m) +
-                            " is outside 1 <= n <= " + std::to_string(kGeomagneticMaxDegree) +
-                            ", 0 <= m <= n");
+                            " is outside 1 <= n <= " + std::to_string(kGeomagneticMaxDegree) + ", 0 <= m <= n");
     if (seen[n][m]) fail(line_number, "n=" + std::to_string(n) + " m=" + std::to_string(m) + " given twice");
     seen[n][m] = true;
     model.g[n][m] = parse_number(fields[2], line_number);
@@ -109,20 +108,18 @@ GeomagneticModel parse_wmm_coefficients(std::string_view text) {
   for (int n = 1; n <= model.max_degree; ++n)
     for (int m = 0; m <= n; ++m)
       if (!seen[n][m])
-        throw GeomagneticModelError("coefficient file lacks n=" + std::to_string(n) +
-                                    " m=" + std::to_string(m));
+        throw GeomagneticModelError("coefficient file lacks n=" + std::to_string(n) + " m=" + std::to_string(m));
   return model;
 }
 
-GeomagneticField evaluate_geomagnetic_field(const GeomagneticModel& model,
-                                            const GeodeticPosition& position, double decimal_year) {
+GeomagneticField evaluate_geomagnetic_field(const GeomagneticModel& model, const GeodeticPosition& position,
+                                            double decimal_year) {
   if (!std::isfinite(position.latitude_deg) || !std::isfinite(position.longitude_deg) ||
       !std::isfinite(position.height_km) || !std::isfinite(decimal_year))
     throw GeomagneticModelError("position and date must be finite numbers");
   if (position.latitude_deg < -90.0 || position.latitude_deg > 90.0)
     throw GeomagneticModelError("latitude must be within -90..90 degrees");
-  if (position.height_km <= -kWgs84SemiMajorKm / 2.0)
-    throw GeomagneticModelError("height is far below the ellipsoid");
+  if (position.height_km <= -kWgs84SemiMajorKm / 2.0) throw GeomagneticModelError("height is far below the ellipsoid");
   if (model.max_degree < 1 || model.max_degree > kGeomagneticMaxDegree)
     throw GeomagneticModelError("model has no coefficients");
 
@@ -136,8 +133,7 @@ GeomagneticField evaluate_geomagnetic_field(const GeomagneticModel& model,
   const double lon = deg_to_rad(position.longitude_deg);
   const double sin_lat = std::sin(lat);
   const double cos_lat = std::cos(lat);
-  const double prime_vertical_km =
-      kWgs84SemiMajorKm / std::sqrt(1.0 - kWgs84EccentricitySq * sin_lat * sin_lat);
+  const double prime_vertical_km = kWgs84SemiMajorKm / std::sqrt(1.0 - kWgs84EccentricitySq * sin_lat * sin_lat);
   const double p = (prime_vertical_km + position.height_km) * cos_lat;
   const double z = (prime_vertical_km * (1.0 - kWgs84EccentricitySq) + position.height_km) * sin_lat;
   const double r = std::hypot(p, z);
@@ -154,8 +150,7 @@ GeomagneticField evaluate_geomagnetic_field(const GeomagneticModel& model,
     // Sectoral term from the one below; m = 0 to 1 changes normalisation.
     const double sectoral = n == 1 ? 1.0 : std::sqrt((2.0 * n - 1.0) / (2.0 * n));
     legendre[n][n] = sectoral * sin_theta * legendre[n - 1][n - 1];
-    legendre_dtheta[n][n] =
-        sectoral * (cos_theta * legendre[n - 1][n - 1] + sin_theta * legendre_dtheta[n - 1][n - 1]);
+    legendre_dtheta[n][n] = sectoral * (cos_theta * legendre[n - 1][n - 1] + sin_theta * legendre_dtheta[n - 1][n - 1]);
     for (int m = 0; m < n; ++m) {
       const double denominator = std::sqrt(static_cast<double>(n * n - m * m));
       const double back = std::sqrt(static_cast<double>((n - 1) * (n - 1) - m * m));

@@ -51,11 +51,11 @@ struct GeodeticPosition {
 };
 
 struct GeomagneticField {
-  double north_nt = 0.0;  // X
-  double east_nt = 0.0;   // Y
-  double down_nt = 0.0;   // Z
-  double horizontal_nt = 0.0;  // H
-  double total_nt = 0.0;       // F
+  double north_nt = 0.0;         // X
+  double east_nt = 0.0;          // Y
+  double down_nt = 0.0;          // Z
+  double horizontal_nt = 0.0;    // H
+  double total_nt = 0.0;         // F
   double inclination_deg = 0.0;  // dip, positive down
   double declination_deg = 0.0;  // east of true north, (-180, 180]
   double decimal_year = 0.0;
@@ -67,8 +67,7 @@ struct GeomagneticField {
 
 // Throws GeomagneticModelError for a latitude outside [-90, 90] or
 // non-finite input; a date outside the model's life only sets the warning.
-GeomagneticField evaluate_geomagnetic_field(const GeomagneticModel& model,
-                                            const GeodeticPosition& position,
+GeomagneticField evaluate_geomagnetic_field(const GeomagneticModel& model, const GeodeticPosition& position,
                                             double decimal_year);
 
 }  // namespace mwd

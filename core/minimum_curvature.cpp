@@ -79,10 +79,8 @@ void compute_wellpath(const TieIn& tie_in, double vs_azimuth_deg, double course_
   std::fill(out.begin(), out.end(), std::nullopt);
   const std::size_t n = std::min(stations.size(), out.size());
 
-  const std::optional<WellpathStation> tie_station =
-      usable({tie_in.md, tie_in.inclination_deg, tie_in.azimuth_deg});
-  if (!tie_station || !std::isfinite(tie_in.tvd) || !std::isfinite(tie_in.north) || !std::isfinite(tie_in.east))
-    return;
+  const std::optional<WellpathStation> tie_station = usable({tie_in.md, tie_in.inclination_deg, tie_in.azimuth_deg});
+  if (!tie_station || !std::isfinite(tie_in.tvd) || !std::isfinite(tie_in.north) || !std::isfinite(tie_in.east)) return;
 
   struct Entry {
     std::size_t index;
@@ -99,8 +97,9 @@ void compute_wellpath(const TieIn& tie_in, double vs_azimuth_deg, double course_
   std::stable_sort(chain.begin(), chain.end(),
                    [](const Entry& a, const Entry& b) { return a.station.md < b.station.md; });
 
-  WellpathPoint at{tie_in.md, tie_in.tvd, tie_in.north, tie_in.east,
-                   vertical_section(tie_in.north, tie_in.east, vs_azimuth_deg), 0.0, 0.0};
+  WellpathPoint at{
+      tie_in.md, tie_in.tvd, tie_in.north, tie_in.east, vertical_section(tie_in.north, tie_in.east, vs_azimuth_deg),
+      0.0,       0.0};
   WellpathStation at_station = *tie_station;
   for (std::size_t k = 0; k < chain.size(); ++k) {
     if (k + 1 < chain.size() && chain[k + 1].station.md == chain[k].station.md) continue;

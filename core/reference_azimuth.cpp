@@ -22,8 +22,7 @@ std::optional<ReferenceMode> parse_reference_mode(std::string_view s) noexcept {
   return std::nullopt;
 }
 
-void ReferenceAzimuth::give(double azimuth_deg, double inclination_deg,
-                            double tolerance_deg) noexcept {
+void ReferenceAzimuth::give(double azimuth_deg, double inclination_deg, double tolerance_deg) noexcept {
   given_ = wrap_360(azimuth_deg);
   inclination_known_ = std::isfinite(inclination_deg);
   given_inclination_deg_ = inclination_deg;
@@ -37,8 +36,7 @@ SweepReference ReferenceAzimuth::for_sweep(const Sweep& sweep, double vector_azi
   SweepReference r;
   r.azimuth_deg = sweep.azimuth_raw_mean_deg;
   r.mode = ReferenceMode::sweep_mean;
-  if (given_ && inclination_known_ &&
-      std::abs(sweep.inclination_deg - given_inclination_deg_) > tolerance_deg_) {
+  if (given_ && inclination_known_ && std::abs(sweep.inclination_deg - given_inclination_deg_) > tolerance_deg_) {
     // The tool moved between the calibrate command and the end of the sweep.
     given_.reset();
     r.fallback_reason = "reference azimuth was given at another inclination; it lapsed";

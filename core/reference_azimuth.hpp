@@ -33,7 +33,7 @@ std::optional<ReferenceMode> parse_reference_mode(std::string_view s) noexcept;
 struct SweepReference {
   double azimuth_deg = 0.0;
   ReferenceMode mode = ReferenceMode::sweep_mean;  // the mode actually used
-  bool given = false;  // true when a known azimuth was used
+  bool given = false;                              // true when a known azimuth was used
   // Why a configured fixed reference was not used, or nullptr.
   const char* fallback_reason = nullptr;
 };

@@ -22,8 +22,8 @@ struct EarthField {
 
 // Tool-fixed interference: h_measured = soft_iron * h_earth + bias.
 struct MagneticInterference {
-  Eigen::Vector3d bias = Eigen::Vector3d::Zero();             // hard iron, tool frame
-  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();    // induced, tool frame
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();           // hard iron, tool frame
+  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();  // induced, tool frame
 };
 
 Eigen::Matrix3d tool_to_ned(const Attitude& attitude) noexcept;
@@ -34,7 +34,6 @@ struct SensorReadings {
 };
 
 SensorReadings ideal_readings(const Attitude& attitude, const EarthField& field,
-                              const MagneticInterference& interference = {},
-                              double gravity = 1.0) noexcept;
+                              const MagneticInterference& interference = {}, double gravity = 1.0) noexcept;
 
 }  // namespace mwd

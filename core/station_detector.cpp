@@ -119,8 +119,8 @@ bool StationDetector::fits_still_period(const Frame& frame, const Survey& survey
   // Held against the toolface of the kind the period started with: near the
   // 5 deg switch the reported kind can flip from frame to frame with noise,
   // and gravity and magnetic toolface differ by an azimuth-dependent offset.
-  const double toolface = still_toolface_kind_ == ToolfaceKind::gravity ? survey.gravity_toolface_deg
-                                                                        : survey.magnetic_toolface_deg;
+  const double toolface =
+      still_toolface_kind_ == ToolfaceKind::gravity ? survey.gravity_toolface_deg : survey.magnetic_toolface_deg;
   if (std::abs(angle_diff(toolface, still_toolface_.mean_deg())) > config_.max_toolface_change_deg) return false;
   const double n = static_cast<double>(still_frames_);
   if (std::abs(survey.total_gravity - still_sum_total_gravity_ / n) > config_.gravity_tolerance_g) return false;

@@ -30,8 +30,7 @@ struct SurveyQc {
   QcCheck field;    // |h - b| against the reference total field (nT)
   QcCheck dip;      // dip of h - b against the reference dip (deg)
   bool pass() const noexcept {
-    return (!gravity.checked || gravity.pass) && (!field.checked || field.pass) &&
-           (!dip.checked || dip.pass);
+    return (!gravity.checked || gravity.pass) && (!field.checked || field.pass) && (!dip.checked || dip.pass);
   }
 };
 
@@ -48,28 +47,28 @@ enum class SurveyTrigger : std::uint8_t { still, command };
 const char* to_string(SurveyTrigger t) noexcept;
 
 struct StationSurvey {
-  std::uint64_t id = 0;          // increments with every survey, survives restarts
-  std::int64_t utc_ns = 0;       // time of the last frame averaged
+  std::uint64_t id = 0;     // increments with every survey, survives restarts
+  std::int64_t utc_ns = 0;  // time of the last frame averaged
   SurveyTrigger trigger = SurveyTrigger::still;
   double md_m = std::numeric_limits<double>::quiet_NaN();  // measured depth, NaN when not given
-  std::uint32_t frames = 0;      // frames averaged
-  Eigen::Vector3d g = Eigen::Vector3d::Zero();  // averaged, calibrated units (g)
-  Eigen::Vector3d h = Eigen::Vector3d::Zero();  // averaged, calibrated units (nT)
+  std::uint32_t frames = 0;                                // frames averaged
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();             // averaged, calibrated units (g)
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();             // averaged, calibrated units (nT)
   double inclination_deg = 0.0;
   bool azimuth_defined = false;
-  double azimuth_raw_deg = 0.0;          // magnetic, from the raw field
+  double azimuth_raw_deg = 0.0;                                          // magnetic, from the raw field
   double azimuth_vector_deg = std::numeric_limits<double>::quiet_NaN();  // magnetic, h - b; NaN without a model
-  double azimuth_compensated_deg = 0.0;  // magnetic, the best correction available
-  double azimuth_true_deg = 0.0;         // compensated, to true north
-  double azimuth_grid_deg = 0.0;         // compensated, to grid north
+  double azimuth_compensated_deg = 0.0;                                  // magnetic, the best correction available
+  double azimuth_true_deg = 0.0;                                         // compensated, to true north
+  double azimuth_grid_deg = 0.0;                                         // compensated, to grid north
   double toolface_deg = 0.0;
   ToolfaceKind toolface_kind = ToolfaceKind::gravity;
-  double total_gravity = 0.0;            // g
-  double total_field = 0.0;              // nT, of h - b when a vector model is used
-  double dip_deg = 0.0;                  // of h - b when a vector model is used
+  double total_gravity = 0.0;  // g
+  double total_field = 0.0;    // nT, of h - b when a vector model is used
+  double dip_deg = 0.0;        // of h - b when a vector model is used
   SurveyQc qc;
   CorrectionModel model = CorrectionModel::none;
-  std::uint64_t fit_id = 0;              // polynomial in use (0: none)
+  std::uint64_t fit_id = 0;  // polynomial in use (0: none)
 };
 
 }  // namespace mwd

@@ -18,12 +18,9 @@ const char* to_string(SurveyStatus s) noexcept {
   return "unknown";
 }
 
-const char* to_string(ToolfaceKind k) noexcept {
-  return k == ToolfaceKind::gravity ? "gravity" : "magnetic";
-}
+const char* to_string(ToolfaceKind k) noexcept { return k == ToolfaceKind::gravity ? "gravity" : "magnetic"; }
 
-Survey compute_survey(const Eigen::Vector3d& g, const Eigen::Vector3d& h,
-                      const SurveyLimits& limits) noexcept {
+Survey compute_survey(const Eigen::Vector3d& g, const Eigen::Vector3d& h, const SurveyLimits& limits) noexcept {
   Survey s;
   if (!g.allFinite()) {
     s.status = SurveyStatus::gravity_not_finite;
@@ -54,8 +51,7 @@ Survey compute_survey(const Eigen::Vector3d& g, const Eigen::Vector3d& h,
   s.total_field = B;
   s.inclination_deg = rad_to_deg(std::atan2(std::sqrt(gxy2), gz));
   // The |G| factor in the numerator is easy to lose; METHOD.md item 5.
-  s.azimuth_deg = wrap_360(rad_to_deg(
-      std::atan2((gx * hy - gy * hx) * G, hz * gxy2 - gz * (gx * hx + gy * hy))));
+  s.azimuth_deg = wrap_360(rad_to_deg(std::atan2((gx * hy - gy * hx) * G, hz * gxy2 - gz * (gx * hx + gy * hy))));
   s.azimuth_defined = s.inclination_deg >= limits.azimuth_min_inclination_deg &&
                       s.inclination_deg <= 180.0 - limits.azimuth_min_inclination_deg;
   s.gravity_toolface_deg = wrap_360(rad_to_deg(std::atan2(gy, -gx)));

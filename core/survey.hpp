@@ -44,7 +44,6 @@ struct Survey {
 };
 
 // No allocation, no exceptions: bad input comes back as a status.
-Survey compute_survey(const Eigen::Vector3d& g, const Eigen::Vector3d& h,
-                      const SurveyLimits& limits = {}) noexcept;
+Survey compute_survey(const Eigen::Vector3d& g, const Eigen::Vector3d& h, const SurveyLimits& limits = {}) noexcept;
 
 }  // namespace mwd

@@ -20,7 +20,8 @@ std::optional<ConfigProblem> SweepConfig::check() const noexcept {
     return p;
   }
   if (auto p = check_at_least(Setting::sweep_min_samples_per_sector, min_samples_per_sector, 1)) return p;
-  if (auto p = check_range(Setting::sweep_inclination_tolerance_deg, inclination_tolerance_deg, 0.0, 30.0, Ends::open_low))
+  if (auto p =
+          check_range(Setting::sweep_inclination_tolerance_deg, inclination_tolerance_deg, 0.0, 30.0, Ends::open_low))
     return p;
   if (auto p = check_range(Setting::sweep_gravity_tolerance, gravity_tolerance, 0.0, 0.5, Ends::open_low)) return p;
   return check_range(Setting::sweep_max_duration_s, max_duration_s, 0.0, 86400.0, Ends::open_low);
@@ -123,10 +124,14 @@ SweepEvent SweepCollector::add(const Survey& s, std::int64_t mono_ns) noexcept {
     const double g_lo = std::min(g_min_, s.total_gravity);
     const double g_hi = std::max(g_max_, s.total_gravity);
     const double elapsed_s = static_cast<double>(mono_ns - start_ns_) * 1e-9;
-    if (s.toolface_kind != kind_) event = SweepEvent::restarted_toolface_kind;
-    else if (inc_hi - inc_lo > config_.inclination_tolerance_deg) event = SweepEvent::restarted_inclination;
-    else if (g_hi - g_lo > config_.gravity_tolerance * g_hi) event = SweepEvent::restarted_gravity;
-    else if (elapsed_s > config_.max_duration_s) event = SweepEvent::restarted_timeout;
+    if (s.toolface_kind != kind_)
+      event = SweepEvent::restarted_toolface_kind;
+    else if (inc_hi - inc_lo > config_.inclination_tolerance_deg)
+      event = SweepEvent::restarted_inclination;
+    else if (g_hi - g_lo > config_.gravity_tolerance * g_hi)
+      event = SweepEvent::restarted_gravity;
+    else if (elapsed_s > config_.max_duration_s)
+      event = SweepEvent::restarted_timeout;
 
     if (event != SweepEvent::added) {
       ++restarts_;

@@ -19,12 +19,12 @@ namespace mwd {
 inline constexpr int kMaxSectors = 72;
 
 struct SweepConfig {
-  int sectors = 12;                            // sector width = 360 / sectors
-  int order = 3;                               // polynomial order the sweep must support
-  std::uint32_t min_samples_per_sector = 3;    // samples every sector needs
-  double inclination_tolerance_deg = 1.0;      // max spread of inclination within one sweep
-  double gravity_tolerance = 0.02;             // max spread of |g|, as a fraction of |g|
-  double max_duration_s = 300.0;               // a sweep taking longer starts again
+  int sectors = 12;                          // sector width = 360 / sectors
+  int order = 3;                             // polynomial order the sweep must support
+  std::uint32_t min_samples_per_sector = 3;  // samples every sector needs
+  double inclination_tolerance_deg = 1.0;    // max spread of inclination within one sweep
+  double gravity_tolerance = 0.02;           // max spread of |g|, as a fraction of |g|
+  double max_duration_s = 300.0;             // a sweep taking longer starts again
 
   // The first setting out of its bound, or nothing (core/config_problem.hpp).
   std::optional<ConfigProblem> check() const noexcept;
@@ -33,9 +33,9 @@ struct SweepConfig {
 };
 
 struct SectorMean {
-  double toolface_deg = 0.0;      // circular mean
-  double azimuth_raw_deg = 0.0;   // circular mean
-  double inclination_deg = 0.0;   // arithmetic mean
+  double toolface_deg = 0.0;     // circular mean
+  double azimuth_raw_deg = 0.0;  // circular mean
+  double inclination_deg = 0.0;  // arithmetic mean
   std::uint32_t count = 0;
 };
 
@@ -44,8 +44,8 @@ struct Sweep {
   std::array<SectorMean, kMaxSectors> sector{};
   int sectors = 0;
   std::uint64_t samples = 0;
-  double inclination_deg = 0.0;     // mean of the sector means
-  double total_gravity = 0.0;       // mean over all samples
+  double inclination_deg = 0.0;       // mean of the sector means
+  double total_gravity = 0.0;         // mean over all samples
   double azimuth_raw_mean_deg = 0.0;  // circular mean of the sector means (equal weights)
   ToolfaceKind toolface_kind = ToolfaceKind::gravity;
   std::int64_t start_mono_ns = 0;
@@ -57,14 +57,14 @@ struct Sweep {
 };
 
 enum class SweepEvent : std::uint8_t {
-  added,                     // sample binned, sweep still open
-  complete,                  // this sample completed the sweep: read sweep() now
-  ignored_bad_survey,        // survey status was not ok
-  ignored_azimuth_undefined, // near vertical: no azimuth to learn from
-  restarted_inclination,     // inclination left the tolerance band: new sweep from this sample
-  restarted_gravity,         // |g| not stable (tool moving): new sweep from this sample
-  restarted_timeout,         // sweep took longer than max_duration_s
-  restarted_toolface_kind,   // toolface switched between gravity and magnetic
+  added,                      // sample binned, sweep still open
+  complete,                   // this sample completed the sweep: read sweep() now
+  ignored_bad_survey,         // survey status was not ok
+  ignored_azimuth_undefined,  // near vertical: no azimuth to learn from
+  restarted_inclination,      // inclination left the tolerance band: new sweep from this sample
+  restarted_gravity,          // |g| not stable (tool moving): new sweep from this sample
+  restarted_timeout,          // sweep took longer than max_duration_s
+  restarted_toolface_kind,    // toolface switched between gravity and magnetic
 };
 const char* to_string(SweepEvent e) noexcept;
 constexpr bool is_restart(SweepEvent e) noexcept {

@@ -35,8 +35,7 @@ class SweepFrameStore {
   // The collected sweep recomputed with the field h - bias: per sector the
   // circular means of toolface and of the vector-corrected azimuth over the
   // kept frames. Sectors, counts and timing stay those of the collected sweep.
-  Sweep corrected_sweep(const Sweep& collected, const Eigen::Vector3d& bias,
-                        const SurveyLimits& limits) const noexcept;
+  Sweep corrected_sweep(const Sweep& collected, const Eigen::Vector3d& bias, const SurveyLimits& limits) const noexcept;
 
  private:
   struct Slot {

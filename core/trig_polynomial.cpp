@@ -81,8 +81,8 @@ SmallVec singular_values(const Small& r) {
 
 // Fit on a design held in MatrixT (fixed maximum size or fully dynamic).
 template <typename MatrixT>
-void solve(std::span<const double> angles, std::span<const double> deltas, int order,
-           const TrigFitLimits& limits, TrigFit& fit) {
+void solve(std::span<const double> angles, std::span<const double> deltas, int order, const TrigFitLimits& limits,
+           TrigFit& fit) {
   const Eigen::Index m = static_cast<Eigen::Index>(angles.size());
   const int n = trig_coefficient_count(order);
   // Augmented design [A | delta]: the QR's last column carries Q^T delta.
@@ -96,8 +96,7 @@ void solve(std::span<const double> angles, std::span<const double> deltas, int o
   // The design is kept for the residuals; QR works on a copy.
   Eigen::HouseholderQR<MatrixT> qr(design);
 
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTrigCoefficients,
-                              kMaxTrigCoefficients>;
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTrigCoefficients, kMaxTrigCoefficients>;
   using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTrigCoefficients, 1>;
   const Small r = qr.matrixQR().topLeftCorner(n, n).template triangularView<Eigen::Upper>();
 
@@ -106,8 +105,7 @@ void solve(std::span<const double> angles, std::span<const double> deltas, int o
   const double smax = sv(0);
   const double tol = limits.rank_tolerance > 0.0
                          ? limits.rank_tolerance
-                         : static_cast<double>(std::max<Eigen::Index>(m, n)) *
-                               std::numeric_limits<double>::epsilon();
+                         : static_cast<double>(std::max<Eigen::Index>(m, n)) * std::numeric_limits<double>::epsilon();
   int rank = 0;
   for (Eigen::Index i = 0; i < sv.size(); ++i) rank += sv(i) > smax * tol;
   fit.rank = rank;
@@ -139,8 +137,8 @@ void solve(std::span<const double> angles, std::span<const double> deltas, int o
 
 }  // namespace
 
-TrigFit fit_trig_polynomial(std::span<const double> angles_deg, std::span<const double> deltas_deg,
-                            int order, const TrigFitLimits& limits) {
+TrigFit fit_trig_polynomial(std::span<const double> angles_deg, std::span<const double> deltas_deg, int order,
+                            const TrigFitLimits& limits) {
   TrigFit fit;
   fit.samples = angles_deg.size();
   if (order < kMinTrigOrder || order > kMaxTrigOrder) {
@@ -161,15 +159,14 @@ TrigFit fit_trig_polynomial(std::span<const double> angles_deg, std::span<const 
   fit.distinct_angles = count_distinct_angles(angles_deg, n, limits.distinct_angle_tolerance_deg);
   // Rank and condition are still worth reporting for a design that is too
   // small, so a refused fit says how far off it was.
-  const TrigFitStatus early =
-      fit.distinct_angles < n ? TrigFitStatus::too_few_angles : TrigFitStatus::ok;
+  const TrigFitStatus early = fit.distinct_angles < n ? TrigFitStatus::too_few_angles : TrigFitStatus::ok;
   if (angles_deg.size() < static_cast<std::size_t>(n)) {
     fit.status = TrigFitStatus::too_few_angles;
     return fit;
   }
   if (angles_deg.size() <= kSmallFitRows) {
-    using Fixed = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
-                                static_cast<int>(kSmallFitRows), kMaxTrigCoefficients + 1>;
+    using Fixed = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, static_cast<int>(kSmallFitRows),
+                                kMaxTrigCoefficients + 1>;
     solve<Fixed>(angles_deg, deltas_deg, order, limits, fit);
   } else {
     solve<Eigen::MatrixXd>(angles_deg, deltas_deg, order, limits, fit);

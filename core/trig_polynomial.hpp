@@ -19,7 +19,7 @@ inline constexpr int kMaxTrigCoefficients = 2 * kMaxTrigOrder + 1;
 constexpr int trig_coefficient_count(int order) noexcept { return 2 * order + 1; }
 
 struct TrigPolynomial {
-  int order = 0;  // 0: no polynomial (evaluates to 0)
+  int order = 0;                                            // 0: no polynomial (evaluates to 0)
   std::array<double, kMaxTrigCoefficients> coefficients{};  // a0, a1, b1, a2, b2, ...
 
   double a0() const noexcept { return coefficients[0]; }
@@ -76,7 +76,7 @@ struct TrigFit {
 // matrix is never formed or inverted. Designs of up to kSmallFitRows rows
 // (sector means) are solved without heap allocation.
 inline constexpr std::size_t kSmallFitRows = 96;
-TrigFit fit_trig_polynomial(std::span<const double> angles_deg, std::span<const double> deltas_deg,
-                            int order, const TrigFitLimits& limits = {});
+TrigFit fit_trig_polynomial(std::span<const double> angles_deg, std::span<const double> deltas_deg, int order,
+                            const TrigFitLimits& limits = {});
 
 }  // namespace mwd

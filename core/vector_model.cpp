@@ -41,8 +41,8 @@ Eigen::Vector3d field_at_azimuth(double horizontal, double vertical, double azim
 
 // Residuals h - (R^T B_ned + b), and (optionally) their Jacobian.
 // Parameters: x = [bx, by, bz, A_1 .. A_S] (azimuths in radians).
-void evaluate(const std::vector<PreparedFrame>& frames, const Eigen::VectorXd& x, double horizontal,
-              double vertical, Eigen::VectorXd& residual, Eigen::MatrixXd* jacobian) {
+void evaluate(const std::vector<PreparedFrame>& frames, const Eigen::VectorXd& x, double horizontal, double vertical,
+              Eigen::VectorXd& residual, Eigen::MatrixXd* jacobian) {
   const Eigen::Vector3d bias = x.head<3>();
   if (jacobian) jacobian->setZero();
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -62,13 +62,12 @@ void evaluate(const std::vector<PreparedFrame>& frames, const Eigen::VectorXd& x
 // R factor of J = QR (the singular values of J without forming J^T J).
 // Parameters in a null direction get an infinite variance.
 Eigen::VectorXd linearised_variance(const std::vector<PreparedFrame>& frames, const Eigen::VectorXd& x,
-                                    double horizontal, double vertical, double variance,
-                                    double rank_tolerance, Eigen::MatrixXd& jacobian, int& rank) {
+                                    double horizontal, double vertical, double variance, double rank_tolerance,
+                                    Eigen::MatrixXd& jacobian, int& rank) {
   const Eigen::Index unknowns = x.size();
   Eigen::VectorXd residual(jacobian.rows());
   evaluate(frames, x, horizontal, vertical, residual, &jacobian);
-  const Eigen::MatrixXd r_factor =
-      jacobian.householderQr().matrixQR().topRows(unknowns).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd r_factor = jacobian.householderQr().matrixQR().topRows(unknowns).triangularView<Eigen::Upper>();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(r_factor, Eigen::ComputeFullV);
   const Eigen::VectorXd& singular = svd.singularValues();
   const double threshold = rank_tolerance * singular(0);
@@ -170,8 +169,7 @@ VectorFit fit_vector_model(std::span<const VectorSweep> sweeps, const EarthField
   Eigen::VectorXd rhs(rows + unknowns);
   Eigen::VectorXd trial_residual(rows);
   for (fit.iterations = 0; fit.iterations < limits.max_iterations && !converged; ++fit.iterations) {
-    const Eigen::VectorXd scale =
-        jacobian.colwise().norm().transpose().cwiseMax(std::numeric_limits<double>::min());
+    const Eigen::VectorXd scale = jacobian.colwise().norm().transpose().cwiseMax(std::numeric_limits<double>::min());
     bool accepted = false;
     while (!accepted && lambda < 1e12) {
       augmented.topRows(rows) = jacobian;
@@ -191,8 +189,7 @@ VectorFit fit_vector_model(std::span<const VectorSweep> sweeps, const EarthField
         const double previous_cost = cost;
         cost = trial_cost;
         lambda = std::max(lambda * 0.1, 1e-12);
-        converged = relative_step < limits.step_tolerance ||
-                    previous_cost - cost <= 1e-12 * previous_cost;
+        converged = relative_step < limits.step_tolerance || previous_cost - cost <= 1e-12 * previous_cost;
         evaluate(frames, x, horizontal, vertical, residual, &jacobian);
       } else {
         lambda *= 10.0;
@@ -249,8 +246,7 @@ VectorFit fit_vector_model(std::span<const VectorSweep> sweeps, const EarthField
   // explains it, why.
   std::vector<std::string> reasons;
   if (fit.rank < unknowns)
-    reasons.push_back("the Jacobian has rank " + std::to_string(fit.rank) + " of " +
-                      std::to_string(unknowns));
+    reasons.push_back("the Jacobian has rank " + std::to_string(fit.rank) + " of " + std::to_string(unknowns));
   bool all_horizontal_east_west = true;
   for (const VectorStationResult& st : fit.stations)
     all_horizontal_east_west = all_horizontal_east_west && std::abs(st.inclination_deg - 90.0) < 30.0 &&
@@ -262,8 +258,9 @@ VectorFit fit_vector_model(std::span<const VectorSweep> sweeps, const EarthField
                         format_number("%.4g", fit.bias_sigma(axis)) + " exceeds the limit " +
                         format_number("%.4g", limits.max_bias_sigma_nt);
       if (axis == 2 && all_horizontal_east_west)
-        why += ": the axial bias is unobservable near horizontal east-west (the short-collar "
-               "no-go zone); add a sweep at another inclination or azimuth";
+        why +=
+            ": the axial bias is unobservable near horizontal east-west (the short-collar "
+            "no-go zone); add a sweep at another inclination or azimuth";
       reasons.push_back(why);
     }
   }

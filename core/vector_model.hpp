@@ -44,11 +44,11 @@ struct VectorModelLimits {
 
 enum class VectorFitStatus : std::uint8_t {
   ok,
-  no_sweeps,           // no sweep given, or a sweep without frames
-  non_finite_input,    // a NaN or infinite reading, or a bad reference field
-  gravity_zero,        // an accelerometer vector is zero: no attitude
-  too_few_frames,      // fewer residuals than unknowns
-  did_not_converge,    // Levenberg-Marquardt ran out of iterations
+  no_sweeps,         // no sweep given, or a sweep without frames
+  non_finite_input,  // a NaN or infinite reading, or a bad reference field
+  gravity_zero,      // an accelerometer vector is zero: no attitude
+  too_few_frames,    // fewer residuals than unknowns
+  did_not_converge,  // Levenberg-Marquardt ran out of iterations
 };
 const char* to_string(VectorFitStatus s) noexcept;
 
@@ -69,9 +69,9 @@ struct VectorFit {
   std::vector<VectorStationResult> stations;
   double residual_rms = 0.0;  // per axis, field units
   int iterations = 0;
-  int rank = 0;               // numerical rank of the Jacobian at the solution
-  bool weak = false;          // a sigma exceeds its limit (or the rank is short)
-  std::string reason;         // why weak (empty when not)
+  int rank = 0;        // numerical rank of the Jacobian at the solution
+  bool weak = false;   // a sigma exceeds its limit (or the rank is short)
+  std::string reason;  // why weak (empty when not)
 
   bool ok() const noexcept { return status == VectorFitStatus::ok; }
   bool usable() const noexcept { return ok() && !weak; }

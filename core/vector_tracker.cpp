@@ -14,8 +14,8 @@ std::optional<ConfigProblem> VectorTrackerConfig::check() const noexcept {
   if (auto p = check_range(Setting::vector_same_station_inclination_deg, same_station_inclination_deg, 0.0, 20.0,
                            Ends::open_low))
     return p;
-  if (auto p = check_range(Setting::vector_same_station_azimuth_deg, same_station_azimuth_deg, 0.0, 90.0,
-                           Ends::open_low))
+  if (auto p =
+          check_range(Setting::vector_same_station_azimuth_deg, same_station_azimuth_deg, 0.0, 90.0, Ends::open_low))
     return p;
   if (auto p = check_range(Setting::vector_frames_per_sector, frames_per_sector, 1.0, 4096.0, Ends::closed)) return p;
   if (auto p = check_positive_number(Setting::vector_max_bias_sigma_nt, limits.max_bias_sigma_nt)) return p;
@@ -55,8 +55,8 @@ void VectorTracker::restore(const VectorSolution& s) noexcept {
   if (s.id >= next_id_) next_id_ = s.id + 1;
 }
 
-VectorEvent VectorTracker::add_sweep(VectorSweep sweep, double inclination_deg,
-                                     double raw_azimuth_deg, std::int64_t utc_ns) {
+VectorEvent VectorTracker::add_sweep(VectorSweep sweep, double inclination_deg, double raw_azimuth_deg,
+                                     std::int64_t utc_ns) {
   last_station_azimuth_deg_ = std::numeric_limits<double>::quiet_NaN();
   last_station_azimuth_sigma_deg_ = std::numeric_limits<double>::quiet_NaN();
   last_reason_.clear();

@@ -20,10 +20,10 @@
 namespace mwd {
 
 struct VectorTrackerConfig {
-  int max_stations = 3;                  // sweeps from different stations solved jointly
+  int max_stations = 3;                       // sweeps from different stations solved jointly
   double same_station_inclination_deg = 2.0;  // a sweep this close to a kept one replaces it
   double same_station_azimuth_deg = 5.0;
-  int frames_per_sector = 32;            // frames kept per toolface sector for the solve
+  int frames_per_sector = 32;  // frames kept per toolface sector for the solve
   VectorModelLimits limits;
 
   // The first setting out of its bound, or nothing (core/config_problem.hpp).
@@ -33,9 +33,9 @@ struct VectorTrackerConfig {
 
 enum class VectorEvent : std::uint8_t {
   none,
-  installed,     // a usable joint solution is now in force
-  weak,          // solved, but a sigma exceeds its limit: not used
-  failed,        // the solver refused the data (see the fit's status)
+  installed,  // a usable joint solution is now in force
+  weak,       // solved, but a sigma exceeds its limit: not used
+  failed,     // the solver refused the data (see the fit's status)
 };
 const char* to_string(VectorEvent e) noexcept;
 
@@ -56,8 +56,7 @@ class VectorTracker {
 
   // A completed sweep at a station. Allocates (once per sweep, never per frame).
   // Returns what became of the joint solve; last_fit() holds its details.
-  VectorEvent add_sweep(VectorSweep sweep, double inclination_deg, double raw_azimuth_deg,
-                        std::int64_t utc_ns);
+  VectorEvent add_sweep(VectorSweep sweep, double inclination_deg, double raw_azimuth_deg, std::int64_t utc_ns);
 
   // A solution restored from the state directory.
   void restore(const VectorSolution& s) noexcept;

@@ -11,23 +11,23 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <optional>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include "daemon/base/config_reader.hpp"
 #include "daemon/base/event_loop.hpp"
-#include "daemon/fit_state.hpp"
-#include "daemon/recorder.hpp"
 #include "daemon/base/log.hpp"
+#include "daemon/fit_state.hpp"
 #include "daemon/plc/plc_server.hpp"
+#include "daemon/recorder.hpp"
 #include "daemon/state_directory.hpp"
 #include "daemon/station_survey_output.hpp"
 #include "daemon/survey_store.hpp"
-#include "survey_log/survey_record.hpp"
-#include "drivers/clock.hpp"
 #include "drivers/can/can_link.hpp"
+#include "drivers/clock.hpp"
 #include "drivers/modbus/rtu_link.hpp"
+#include "survey_log/survey_record.hpp"
 #include "text/json_writer.hpp"
 
 namespace mwd::daemon {
@@ -59,8 +59,9 @@ class Daemon {
         store_(config_.state_directory, config_.state),
         surveys_(config_.state_directory, config_.state.retry_interval_s),
         pipeline_(config_.pipeline, make_link(config_)),
-        display_(loop_, config_.display, [this](const DisplayCommand& c) { return on_command(c); },
-                 [this] { return greeting(); }),
+        display_(
+            loop_, config_.display, [this](const DisplayCommand& c) { return on_command(c); },
+            [this] { return greeting(); }),
         wits_(loop_, config_.wits, [this] { return pipeline_.snapshot(); }),
         plc_(loop_, config_.plc,
              {[this] { return pipeline_.snapshot(); }, [this] { return pipeline_.link_up(); },
@@ -83,8 +84,10 @@ class Daemon {
       loaded = store_.load(clock_ns(CLOCK_REALTIME));
     } else if (!config_.replay_start_fit_state.empty()) {
       FitStateLoad recorded = parse_fit_state(config_.replay_start_fit_state);
-      if (recorded.state) loaded.state = std::move(recorded.state);
-      else loaded.warning = "the recording's start fit is unusable (" + recorded.error + "); starting without it";
+      if (recorded.state)
+        loaded.state = std::move(recorded.state);
+      else
+        loaded.warning = "the recording's start fit is unusable (" + recorded.error + "); starting without it";
     }
     if (!loaded.warning.empty()) log::warning(loaded.warning);
     if (loaded.state) {
@@ -127,8 +130,8 @@ class Daemon {
 
     if (config_.record.enabled) start_recorder();
     pipeline_.start();
-    log::notice(std::string("mwdd ") + kRelease + " started: " + config_.source + ", display " +
-                config_.display.path + ", PLC " + plc_.description() + ", state " + config_.state_directory);
+    log::notice(std::string("mwdd ") + kRelease + " started: " + config_.source + ", display " + config_.display.path +
+                ", PLC " + plc_.description() + ", state " + config_.state_directory);
     sd_notify(0, "READY=1\nSTATUS=running");
     loop_.run();
 
@@ -200,10 +203,8 @@ class Daemon {
         if (!pipeline_.request_survey(c.md_m, c.force))
           return format_error_line("survey refused: 64 survey requests are already waiting for frames");
         return reply_line("SURVEY_REQUEST", "md_m", c.md_m, "the survey follows as a STATION line once logged");
-      case DisplayCommand::Kind::state:
-        return state_line();
-      case DisplayCommand::Kind::surveys:
-        return survey_records(c.since, static_cast<std::size_t>(c.limit));
+      case DisplayCommand::Kind::state: return state_line();
+      case DisplayCommand::Kind::surveys: return survey_records(c.since, static_cast<std::size_t>(c.limit));
     }
     return {};
   }
@@ -215,8 +216,10 @@ class Daemon {
   std::string state_line() {
     // A FIT or VECTOR line as it was sent, without its newline; null before the first.
     const auto line_field = [](text::JsonWriter& w, std::string_view key, std::string_view line) {
-      if (line.empty()) w.null_field(key);
-      else w.raw_field(key, line.substr(0, line.size() - 1));
+      if (line.empty())
+        w.null_field(key);
+      else
+        w.raw_field(key, line.substr(0, line.size() - 1));
     };
     char buf[OutputLine::kCapacity];
     const StatusReport s = status();
@@ -284,9 +287,15 @@ class Daemon {
       ++count;
     }
     text::JsonWriter w(out);
-    w.begin().field("class", "SURVEYS").field("since", since).field("count", static_cast<std::uint64_t>(count))
-        .field("last_id", last).field("more", more).field("next_id", surveys_.next_id())
-        .field("log_id", surveys_.log_id()).end();
+    w.begin()
+        .field("class", "SURVEYS")
+        .field("since", since)
+        .field("count", static_cast<std::uint64_t>(count))
+        .field("last_id", last)
+        .field("more", more)
+        .field("next_id", surveys_.next_id())
+        .field("log_id", surveys_.log_id())
+        .end();
     w.finish_line();
     return out;
   }
@@ -328,7 +337,8 @@ class Daemon {
       pipeline_.station_surveys().commit_read();
       std::string error;
       const bool logged = surveys_.append(s, clock_ns(CLOCK_MONOTONIC), error);
-      if (logged) log::notice(station_survey_summary(s));
+      if (logged)
+        log::notice(station_survey_summary(s));
       else
         log::limited(log::Level::error, "survey-refused", "NOT LOGGED: " + station_survey_summary(s) + ": " + error);
       if (recorder_) recorder_->set_start_state(last_fit_text_, surveys_.next_id(), false);
@@ -395,8 +405,10 @@ class Daemon {
   // reported in STATUS, never a reason to have the service killed.
   void watchdog() {
     const std::uint64_t a = pipeline_.acquisition_heartbeat(), p = pipeline_.processing_heartbeat();
-    if (a != last_acq_beat_ && p != last_proc_beat_) sd_notify(0, "WATCHDOG=1");
-    else log::limited(log::Level::error, "watchdog", "a pipeline thread has stopped making progress");
+    if (a != last_acq_beat_ && p != last_proc_beat_)
+      sd_notify(0, "WATCHDOG=1");
+    else
+      log::limited(log::Level::error, "watchdog", "a pipeline thread has stopped making progress");
     last_acq_beat_ = a;
     last_proc_beat_ = p;
   }
@@ -404,7 +416,8 @@ class Daemon {
   void on_signal() {
     signalfd_siginfo si;
     while (::read(sigfd_, &si, sizeof si) == sizeof si) {
-      if (si.ssi_signo == SIGHUP) reload();
+      if (si.ssi_signo == SIGHUP)
+        reload();
       else {
         log::notice(std::string("received ") + strsignal(static_cast<int>(si.ssi_signo)) + ", stopping");
         loop_.stop();
@@ -435,8 +448,8 @@ class Daemon {
   EventLoop loop_;
   StateStore store_;
   SurveyStore surveys_;
-  std::unique_ptr<Recorder> recorder_;  // before the pipeline: its threads push into it until they stop
-  std::string last_fit_text_;           // the fit in force, for the header of the next recording file
+  std::unique_ptr<Recorder> recorder_;            // before the pipeline: its threads push into it until they stop
+  std::string last_fit_text_;                     // the fit in force, for the header of the next recording file
   std::string last_fit_line_, last_vector_line_;  // the latest FIT and VECTOR lines, for "state"
   Pipeline pipeline_;
   DisplayServer display_;

@@ -47,10 +47,8 @@ void validated(const ConfigReader& r, std::string_view table, F&& check) {
       r.fail("reference", "mode",
              "\"vector\" needs a reference field: give [field] latitude_deg and longitude_deg (WMM2025), "
              "or total_nt and dip_deg");
-    case Bound::needs_vector_model:
-      r.fail("vector", "enabled", "reference.mode = \"vector\" needs the vector model");
-    default:
-      break;
+    case Bound::needs_vector_model: r.fail("vector", "enabled", "reference.mode = \"vector\" needs the vector model");
+    default: break;
   }
   // The reference field, and [north] values that [north] does not give, come from [field].
   switch (p.setting) {
@@ -63,8 +61,7 @@ void validated(const ConfigReader& r, std::string_view table, F&& check) {
       if (!r.has("north", "grid_convergence_deg"))
         fail_from_field(r, field, FieldValue::grid_convergence, "grid convergence", p);
       break;
-    default:
-      break;
+    default: break;
   }
   if (const auto key = config_key_of(p.setting)) r.fail(key->table, key->key, describe(p));
   throw ConfigError(r.name() + ": [processing]: " + to_string(p));
@@ -179,7 +176,9 @@ void apply_recorded_processing(ConfigReader& r, DaemonConfig& c) {
 void apply_replay_rules(ConfigReader& r, DaemonConfig& c, bool state_given) {
   if (!state_given) c.state_directory = kReplayStateDirectory;
   std::error_code ec;
-  const auto canonical = [&](const std::string& p) { return std::filesystem::weakly_canonical(p, ec).lexically_normal(); };
+  const auto canonical = [&](const std::string& p) {
+    return std::filesystem::weakly_canonical(p, ec).lexically_normal();
+  };
   if (canonical(c.state_directory) == canonical(kLiveStateDirectory) ||
       std::filesystem::equivalent(c.state_directory, kLiveStateDirectory, ec))
     r.fail("state", "directory",
@@ -188,7 +187,8 @@ void apply_replay_rules(ConfigReader& r, DaemonConfig& c, bool state_given) {
   if (c.record.enabled && r.has("record", "enabled"))
     r.fail("record", "enabled", "a replay is not recorded again: remove it or set it to false");
   c.record.enabled = false;
-  if (c.wits.enabled) r.fail("wits", "enabled", "WITS is off in a replay: the rig's recorder would take it for live data");
+  if (c.wits.enabled)
+    r.fail("wits", "enabled", "WITS is off in a replay: the rig's recorder would take it for live data");
   c.plc.map.replay = true;
   c.pipeline.replay = true;
 }
@@ -211,11 +211,16 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
   c.source = r.name();
 
   const std::string kind = r.string("link", "kind", "sim");
-  if (kind == "can") c.link = LinkKind::can;
-  else if (kind == "rtu") c.link = LinkKind::rtu;
-  else if (kind == "sim") c.link = LinkKind::sim;
-  else if (kind == "replay") c.link = LinkKind::replay;
-  else r.fail("link", "kind", "must be \"can\", \"rtu\", \"sim\" or \"replay\", got \"" + kind + "\"");
+  if (kind == "can")
+    c.link = LinkKind::can;
+  else if (kind == "rtu")
+    c.link = LinkKind::rtu;
+  else if (kind == "sim")
+    c.link = LinkKind::sim;
+  else if (kind == "replay")
+    c.link = LinkKind::replay;
+  else
+    r.fail("link", "kind", "must be \"can\", \"rtu\", \"sim\" or \"replay\", got \"" + kind + "\"");
   // Every link table present is validated, so a typo in an unused one is still caught.
   if (c.link == LinkKind::can || r.has_table("can")) read_can(r, c.can);
   if (c.link == LinkKind::rtu || r.has_table("rtu")) read_rtu(r, c.rtu);
@@ -242,12 +247,12 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
   ProcessorConfig& p = c.pipeline.processor;
   p.survey.azimuth_min_inclination_deg =
       r.number("survey", "azimuth_min_inclination_deg", p.survey.azimuth_min_inclination_deg, 0.0, 45.0);
-  p.survey.gravity_toolface_min_inclination_deg = r.number(
-      "survey", "gravity_toolface_min_inclination_deg", p.survey.gravity_toolface_min_inclination_deg, 0.0, 45.0);
+  p.survey.gravity_toolface_min_inclination_deg = r.number("survey", "gravity_toolface_min_inclination_deg",
+                                                           p.survey.gravity_toolface_min_inclination_deg, 0.0, 45.0);
 
   p.sweep.sectors = static_cast<int>(r.integer("sweep", "sectors", p.sweep.sectors, 3, kMaxSectors));
-  p.sweep.min_samples_per_sector =
-      static_cast<std::uint32_t>(r.integer("sweep", "min_samples_per_sector", p.sweep.min_samples_per_sector, 1, 100000));
+  p.sweep.min_samples_per_sector = static_cast<std::uint32_t>(
+      r.integer("sweep", "min_samples_per_sector", p.sweep.min_samples_per_sector, 1, 100000));
   p.sweep.inclination_tolerance_deg =
       r.number("sweep", "inclination_tolerance_deg", p.sweep.inclination_tolerance_deg, 0.01, 30.0);
   p.sweep.gravity_tolerance = r.number("sweep", "gravity_tolerance", p.sweep.gravity_tolerance, 0.0001, 0.5);
@@ -281,7 +286,8 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
   p.station_surveys = r.boolean("station_survey", "enabled", p.station_surveys);
   StillConfig& still = p.still;
   still.still_time_s = r.number("station_survey", "still_time_s", still.still_time_s, 0.5, 3600.0);
-  still.max_toolface_change_deg = r.number("station_survey", "max_toolface_change_deg", still.max_toolface_change_deg, 0.1, 90.0);
+  still.max_toolface_change_deg =
+      r.number("station_survey", "max_toolface_change_deg", still.max_toolface_change_deg, 0.1, 90.0);
   still.gravity_tolerance_g = r.number("station_survey", "gravity_tolerance_g", still.gravity_tolerance_g, 0.0001, 0.1);
   still.max_gravity_axis_change_g =
       r.number("station_survey", "max_gravity_axis_change_g", still.max_gravity_axis_change_g, 0.0001, 0.1);
@@ -308,8 +314,7 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
     p.north.grid_convergence_deg = *c.field.grid_convergence_deg;
 
   c.display.path = r.string("display", "socket", c.display.path);
-  if (c.display.path.empty() || c.display.path.front() != '/')
-    r.fail("display", "socket", "must be an absolute path");
+  if (c.display.path.empty() || c.display.path.front() != '/') r.fail("display", "socket", "must be an absolute path");
   const std::string mode_text = r.string("display", "mode", "0660");
   try {
     std::size_t used = 0;
@@ -320,11 +325,10 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
     r.fail("display", "mode", "must be an octal permission string such as \"0660\"");
   }
   c.display.group = r.string("display", "group", c.display.group);
-  c.display.client_buffer_bytes = static_cast<std::size_t>(
-      r.integer("display", "client_buffer_bytes", static_cast<std::int64_t>(c.display.client_buffer_bytes), 4096,
-                1 << 30));
-  c.display.max_clients =
-      static_cast<std::size_t>(r.integer("display", "max_clients", static_cast<std::int64_t>(c.display.max_clients), 1, 4096));
+  c.display.client_buffer_bytes = static_cast<std::size_t>(r.integer(
+      "display", "client_buffer_bytes", static_cast<std::int64_t>(c.display.client_buffer_bytes), 4096, 1 << 30));
+  c.display.max_clients = static_cast<std::size_t>(
+      r.integer("display", "max_clients", static_cast<std::int64_t>(c.display.max_clients), 1, 4096));
   c.status_interval_s = r.number("display", "status_interval_s", c.status_interval_s, 0.1, 60.0);
 
   const bool state_given = r.has("state", "directory");
@@ -336,10 +340,10 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
     r.fail("state", "max_interval_s", "must not be shorter than state.min_interval_s");
   c.state.material_change_deg = r.number("state", "material_change_deg", c.state.material_change_deg, 0.0, 90.0);
 
-  c.pipeline.ring_frames =
-      static_cast<std::size_t>(r.integer("pipeline", "ring_frames", static_cast<std::int64_t>(c.pipeline.ring_frames), 16, 1 << 24));
-  c.pipeline.output_lines =
-      static_cast<std::size_t>(r.integer("pipeline", "output_lines", static_cast<std::int64_t>(c.pipeline.output_lines), 16, 1 << 22));
+  c.pipeline.ring_frames = static_cast<std::size_t>(
+      r.integer("pipeline", "ring_frames", static_cast<std::int64_t>(c.pipeline.ring_frames), 16, 1 << 24));
+  c.pipeline.output_lines = static_cast<std::size_t>(
+      r.integer("pipeline", "output_lines", static_cast<std::int64_t>(c.pipeline.output_lines), 16, 1 << 22));
 
   read_wits_config(r, c.wits);
   plc::read_plc_config(r, c.plc);

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "core/config_problem.hpp"
+#include "daemon/base/log.hpp"
 #include "daemon/display_server.hpp"
 #include "daemon/field_config.hpp"
-#include "daemon/base/log.hpp"
 #include "daemon/pipeline.hpp"
 #include "daemon/plc/plc_config.hpp"
 #include "daemon/record_config.hpp"

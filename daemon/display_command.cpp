@@ -37,8 +37,7 @@ ParsedCommand parse_display_command(std::string_view line) noexcept {
     } else if (name == "calibrate") {
       p.command.kind = DisplayCommand::Kind::calibrate;
       const auto r = j.find("reference_azimuth_deg");
-      if (r == j.end() || !r->is_number())
-        return refuse("calibrate: \"reference_azimuth_deg\" (a number) is required");
+      if (r == j.end() || !r->is_number()) return refuse("calibrate: \"reference_azimuth_deg\" (a number) is required");
       const double v = r->get<double>();
       if (!std::isfinite(v) || v < -360.0 || v > 720.0)
         return refuse("calibrate: \"reference_azimuth_deg\" must be an azimuth in degrees");

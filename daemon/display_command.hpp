@@ -24,9 +24,9 @@ struct DisplayCommand {
   double rate_hz = 0.0;
   double reference_azimuth_deg = 0.0;
   double md_m = std::numeric_limits<double>::quiet_NaN();  // survey: NaN when no depth was given
-  bool force = false;  // survey: take it even though the tool is moving
-  std::uint64_t since = 0;  // surveys: records with an id above this
-  std::uint64_t limit = kDefaultSurveyLimit;  // surveys: at most this many in one reply
+  bool force = false;                                      // survey: take it even though the tool is moving
+  std::uint64_t since = 0;                                 // surveys: records with an id above this
+  std::uint64_t limit = kDefaultSurveyLimit;               // surveys: at most this many in one reply
 };
 
 struct ParsedCommand {

@@ -21,8 +21,12 @@ void time_field(JsonWriter& w, std::int64_t utc_ns) noexcept {
 
 std::size_t format_version(char* buf, std::size_t cap, std::string_view release) {
   JsonWriter w(buf, cap);
-  w.begin().field("class", "VERSION").field("release", release).field("proto_major", kProtoMajor)
-      .field("proto_minor", kProtoMinor).end();
+  w.begin()
+      .field("class", "VERSION")
+      .field("release", release)
+      .field("proto_major", kProtoMajor)
+      .field("proto_minor", kProtoMinor)
+      .end();
   return w.finish_line();
 }
 
@@ -37,17 +41,26 @@ std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* b
     w.field("reason", to_string(s.status));
   } else {
     w.field("inc", s.inclination_deg, 4);
-    w.object("azi_raw").field("mag", s.azimuth_deg, 4).field("true", p.azimuth_raw_true_deg, 4)
-        .field("grid", p.azimuth_raw_grid_deg, 4).end();
-    w.object("azi").field("mag", p.correction.azimuth_deg, 4).field("true", p.azimuth_true_deg, 4)
-        .field("grid", p.azimuth_grid_deg, 4).end();
+    w.object("azi_raw")
+        .field("mag", s.azimuth_deg, 4)
+        .field("true", p.azimuth_raw_true_deg, 4)
+        .field("grid", p.azimuth_raw_grid_deg, 4)
+        .end();
+    w.object("azi")
+        .field("mag", p.correction.azimuth_deg, 4)
+        .field("true", p.azimuth_true_deg, 4)
+        .field("grid", p.azimuth_grid_deg, 4)
+        .end();
     w.field("delta", p.correction.delta_deg, 4);
     w.field("toolface", s.toolface_deg, 3).field("toolface_kind", to_string(s.toolface_kind));
     w.field("gtf", s.gravity_toolface_deg, 3).field("mtf", s.magnetic_toolface_deg, 3);
     w.field("g", s.total_gravity, 5).field("b", s.total_field, 2).field("dip", s.dip_deg, 4);
     if (p.has_vector && p.vector_survey.ok()) {
-      w.object("azi_vec").field("mag", p.vector_survey.azimuth_deg, 4).field("true", p.azimuth_vector_true_deg, 4)
-          .field("grid", p.azimuth_vector_grid_deg, 4).end();
+      w.object("azi_vec")
+          .field("mag", p.vector_survey.azimuth_deg, 4)
+          .field("true", p.azimuth_vector_true_deg, 4)
+          .field("grid", p.azimuth_vector_grid_deg, 4)
+          .end();
       w.field("b_vec", p.vector_survey.total_field, 2).field("dip_vec", p.vector_survey.dip_deg, 4);
     } else {
       w.null_field("azi_vec");
@@ -55,8 +68,10 @@ std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* b
     w.field("model", to_string(p.model));
     // QC errors (measured minus expected); null where the check is not made.
     const auto err = [&w](std::string_view key, const QcCheck& c, int decimals) {
-      if (c.checked) w.field(key, c.error(), decimals);
-      else w.null_field(key);
+      if (c.checked)
+        w.field(key, c.error(), decimals);
+      else
+        w.null_field(key);
     };
     w.object("qc").field("pass", p.qc.pass());
     err("g_err", p.qc.gravity, 5);
@@ -64,8 +79,10 @@ std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* b
     err("dip_err", p.qc.dip, 3);
     w.end();
   }
-  if (p.correction.has_fit) w.field("fit_id", fit_id);
-  else w.null_field("fit_id");
+  if (p.correction.has_fit)
+    w.field("fit_id", fit_id);
+  else
+    w.null_field("fit_id");
   w.object("flags")
       .field("azimuth_undefined", s.ok() && !s.azimuth_defined)
       .field("fit_stale", p.correction.has_fit && p.correction.stale)
@@ -104,7 +121,9 @@ std::size_t format_fit(const FrameProcessor& proc, FitEvent event, std::int64_t 
     w.null_field("coefficients");
   }
   w.field("rank", sf.fit.rank).field("condition", sf.fit.condition, 4);
-  w.object("reference").field("mode", to_string(sf.reference.mode)).field("azimuth", sf.reference.azimuth_deg, 4)
+  w.object("reference")
+      .field("mode", to_string(sf.reference.mode))
+      .field("azimuth", sf.reference.azimuth_deg, 4)
       .field("given", sf.reference.given);
   if (sf.reference.fallback_reason) w.field("note", sf.reference.fallback_reason);
   w.end();
@@ -127,10 +146,16 @@ std::size_t format_vector(const FrameProcessor& proc, VectorEvent event, std::in
   w.field("event", to_string(event)).field("accepted", event == VectorEvent::installed);
   if (event != VectorEvent::installed) w.field("reason", v->last_reason());
   if (fit.ok()) {
-    w.object("solve").field("bias_x", fit.bias.x(), 1).field("bias_y", fit.bias.y(), 1).field("bias_z", fit.bias.z(), 1)
-        .field("sigma_x", fit.bias_sigma.x(), 1).field("sigma_y", fit.bias_sigma.y(), 1)
-        .field("sigma_z", fit.bias_sigma.z(), 1).field("residual_rms", fit.residual_rms, 2)
-        .field("iterations", fit.iterations).field("weak", fit.weak)
+    w.object("solve")
+        .field("bias_x", fit.bias.x(), 1)
+        .field("bias_y", fit.bias.y(), 1)
+        .field("bias_z", fit.bias.z(), 1)
+        .field("sigma_x", fit.bias_sigma.x(), 1)
+        .field("sigma_y", fit.bias_sigma.y(), 1)
+        .field("sigma_z", fit.bias_sigma.z(), 1)
+        .field("residual_rms", fit.residual_rms, 2)
+        .field("iterations", fit.iterations)
+        .field("weak", fit.weak)
         .field("stations", static_cast<std::uint64_t>(fit.stations.size()));
     // The newest station: the one this sweep was taken at.
     const VectorStationResult& st = fit.stations.back();
@@ -141,8 +166,13 @@ std::size_t format_vector(const FrameProcessor& proc, VectorEvent event, std::in
   }
   const VectorSolution& sol = v->solution();
   if (sol.valid) {
-    w.object("in_force").field("id", sol.id).field("bias_x", sol.bias.x(), 1).field("bias_y", sol.bias.y(), 1)
-        .field("bias_z", sol.bias.z(), 1).field("stations", sol.stations).end();
+    w.object("in_force")
+        .field("id", sol.id)
+        .field("bias_x", sol.bias.x(), 1)
+        .field("bias_y", sol.bias.y(), 1)
+        .field("bias_z", sol.bias.z(), 1)
+        .field("stations", sol.stations)
+        .end();
   } else {
     w.null_field("in_force");
   }
@@ -154,8 +184,14 @@ std::size_t format_vector(const FrameProcessor& proc, VectorEvent event, std::in
 std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std::uint64_t samples, char* buf,
                          std::size_t cap) noexcept {
   JsonWriter w(buf, cap);
-  w.begin().field("class", "SWEEP").field("filled", p.sectors_filled).field("sectors", p.sectors)
-      .field("mask", filled_mask).field("samples", samples).field("event", to_string(p.sweep_event)).end();
+  w.begin()
+      .field("class", "SWEEP")
+      .field("filled", p.sectors_filled)
+      .field("sectors", p.sectors)
+      .field("mask", filled_mask)
+      .field("samples", samples)
+      .field("event", to_string(p.sweep_event))
+      .end();
   return w.finish_line();
 }
 
@@ -164,27 +200,50 @@ std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noe
   w.begin().field("class", "STATUS");
   time_field(w, s.utc_ns);
   w.field("uptime_s", s.uptime_s, 1);
-  w.object("link").field("state", to_string(s.link_state)).field("device", s.link_description)
-      .field("error", s.link_error).field("frames", s.link.frames).field("polls", s.link.polls)
-      .field("timeouts", s.link.timeouts).field("crc_errors", s.link.crc_errors)
-      .field("exceptions", s.link.exceptions).field("bus_errors", s.link.bus_errors)
-      .field("kernel_drops", s.link.kernel_drops).field("unpaired_dropped", s.link.unpaired_dropped)
-      .field("bad_frames", s.link.bad_frames).field("reconnects", s.link.reconnects).end();
-  w.field("frames", s.frames_processed).field("bad_surveys", s.bad_frames).field("ring_drops", s.ring_drops)
-      .field("output_drops", s.output_drops).field("fits", s.fits_installed).field("fits_refused", s.fits_refused)
-      .field("has_fit", s.has_fit).field("fit_stale", s.fit_stale)
-      .field("sectors_filled", s.sectors_filled).field("sectors", s.sectors)
-      .field("clients", s.clients).field("clients_dropped", s.clients_dropped)
+  w.object("link")
+      .field("state", to_string(s.link_state))
+      .field("device", s.link_description)
+      .field("error", s.link_error)
+      .field("frames", s.link.frames)
+      .field("polls", s.link.polls)
+      .field("timeouts", s.link.timeouts)
+      .field("crc_errors", s.link.crc_errors)
+      .field("exceptions", s.link.exceptions)
+      .field("bus_errors", s.link.bus_errors)
+      .field("kernel_drops", s.link.kernel_drops)
+      .field("unpaired_dropped", s.link.unpaired_dropped)
+      .field("bad_frames", s.link.bad_frames)
+      .field("reconnects", s.link.reconnects)
+      .end();
+  w.field("frames", s.frames_processed)
+      .field("bad_surveys", s.bad_frames)
+      .field("ring_drops", s.ring_drops)
+      .field("output_drops", s.output_drops)
+      .field("fits", s.fits_installed)
+      .field("fits_refused", s.fits_refused)
+      .field("has_fit", s.has_fit)
+      .field("fit_stale", s.fit_stale)
+      .field("sectors_filled", s.sectors_filled)
+      .field("sectors", s.sectors)
+      .field("clients", s.clients)
+      .field("clients_dropped", s.clients_dropped)
       .field("bad_commands", s.bad_commands);
-  w.object("state").field("writable", s.state_writable).field("fit_save_errors", s.fit_save_errors)
-      .field("surveys_refused", s.surveys_refused).end();
+  w.object("state")
+      .field("writable", s.state_writable)
+      .field("fit_save_errors", s.fit_save_errors)
+      .field("surveys_refused", s.surveys_refused)
+      .end();
   w.field("mode", s.replay ? "replay" : "live");
   w.object("record").field("enabled", s.record.enabled);
   if (s.record.enabled) {
     // The file's name only, and at most 160 bytes of the error: STATUS must fit its line.
     const std::string_view file = std::string_view(s.record.file).substr(s.record.file.rfind('/') + 1);
-    w.field("recording", s.record.recording).field("file", file).field("files", s.record.files)
-        .field("bytes", s.record.set_bytes).field("records", s.record.records).field("lost", s.record.lost)
+    w.field("recording", s.record.recording)
+        .field("file", file)
+        .field("files", s.record.files)
+        .field("bytes", s.record.set_bytes)
+        .field("records", s.record.records)
+        .field("lost", s.record.lost)
         .field("write_errors", s.record.write_errors);
     if (!s.record.error.empty()) w.field("error", std::string_view(s.record.error).substr(0, 160));
   }

@@ -38,9 +38,9 @@ struct StatusReport {
   std::string link_error;
   drivers::LinkCounters link;
   std::uint64_t frames_processed = 0;
-  std::uint64_t bad_frames = 0;      // surveys rejected (NaN, zero vectors)
-  std::uint64_t ring_drops = 0;      // acquisition ring full
-  std::uint64_t output_drops = 0;    // output queue full (lines not sent)
+  std::uint64_t bad_frames = 0;    // surveys rejected (NaN, zero vectors)
+  std::uint64_t ring_drops = 0;    // acquisition ring full
+  std::uint64_t output_drops = 0;  // output queue full (lines not sent)
   std::uint64_t fits_installed = 0;
   std::uint64_t fits_refused = 0;
   std::uint64_t clients = 0;

@@ -35,7 +35,7 @@ sockaddr_un unix_address(const std::string& path) {
 // A socket file left by a crashed daemon is removed; one that answers belongs
 // to a running daemon and is an error.
 void remove_stale_socket(const std::string& path) {
-  struct stat st{};
+  struct stat st {};
   if (::lstat(path.c_str(), &st) != 0) return;
   if (!S_ISSOCK(st.st_mode)) throw std::runtime_error(path + " exists and is not a socket");
   const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -66,7 +66,7 @@ void DisplayServer::open() {
     if (!g) throw std::runtime_error("display.group: no such group '" + config_.group + "'");
     // Under systemd the socket already has the service's group: no chown()
     // needed, so the unit can keep chown() out of its system-call filter.
-    struct stat st{};
+    struct stat st {};
     if (::stat(config_.path.c_str(), &st) != 0 || st.st_gid != g->gr_gid) {
       if (::chown(config_.path.c_str(), static_cast<uid_t>(-1), g->gr_gid) != 0)
         throw std::runtime_error("cannot give " + config_.path + " to group " + config_.group + ": " +

@@ -13,17 +13,17 @@
 #include <string>
 #include <string_view>
 
-#include "daemon/display_command.hpp"
-#include "daemon/display_protocol.hpp"
 #include "daemon/base/event_loop.hpp"
 #include "daemon/base/outbound_buffer.hpp"
+#include "daemon/display_command.hpp"
+#include "daemon/display_protocol.hpp"
 
 namespace mwd::daemon {
 
 struct DisplayConfig {
   std::string path = "/run/mwdd/display.sock";
   mode_t mode = 0660;
-  std::string group;                         // "" = leave as created
+  std::string group;                          // "" = leave as created
   std::size_t client_buffer_bytes = 1 << 20;  // per client
   std::size_t max_clients = 64;
   std::size_t max_command_bytes = 4096;
@@ -62,9 +62,9 @@ class DisplayServer {
   struct Client {
     explicit Client(std::size_t buffer_bytes) noexcept : out(buffer_bytes) {}
     int fd = -1;
-    OutboundBuffer out;       // queued bytes, at most display.client_buffer_bytes
-    std::string in;           // partial command line
-    bool discarding = false;  // inside an over-long line
+    OutboundBuffer out;        // queued bytes, at most display.client_buffer_bytes
+    std::string in;            // partial command line
+    bool discarding = false;   // inside an over-long line
     bool read_closed = false;  // the client shut down its sending side
     double rate_hz = 0.0;
     std::int64_t last_survey_ns = 0;

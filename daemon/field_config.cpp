@@ -91,8 +91,9 @@ FieldSetup read_field_config(ConfigReader& r, double today_decimal_year) {
     if (s.uses_model || s.reference.declination_source == FieldValueSource::configured)
       s.summary += ", declination " + format("%.3f", s.reference.declination_deg) + " deg (" +
                    to_string(s.reference.declination_source) + ")";
-    if (s.uses_model) s.summary += ", WMM2025 at " + format("%.5f", lat) + "," + format("%.5f", lon) +
-                                   " for " + format("%.3f", s.decimal_year);
+    if (s.uses_model)
+      s.summary +=
+          ", WMM2025 at " + format("%.5f", lat) + "," + format("%.5f", lon) + " for " + format("%.3f", s.decimal_year);
   }
   if (s.grid_convergence_deg)
     s.summary += (s.summary.empty() ? "" : ", ") + std::string("grid convergence ") +

@@ -16,13 +16,13 @@ namespace mwd::daemon {
 struct FieldSetup {
   // No reference field: no vector model and no field or dip QC.
   bool configured = false;
-  bool uses_model = false;        // the WMM2025 was evaluated
-  double decimal_year = 0.0;      // the date it was evaluated for
-  ReferenceField reference;       // total (nT), dip, declination and where each came from
+  bool uses_model = false;                     // the WMM2025 was evaluated
+  double decimal_year = 0.0;                   // the date it was evaluated for
+  ReferenceField reference;                    // total (nT), dip, declination and where each came from
   std::optional<double> grid_convergence_deg;  // from the UTM zone, when given
-  std::string utm_zone;           // e.g. "31N", for messages
-  std::string warning;            // e.g. a date outside the model's life; "" when none
-  std::string summary;            // one line for the log at start-up
+  std::string utm_zone;                        // e.g. "31N", for messages
+  std::string warning;                         // e.g. a date outside the model's life; "" when none
+  std::string summary;                         // one line for the log at start-up
 
   EarthField earth_field() const noexcept { return {reference.total_nt, reference.dip_deg}; }
 };

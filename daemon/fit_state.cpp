@@ -26,15 +26,24 @@ std::string serialize_fit_state(const FitState& s) {
   for (int i = 0; i < trig_coefficient_count(f.polynomial.order); ++i)
     w.exact_element(f.polynomial.coefficients[static_cast<std::size_t>(i)]);
   w.end_array();
-  w.object("station").exact_field("inclination_deg", f.station_inclination_deg)
-      .exact_field("azimuth_deg", f.station_azimuth_deg).end();
-  w.object("reference").field("mode", to_string(f.reference_mode)).exact_field("azimuth_deg", f.reference_azimuth_deg)
-      .field("given", f.reference_given).end();
+  w.object("station")
+      .exact_field("inclination_deg", f.station_inclination_deg)
+      .exact_field("azimuth_deg", f.station_azimuth_deg)
+      .end();
+  w.object("reference")
+      .field("mode", to_string(f.reference_mode))
+      .exact_field("azimuth_deg", f.reference_azimuth_deg)
+      .field("given", f.reference_given)
+      .end();
   w.field("utc_ns", f.utc_ns);
-  w.object("residual_before").exact_field("max_deg", f.residual_before_max_deg)
-      .exact_field("rms_deg", f.residual_before_rms_deg).end();
-  w.object("residual_after").exact_field("max_deg", f.residual_after_max_deg)
-      .exact_field("rms_deg", f.residual_after_rms_deg).end();
+  w.object("residual_before")
+      .exact_field("max_deg", f.residual_before_max_deg)
+      .exact_field("rms_deg", f.residual_before_rms_deg)
+      .end();
+  w.object("residual_after")
+      .exact_field("max_deg", f.residual_after_max_deg)
+      .exact_field("rms_deg", f.residual_after_rms_deg)
+      .end();
   w.field("samples", f.samples).field("vector_id", f.vector_id).end();
   if (s.vector && s.vector->valid) {
     const VectorSolution& v = *s.vector;
@@ -48,13 +57,16 @@ std::string serialize_fit_state(const FitState& s) {
   }
   w.array("sectors");
   for (const SectorMean& m : s.sectors)
-    w.begin().exact_field("toolface_deg", m.toolface_deg).exact_field("azimuth_raw_deg", m.azimuth_raw_deg)
-        .exact_field("inclination_deg", m.inclination_deg).field("count", static_cast<std::uint64_t>(m.count)).end();
+    w.begin()
+        .exact_field("toolface_deg", m.toolface_deg)
+        .exact_field("azimuth_raw_deg", m.azimuth_raw_deg)
+        .exact_field("inclination_deg", m.inclination_deg)
+        .field("count", static_cast<std::uint64_t>(m.count))
+        .end();
   w.end_array().end();
   w.finish_line();
   char line[32];
-  std::snprintf(line, sizeof line, "%.*s%08x\n", static_cast<int>(kCrcPrefix.size()), kCrcPrefix.data(),
-                crc32(body));
+  std::snprintf(line, sizeof line, "%.*s%08x\n", static_cast<int>(kCrcPrefix.size()), kCrcPrefix.data(), crc32(body));
   return body + line;
 }
 
@@ -180,10 +192,9 @@ FitStateLoad parse_fit_state(std::string_view bytes) noexcept {
 }
 
 std::string sectors_csv(const FitState& s) {
-  std::string out =
-      "# mwdd sector means of the sweep behind fit " + std::to_string(s.fit.id) +
-      "; refit with: mwdctl fit FILE --angle limb --azimuth column\n"
-      "limb_deg,alpha_raw_deg,alpha_deg,inclination_deg,count\n";
+  std::string out = "# mwdd sector means of the sweep behind fit " + std::to_string(s.fit.id) +
+                    "; refit with: mwdctl fit FILE --angle limb --azimuth column\n"
+                    "limb_deg,alpha_raw_deg,alpha_deg,inclination_deg,count\n";
   char line[160];
   for (const SectorMean& m : s.sectors) {
     std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%u\n", m.toolface_deg, m.azimuth_raw_deg,

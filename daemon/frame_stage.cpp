@@ -24,9 +24,8 @@ const ProcessedFrame& FrameStage::process(const drivers::RawFrame& raw, bool liv
     last_filled_ = p.sectors_filled;
     if (live_lines) {
       const SweepCollector& c = processor_.collector();
-      sink.emit(LineClass::sweep, f.mono_ns, [&](char* b, std::size_t n) noexcept {
-        return format_sweep(p, c.filled_mask(), c.samples(), b, n);
-      });
+      sink.emit(LineClass::sweep, f.mono_ns,
+                [&](char* b, std::size_t n) noexcept { return format_sweep(p, c.filled_mask(), c.samples(), b, n); });
     }
   }
   if (p.fit_event != FitEvent::none)

@@ -11,8 +11,8 @@
 
 #include "core/calibration.hpp"
 #include "core/frame_processor.hpp"
-#include "daemon/display_protocol.hpp"
 #include "daemon/base/snapshot.hpp"
+#include "daemon/display_protocol.hpp"
 #include "drivers/tool_link.hpp"
 
 namespace mwd::daemon {
@@ -29,7 +29,9 @@ class LineSink {
     static_assert(std::is_nothrow_invocable_r_v<std::size_t, const Formatter&, char*, std::size_t>);
     line(
         cls, mono_ns,
-        [](const void* f, char* buf, std::size_t cap) noexcept { return (*static_cast<const Formatter*>(f))(buf, cap); },
+        [](const void* f, char* buf, std::size_t cap) noexcept {
+          return (*static_cast<const Formatter*>(f))(buf, cap);
+        },
         &format);
   }
 

@@ -20,8 +20,10 @@ int main(int argc, char** argv) {
   bool check_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) path = argv[++i];
-    else if (a == "--check-config") check_only = true;
+    if (a == "--config" && i + 1 < argc)
+      path = argv[++i];
+    else if (a == "--check-config")
+      check_only = true;
     else if (a == "--version") {
       std::cout << "mwdd " << mwd::daemon::kRelease << '\n';
       return 0;

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -155,8 +155,8 @@ void Pipeline::acquisition_loop() noexcept {
     acq_beat_.fetch_add(1, std::memory_order_relaxed);
     const bool last = stop_acquisition_.load(std::memory_order_relaxed);
     // At the stop, the sample still on its way (a pipelined reply) is taken too.
-    const std::size_t n = last ? link_->finish_in_flight(batch, kLastReplyWaitMs)
-                               : link_->poll(batch, config_.link_max_wait_ms);
+    const std::size_t n =
+        last ? link_->finish_in_flight(batch, kLastReplyWaitMs) : link_->poll(batch, config_.link_max_wait_ms);
     std::size_t pushed = 0;
     for (std::size_t i = 0; i < n; ++i) pushed += frames_.push(batch[i]);
     if (n) last_delivered_seq = batch[n - 1].seq;

@@ -22,21 +22,21 @@
 
 #include "core/calibration.hpp"
 #include "core/frame_processor.hpp"
+#include "daemon/base/snapshot.hpp"
 #include "daemon/display_protocol.hpp"
+#include "daemon/fit_state.hpp"
 #include "daemon/frame_stage.hpp"
 #include "daemon/recorder.hpp"
-#include "daemon/fit_state.hpp"
-#include "daemon/base/snapshot.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "drivers/tool_link.hpp"
 
 namespace mwd::daemon {
 
 struct PipelineConfig {
-  std::size_t ring_frames = 4096;    // acquisition -> processing
-  std::size_t output_lines = 2048;   // processing -> I/O loop (2 MiB of 1 KiB lines)
-  int link_max_wait_ms = 50;         // bound on one link poll (keeps stop and watchdog prompt)
-  bool replay = false;               // the link plays a recording: SURVEY lines say "replay":true
+  std::size_t ring_frames = 4096;   // acquisition -> processing
+  std::size_t output_lines = 2048;  // processing -> I/O loop (2 MiB of 1 KiB lines)
+  int link_max_wait_ms = 50;        // bound on one link poll (keeps stop and watchdog prompt)
+  bool replay = false;              // the link plays a recording: SURVEY lines say "replay":true
   SensorCalibration calibration;
   ProcessorConfig processor;
 };
@@ -93,11 +93,11 @@ class Pipeline final : private LineSink {
     if (max_rate_hz > kBatchedClientMaxHz) return {OutputWakeups::per_frame, kIdleBatchNs};
     if (clients == 0) return {OutputWakeups::none, kIdleBatchNs};
     const double half_period_ns = 0.5e9 / max_rate_hz;  // max_rate_hz > 0: a client is throttled
-    return {OutputWakeups::per_batch,
-            half_period_ns >= static_cast<double>(kIdleBatchNs) ? kIdleBatchNs
-                                                                : static_cast<std::int64_t>(half_period_ns)};
+    return {OutputWakeups::per_batch, half_period_ns >= static_cast<double>(kIdleBatchNs)
+                                          ? kIdleBatchNs
+                                          : static_cast<std::int64_t>(half_period_ns)};
   }
-  std::optional<FitState> take_new_fit();                  // a fit accepted since the last call
+  std::optional<FitState> take_new_fit();                          // a fit accepted since the last call
   Snapshot snapshot() const noexcept { return snapshot_.read(); }  // the latest frame, consistent
   bool link_up() const {
     std::lock_guard lock(link_mutex_);
@@ -156,7 +156,7 @@ class Pipeline final : private LineSink {
   // At a stop, the time the last (pipelined) reply gets: more than one poll
   // period of the slowest pipelined link (20 Hz).
   static constexpr int kLastReplyWaitMs = 250;
-  std::size_t batch_wake_frames_ = 256;                    // or at most this many frames waiting
+  std::size_t batch_wake_frames_ = 256;  // or at most this many frames waiting
   // A FIT, VECTOR or station survey was queued: wake the I/O loop even when
   // it is not woken per frame (processing thread only).
   bool wake_output_now_ = false;

@@ -46,7 +46,7 @@ std::vector<SetFile> list_set(const std::string& dir) {
   while (const dirent* e = ::readdir(d)) {
     const std::string name = e->d_name;
     if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-    struct stat st{};
+    struct stat st {};
     if (::stat((dir + "/" + name).c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
     files.push_back({name, static_cast<std::uint64_t>(st.st_size)});
   }
@@ -135,7 +135,7 @@ std::string Recorder::header_json(std::int64_t created_utc_ns) const {
 
 bool Recorder::below_free_floor() const noexcept {
   if (config_.min_free_percent <= 0.0) return false;
-  struct statvfs v{};
+  struct statvfs v {};
   if (::statvfs(directory_.c_str(), &v) != 0 || v.f_blocks == 0) return false;
   return 100.0 * static_cast<double>(v.f_bavail) / static_cast<double>(v.f_blocks) < config_.min_free_percent;
 }
@@ -326,15 +326,18 @@ void Recorder::writer_loop() noexcept {
       merged.reserve(batch.size() + links.size());
       std::size_t next_link = 0;
       for (const record::Record& r : batch) {
-        while (next_link < links.size() && r.kind == record::RecordKind::frame && r.frame.seq > links[next_link].after_seq)
+        while (next_link < links.size() && r.kind == record::RecordKind::frame &&
+               r.frame.seq > links[next_link].after_seq)
           merged.push_back(links[next_link++]);
         merged.push_back(r);
       }
       std::vector<record::Record> later;
       for (; next_link < links.size(); ++next_link) {
         const bool drained = !any_frame ? links[next_link].after_seq == 0 : links[next_link].after_seq <= last_seq;
-        if (drained || stopping) merged.push_back(links[next_link]);
-        else later.push_back(links[next_link]);
+        if (drained || stopping)
+          merged.push_back(links[next_link]);
+        else
+          later.push_back(links[next_link]);
       }
       links = std::move(later);
       batch = std::move(merged);

@@ -37,7 +37,6 @@ struct RecordingRun {
   std::string link;         // the link's description
 };
 
-
 class Recorder {
  public:
   Recorder(const RecordConfig& config, std::string directory, RecordingRun run);

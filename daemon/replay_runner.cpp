@@ -84,9 +84,7 @@ bool ReplayRunner::feed(const record::Record& r) {
       link_state_ = r.link_state;
       ++summary_.link_events[drivers::to_string(r.link_state)];
       break;
-    case record::RecordKind::lost:
-      summary_.lost_records += r.count;
-      break;
+    case record::RecordKind::lost: summary_.lost_records += r.count; break;
   }
   return true;
 }
@@ -111,7 +109,8 @@ void ReplayRunner::process_frame(const drivers::RawFrame& f) {
       if (f.seq > *last_seq_) summary_.frames_missing += f.seq - *last_seq_ - 1;
     } else if (period_ns_ > 0 && 2 * interval > 3 * period_ns_) {
       ++summary_.gaps;
-      summary_.frames_missing += static_cast<std::uint64_t>(std::llround(static_cast<double>(interval) / static_cast<double>(period_ns_))) - 1;
+      summary_.frames_missing +=
+          static_cast<std::uint64_t>(std::llround(static_cast<double>(interval) / static_cast<double>(period_ns_))) - 1;
     }
   }
   last_seq_ = f.seq;

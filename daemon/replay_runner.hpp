@@ -36,16 +36,16 @@ struct ReplayStation {
   std::uint64_t frames = 0, sweeps = 0;
   double inclination_deg = 0.0;
   double raw_spread_deg = 0.0;
-  double corrected_spread_deg = 0.0;  // over its corrected frames (NaN: none was corrected)
+  double corrected_spread_deg = 0.0;              // over its corrected frames (NaN: none was corrected)
   CorrectionModel model = CorrectionModel::none;  // the correction at its last frame
 };
 
 struct ReplaySummary {
   std::uint64_t frames = 0;
   std::uint64_t bad_frames = 0;
-  std::uint64_t gaps = 0;            // seq jumps, or intervals over 1.5 sample periods
-  std::uint64_t frames_missing = 0;  // frames the jumps skipped
-  std::uint64_t lost_records = 0;    // recorded as lost before reaching the file
+  std::uint64_t gaps = 0;                            // seq jumps, or intervals over 1.5 sample periods
+  std::uint64_t frames_missing = 0;                  // frames the jumps skipped
+  std::uint64_t lost_records = 0;                    // recorded as lost before reaching the file
   std::map<std::string, std::uint64_t> link_events;  // by state
   std::map<std::string, std::uint64_t> fits;         // by fit event
   std::map<std::string, std::uint64_t> vectors;      // by vector event

@@ -76,8 +76,10 @@ bool StateStore::write(const FitState& s, std::int64_t mono_ns, std::string& err
   if (!ok && errno == ENOENT) {
     // The directory was removed while mwdd runs: create it again and retry.
     std::string mkdir_error;
-    if (ensure_directory(dir_, mkdir_error)) ok = attempt();
-    else error += "; " + mkdir_error;
+    if (ensure_directory(dir_, mkdir_error))
+      ok = attempt();
+    else
+      error += "; " + mkdir_error;
   }
   if (!ok) {
     ++write_errors_;

@@ -15,8 +15,8 @@
 namespace mwd::daemon {
 
 struct StatePolicy {
-  double min_interval_s = 10.0;   // never write more often than this
-  double max_interval_s = 600.0;  // an unsaved fit is written at the latest after this
+  double min_interval_s = 10.0;      // never write more often than this
+  double max_interval_s = 600.0;     // an unsaved fit is written at the latest after this
   double material_change_deg = 0.1;  // max |delta(phi)| difference that makes a change material
   double retry_interval_s = 5.0;     // after a failed write, the next attempt no sooner than this
 };

@@ -58,8 +58,8 @@ bool SurveyStore::try_open(std::int64_t mono_ns, std::string& error, bool at_sta
         records_ = fresh.surveys_at_open();
         log_opened(fresh);
         usable("the survey log " + log_->path() + " was replaced while mwdd ran; appending to the new file (" +
-               std::to_string(fresh.open_report().records) + " surveys, log id " + fresh.log_id() +
-               "), the next is " + std::to_string(std::max(next_id_, fresh.next_id())));
+               std::to_string(fresh.open_report().records) + " surveys, log id " + fresh.log_id() + "), the next is " +
+               std::to_string(std::max(next_id_, fresh.next_id())));
       }
     } else {
       records_ = fresh.surveys_at_open();
@@ -91,7 +91,8 @@ void SurveyStore::check(std::int64_t mono_ns) {
   std::string error;
   if (!try_open(mono_ns, error))
     failed((log_ ? "the survey log " + log_->path() + " was removed while mwdd ran and cannot be created again: "
-                 : std::string()) + error);
+                 : std::string()) +
+           error);
 }
 
 bool SurveyStore::append(StationSurvey& s, std::int64_t mono_ns, std::string& error) {
@@ -115,15 +116,15 @@ bool SurveyStore::append(StationSurvey& s, std::int64_t mono_ns, std::string& er
   try {
     records_.push_back(s);
   } catch (const std::bad_alloc&) {
-    log::limited(log::Level::error, kCause, "out of memory: survey " + std::to_string(s.id) +
-                                                " is logged but not offered to \"surveys\" requests");
+    log::limited(
+        log::Level::error, kCause,
+        "out of memory: survey " + std::to_string(s.id) + " is logged but not offered to \"surveys\" requests");
   }
   if (failing_) usable("the survey log " + log_->path() + " can be written again");
   return true;
 }
 
-std::vector<const StationSurvey*> SurveyStore::records_after(std::uint64_t since, std::size_t limit,
-                                                             bool& more) const {
+std::vector<const StationSurvey*> SurveyStore::records_after(std::uint64_t since, std::size_t limit, bool& more) const {
   std::vector<const StationSurvey*> out;
   more = false;
   for (const StationSurvey& s : records_) {

@@ -68,7 +68,7 @@ class SurveyStore {
   double retry_interval_s_;
   std::optional<survey_log::SurveyLog> log_;
   std::vector<StationSurvey> records_;  // what the log holds: read at open, then each append
-  std::uint64_t next_id_ = 1;  // kept when the log is not open, so ids are never reused
+  std::uint64_t next_id_ = 1;           // kept when the log is not open, so ids are never reused
   std::int64_t last_try_ns_ = 0;
   bool failing_ = false;
   std::uint64_t refused_ = 0;

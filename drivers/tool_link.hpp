@@ -17,13 +17,13 @@ namespace mwd::drivers {
 struct RawFrame {
   // The sample's time: when it was received, or, on a polled link, when
   // the request reached the tool (which samples on it).
-  std::int64_t mono_ns = 0;  // CLOCK_MONOTONIC
-  std::int64_t utc_ns = 0;   // CLOCK_REALTIME
-  std::uint64_t seq = 0;     // assigned by the link, increments per frame delivered
+  std::int64_t mono_ns = 0;         // CLOCK_MONOTONIC
+  std::int64_t utc_ns = 0;          // CLOCK_REALTIME
+  std::uint64_t seq = 0;            // assigned by the link, increments per frame delivered
   std::array<std::int16_t, 3> g{};  // Gx, Gy, Gz counts
   std::array<std::int16_t, 3> h{};  // Hx, Hy, Hz counts
-  std::uint8_t counter = 0;  // the tool's own sample counter
-  std::uint16_t status = 0;  // the tool's status word, where the link carries one
+  std::uint8_t counter = 0;         // the tool's own sample counter
+  std::uint16_t status = 0;         // the tool's status word, where the link carries one
 };
 
 enum class LinkState : std::uint8_t {

@@ -7,8 +7,7 @@
 namespace mwd::geo {
 
 double utm_central_meridian_deg(int zone) {
-  if (zone < 1 || zone > 60)
-    throw GridConvergenceError("UTM zone must be 1..60, got " + std::to_string(zone));
+  if (zone < 1 || zone > 60) throw GridConvergenceError("UTM zone must be 1..60, got " + std::to_string(zone));
   return -183.0 + 6.0 * zone;
 }
 
@@ -16,8 +15,7 @@ double utm_grid_convergence_deg(double latitude_deg, double longitude_deg, UtmZo
   const double central_meridian = utm_central_meridian_deg(zone.number);
   if (!std::isfinite(latitude_deg) || !std::isfinite(longitude_deg))
     throw GridConvergenceError("latitude and longitude must be finite");
-  if (latitude_deg < -80.0 || latitude_deg > 84.0)
-    throw GridConvergenceError("UTM covers latitudes -80..84 degrees");
+  if (latitude_deg < -80.0 || latitude_deg > 84.0) throw GridConvergenceError("UTM covers latitudes -80..84 degrees");
   if ((zone.hemisphere == Hemisphere::north && latitude_deg < 0.0) ||
       (zone.hemisphere == Hemisphere::south && latitude_deg > 0.0))
     throw GridConvergenceError("latitude is in the other hemisphere than the UTM zone");
@@ -31,8 +29,8 @@ double utm_grid_convergence_deg(double latitude_deg, double longitude_deg, UtmZo
     throw GridConvergenceError("the site is more than 30 degrees of longitude from zone " +
                                std::to_string(zone.number) + "'s central meridian");
   double easting = 0.0, northing = 0.0, convergence = 0.0, scale = 0.0;
-  GeographicLib::TransverseMercator::UTM().Forward(central_meridian, latitude_deg, longitude_deg,
-                                                   easting, northing, convergence, scale);
+  GeographicLib::TransverseMercator::UTM().Forward(central_meridian, latitude_deg, longitude_deg, easting, northing,
+                                                   convergence, scale);
   return convergence;
 }
 

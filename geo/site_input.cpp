@@ -30,8 +30,7 @@ double parse_field_date(std::string_view text) {
   if (text.size() == 10 && text[4] == '-' && text[7] == '-') {
     int y = 0;
     unsigned m = 0, d = 0;
-    if (!parse_whole(text.substr(0, 4), y) || !parse_whole(text.substr(5, 2), m) ||
-        !parse_whole(text.substr(8, 2), d))
+    if (!parse_whole(text.substr(0, 4), y) || !parse_whole(text.substr(5, 2), m) || !parse_whole(text.substr(8, 2), d))
       throw FieldDateError("date " + quoted + " is not YYYY-MM-DD");
     const std::chrono::year_month_day date{std::chrono::year{y}, std::chrono::month{m}, std::chrono::day{d}};
     if (!date.ok()) throw FieldDateError("date " + quoted + " is not a calendar date");
@@ -41,8 +40,7 @@ double parse_field_date(std::string_view text) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), year);
   if (text.empty() || ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(year))
     throw FieldDateError("date " + quoted + " is neither a decimal year (2026.5) nor YYYY-MM-DD");
-  if (year < 1900.0 || year > 2100.0)
-    throw FieldDateError("date " + quoted + " is not a year between 1900 and 2100");
+  if (year < 1900.0 || year > 2100.0) throw FieldDateError("date " + quoted + " is not a year between 1900 and 2100");
   return year;
 }
 
@@ -55,8 +53,7 @@ UtmZone parse_utm_zone(std::string_view text, double latitude_deg) {
     number.remove_suffix(1);
   }
   if (!parse_whole(number, zone.number) || zone.number < 1 || zone.number > 60)
-    throw std::invalid_argument("the UTM zone must be 1..60 with an optional N or S, got '" +
-                                std::string(text) + "'");
+    throw std::invalid_argument("the UTM zone must be 1..60 with an optional N or S, got '" + std::string(text) + "'");
   return zone;
 }
 

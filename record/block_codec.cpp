@@ -70,7 +70,8 @@ class Cursor {
   bool f64(double& v) noexcept {
     if (b_.size() - at_ < 8) return false;
     std::uint64_t bits = 0;
-    for (int i = 0; i < 8; ++i) bits |= static_cast<std::uint64_t>(static_cast<unsigned char>(b_[at_ + static_cast<std::size_t>(i)])) << (8 * i);
+    for (int i = 0; i < 8; ++i)
+      bits |= static_cast<std::uint64_t>(static_cast<unsigned char>(b_[at_ + static_cast<std::size_t>(i)])) << (8 * i);
     at_ += 8;
     v = std::bit_cast<double>(bits);
     return true;
@@ -88,8 +89,10 @@ void encode_payload(std::span<const Record> records, std::string& raw) {
   frames.reserve(records.size());
   std::size_t events = 0;
   for (const Record& r : records) {
-    if (r.kind == RecordKind::frame) frames.push_back(&r.frame);
-    else ++events;
+    if (r.kind == RecordKind::frame)
+      frames.push_back(&r.frame);
+    else
+      ++events;
   }
   put_varint(raw, frames.size());
   put_varint(raw, events);
@@ -131,11 +134,8 @@ void encode_payload(std::span<const Record> records, std::string& raw) {
         raw.push_back(static_cast<char>(r.link_state));
         put_varint(raw, r.after_seq);
         break;
-      case RecordKind::lost:
-        put_varint(raw, r.count);
-        break;
-      case RecordKind::frame:
-        break;
+      case RecordKind::lost: put_varint(raw, r.count); break;
+      case RecordKind::frame: break;
     }
   }
 }
@@ -144,8 +144,8 @@ bool decode_payload(std::string_view raw, std::uint32_t expected_records, std::v
                     std::string& error) {
   Cursor c(raw);
   std::uint64_t nframes = 0, nevents = 0;
-  if (!c.varint(nframes) || !c.varint(nevents) || nframes + nevents != expected_records ||
-      nframes > kMaxBlockRecords || nevents > kMaxBlockRecords) {
+  if (!c.varint(nframes) || !c.varint(nevents) || nframes + nevents != expected_records || nframes > kMaxBlockRecords ||
+      nevents > kMaxBlockRecords) {
     error = "block record counts do not match its header";
     return false;
   }
@@ -172,9 +172,13 @@ bool decode_payload(std::string_view raw, std::uint32_t expected_records, std::v
   column([](drivers::RawFrame& f, std::int64_t v) { f.mono_ns = v; });
   column([](drivers::RawFrame& f, std::int64_t v) { f.utc_ns = add(f.mono_ns, v); });
   for (std::size_t a = 0; a < 3; ++a)
-    column([&, a](drivers::RawFrame& f, std::int64_t v) { f.g[a] = static_cast<std::int16_t>(in_range(v, -32768, 32767)); });
+    column([&, a](drivers::RawFrame& f, std::int64_t v) {
+      f.g[a] = static_cast<std::int16_t>(in_range(v, -32768, 32767));
+    });
   for (std::size_t a = 0; a < 3; ++a)
-    column([&, a](drivers::RawFrame& f, std::int64_t v) { f.h[a] = static_cast<std::int16_t>(in_range(v, -32768, 32767)); });
+    column([&, a](drivers::RawFrame& f, std::int64_t v) {
+      f.h[a] = static_cast<std::int16_t>(in_range(v, -32768, 32767));
+    });
   column([&](drivers::RawFrame& f, std::int64_t v) { f.counter = static_cast<std::uint8_t>(in_range(v, 0, 255)); });
   column([&](drivers::RawFrame& f, std::int64_t v) { f.status = static_cast<std::uint16_t>(in_range(v, 0, 65535)); });
   if (!ok) {
@@ -195,9 +199,7 @@ bool decode_payload(std::string_view raw, std::uint32_t expected_records, std::v
     std::uint8_t b = 0;
     bool good = false;
     switch (r.kind) {
-      case RecordKind::calibrate:
-        good = c.f64(r.value) && std::isfinite(r.value) && c.varint(r.effective_seq);
-        break;
+      case RecordKind::calibrate: good = c.f64(r.value) && std::isfinite(r.value) && c.varint(r.effective_seq); break;
       case RecordKind::survey:
         good = c.f64(r.value) && c.u8(b) && b <= 1 && c.varint(r.effective_seq);
         r.force = b == 1;
@@ -206,11 +208,8 @@ bool decode_payload(std::string_view raw, std::uint32_t expected_records, std::v
         good = c.u8(b) && b <= static_cast<std::uint8_t>(drivers::LinkState::down) && c.varint(r.after_seq);
         r.link_state = static_cast<drivers::LinkState>(b);
         break;
-      case RecordKind::lost:
-        good = c.varint(r.count);
-        break;
-      case RecordKind::frame:
-        break;
+      case RecordKind::lost: good = c.varint(r.count); break;
+      case RecordKind::frame: break;
     }
     if (!good) {
       error = "event " + std::to_string(e) + " (kind " + std::to_string(kind) + ") is damaged";

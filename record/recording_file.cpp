@@ -18,7 +18,6 @@ namespace mwd::record {
 
 namespace {
 
-
 bool write_all(int fd, std::string_view b, std::string& error) {
   while (!b.empty()) {
     const ssize_t n = ::write(fd, b.data(), b.size());
@@ -153,9 +152,10 @@ bool RecordingReader::parse_header(std::string& error) {
   const std::uint32_t json_bytes = get_u32(b, 12);
   if (json_bytes > kMaxHeaderJsonBytes) return fail(12, "impossible header length");
   if (b.size() < kFileHeaderBytes + json_bytes)
-    return fail(b.size(), "truncated in the header (" + std::to_string(kFileHeaderBytes + json_bytes) +
-                              " bytes needed)");
-  if (crc32(b.substr(8, 8), b.substr(kFileHeaderBytes, json_bytes)) != get_u32(b, 16)) return fail(16, "header checksum mismatch");
+    return fail(b.size(),
+                "truncated in the header (" + std::to_string(kFileHeaderBytes + json_bytes) + " bytes needed)");
+  if (crc32(b.substr(8, 8), b.substr(kFileHeaderBytes, json_bytes)) != get_u32(b, 16))
+    return fail(16, "header checksum mismatch");
   header_json_ = std::string(b.substr(kFileHeaderBytes, json_bytes));
   const auto doc = nlohmann::json::parse(header_json_, nullptr, false);
   if (doc.is_discarded() || !doc.is_object()) return fail(kFileHeaderBytes, "the header is not a JSON object");
@@ -198,8 +198,7 @@ RecordingReader::Step RecordingReader::next(std::vector<Record>& out) {
       ++at_;  // the damage starts here: counted, and the search for the next block starts after it
       ++damaged_bytes_;
       return Step::damaged;
-    case BlockStatus::ok:
-      break;
+    case BlockStatus::ok: break;
   }
   if (rest.size() < kBlockHeaderBytes + h.stored_bytes) {
     // A length that runs past the end is a truncated last block, unless an
@@ -212,8 +211,8 @@ RecordingReader::Step RecordingReader::next(std::vector<Record>& out) {
       ++damaged_bytes_;
       return Step::damaged;
     }
-    set_problem(at_, "truncated: the block needs " + std::to_string(kBlockHeaderBytes + h.stored_bytes) +
-                         " bytes, " + std::to_string(rest.size()) + " are left");
+    set_problem(at_, "truncated: the block needs " + std::to_string(kBlockHeaderBytes + h.stored_bytes) + " bytes, " +
+                         std::to_string(rest.size()) + " are left");
     damaged_bytes_ += rest.size();
     at_ = all.size();
     return Step::end;

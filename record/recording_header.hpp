@@ -12,13 +12,13 @@ namespace mwd::record {
 struct RecordingHeader {
   std::string source = "mwdd";  // "mwdd", or "import" for mwdctl record-import
   std::string release;
-  std::string run;              // the run's id: the files of one run share it
-  std::uint32_t file_index = 0; // 0: the run's first file
+  std::string run;               // the run's id: the files of one run share it
+  std::uint32_t file_index = 0;  // 0: the run's first file
   std::int64_t created_utc_ns = 0;
-  std::string link;             // the link's description
-  std::string config_file;      // where the configuration came from
-  std::string config_toml;      // the resolved configuration
-  std::string note;             // import: what it was made from
+  std::string link;         // the link's description
+  std::string config_file;  // where the configuration came from
+  std::string config_toml;  // the resolved configuration
+  std::string note;         // import: what it was made from
   // The state the file starts from. exact: the run's start-up state (the
   // first file of a run); otherwise the last fit installed before the file.
   bool start_exact = true;

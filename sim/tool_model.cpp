@@ -49,7 +49,7 @@ ToolModelConfig scenario(std::string_view name) {
     c.field_noise_nt = 0.5 / c.counts_per_nt;
   } else if (name == "multi-station") {
     c.interference.bias = {4000.0, 6200.0, 2000.0};
-    c.stations = {{90.0, 30.0, 30.0}, {60.0, 75.0, 30.0},  {30.0, 200.0, 30.0},
+    c.stations = {{90.0, 30.0, 30.0},  {60.0, 75.0, 30.0},   {30.0, 200.0, 30.0},
                   {15.0, 300.0, 30.0}, {120.0, 150.0, 30.0}, {89.0, 250.0, 0.0}};
   } else if (name == "well") {
     // A well drilled stand by stand: at each of the multi-station stations the
@@ -70,9 +70,7 @@ ToolModelConfig scenario(std::string_view name) {
 
 std::vector<std::string> scenario_names() { return {"demo", "paper-exp2", "multi-station", "well"}; }
 
-ToolModel::ToolModel(ToolModelConfig config) : config_(std::move(config)), rng_(config_.seed) {
-  config_.validate();
-}
+ToolModel::ToolModel(ToolModelConfig config) : config_(std::move(config)), rng_(config_.seed) { config_.validate(); }
 
 Attitude ToolModel::truth_at(double t_s, std::size_t* station, bool* still) const noexcept {
   std::size_t i = 0;
@@ -90,8 +88,10 @@ Attitude ToolModel::truth_at(double t_s, std::size_t* station, bool* still) cons
   if (is_still) t = s.duration_s - s.still_s;
   if (still) *still = is_still;
   double tf;
-  if (config_.rpm > 0.0) tf = config_.start_toolface_deg + 6.0 * config_.rpm * t;  // 6 deg/s per rpm
-  else tf = config_.start_toolface_deg + config_.step_deg * std::floor(t / config_.step_dwell_s);
+  if (config_.rpm > 0.0)
+    tf = config_.start_toolface_deg + 6.0 * config_.rpm * t;  // 6 deg/s per rpm
+  else
+    tf = config_.start_toolface_deg + config_.step_deg * std::floor(t / config_.step_dwell_s);
   return {s.inclination_deg, wrap_360(s.azimuth_deg), wrap_360(tf)};
 }
 

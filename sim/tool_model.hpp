@@ -30,17 +30,17 @@ struct SimStation {
 
 struct ToolModelConfig {
   std::vector<SimStation> stations{SimStation{}};  // visited in order; the last is held
-  double rpm = 10.0;             // continuous rotation; 0 selects stepped toolface
-  double step_deg = 30.0;        // stepped: toolface increment
-  double step_dwell_s = 0.5;     // stepped: time at each step
+  double rpm = 10.0;                               // continuous rotation; 0 selects stepped toolface
+  double step_deg = 30.0;                          // stepped: toolface increment
+  double step_dwell_s = 0.5;                       // stepped: time at each step
   double start_toolface_deg = 0.0;
   EarthField field{50000.0, 60.0};      // nT, deg
   MagneticInterference interference{};  // nT, tool frame
   double gravity = 1.0;                 // g
   double counts_per_g = 16384.0;
-  double counts_per_nt = 0.4;           // 2 counts per 5 nT
-  double gravity_noise_g = 0.0005;      // per-axis sigma
-  double field_noise_nt = 20.0;         // per-axis sigma
+  double counts_per_nt = 0.4;       // 2 counts per 5 nT
+  double gravity_noise_g = 0.0005;  // per-axis sigma
+  double field_noise_nt = 20.0;     // per-axis sigma
   std::uint32_t seed = 1;
 
   void validate() const;  // throws std::invalid_argument naming the setting
@@ -57,12 +57,12 @@ ToolModelConfig scenario(std::string_view name);
 std::vector<std::string> scenario_names();
 
 struct SimSample {
-  Attitude truth;                    // true inclination, azimuth, toolface
-  std::size_t station = 0;           // index into stations
-  bool still = false;                // in the station's still period (not rotating)
-  std::array<std::int16_t, 3> g{};   // counts
-  std::array<std::int16_t, 3> h{};   // counts
-  bool saturated = false;            // a value was clipped to the int16 range
+  Attitude truth;                   // true inclination, azimuth, toolface
+  std::size_t station = 0;          // index into stations
+  bool still = false;               // in the station's still period (not rotating)
+  std::array<std::int16_t, 3> g{};  // counts
+  std::array<std::int16_t, 3> h{};  // counts
+  bool saturated = false;           // a value was clipped to the int16 range
 };
 
 class ToolModel {

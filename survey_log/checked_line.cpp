@@ -25,9 +25,12 @@ bool parse_hex32(std::string_view hex, std::uint32_t& out) {
   for (const char c : hex) {
     // Lower case only, as written: then every changed byte changes the value.
     unsigned d = 0;
-    if (c >= '0' && c <= '9') d = static_cast<unsigned>(c - '0');
-    else if (c >= 'a' && c <= 'f') d = static_cast<unsigned>(c - 'a' + 10);
-    else return false;
+    if (c >= '0' && c <= '9')
+      d = static_cast<unsigned>(c - '0');
+    else if (c >= 'a' && c <= 'f')
+      d = static_cast<unsigned>(c - 'a' + 10);
+    else
+      return false;
     v = (v << 4) | d;
   }
   out = v;

@@ -26,9 +26,9 @@ std::vector<std::optional<WellpathPoint>> survey_wellpath(const std::vector<Stat
   std::vector<WellpathStation> stations;
   stations.reserve(surveys.size());
   for (const StationSurvey& s : surveys) {
-    const double azimuth = !s.azimuth_defined ? std::numeric_limits<double>::quiet_NaN()
+    const double azimuth = !s.azimuth_defined                      ? std::numeric_limits<double>::quiet_NaN()
                            : w.north == NorthReference::grid_north ? s.azimuth_grid_deg
-                                                                    : s.azimuth_true_deg;
+                                                                   : s.azimuth_true_deg;
     stations.push_back({s.md_m * per_metre, s.inclination_deg, azimuth});
   }
   std::vector<std::optional<WellpathPoint>> out(surveys.size());
@@ -48,7 +48,9 @@ void write_surveys_csv(std::ostream& out, const std::vector<StationSurvey>& surv
   const auto fixed = format_fixed;
   for (std::size_t i = 0; i < surveys.size(); ++i) {
     const StationSurvey& s = surveys[i];
-    auto err_cell = [&](const QcCheck& c, int decimals) { return c.checked ? fixed(c.error(), decimals) : std::string(); };
+    auto err_cell = [&](const QcCheck& c, int decimals) {
+      return c.checked ? fixed(c.error(), decimals) : std::string();
+    };
     std::string failed;
     auto add_failed = [&](const QcCheck& c, const char* name) {
       if (c.checked && !c.pass) failed += (failed.empty() ? "" : " ") + std::string(name);
@@ -57,14 +59,13 @@ void write_surveys_csv(std::ostream& out, const std::vector<StationSurvey>& surv
     add_failed(s.qc.field, "field");
     add_failed(s.qc.dip, "dip");
     out << s.id << ',' << text::utc_time_text(s.utc_ns, text::UtcForm::iso_milli) << ',' << s.utc_ns << ','
-        << to_string(s.trigger) << ','
-        << fixed(s.md_m, 3) << ',' << s.frames << ',' << fixed(s.g.x(), 6) << ',' << fixed(s.g.y(), 6) << ','
-        << fixed(s.g.z(), 6) << ',' << fixed(s.h.x(), 2) << ',' << fixed(s.h.y(), 2) << ',' << fixed(s.h.z(), 2)
-        << ',' << fixed(s.inclination_deg, 4) << ',' << (s.azimuth_defined ? 1 : 0) << ','
+        << to_string(s.trigger) << ',' << fixed(s.md_m, 3) << ',' << s.frames << ',' << fixed(s.g.x(), 6) << ','
+        << fixed(s.g.y(), 6) << ',' << fixed(s.g.z(), 6) << ',' << fixed(s.h.x(), 2) << ',' << fixed(s.h.y(), 2) << ','
+        << fixed(s.h.z(), 2) << ',' << fixed(s.inclination_deg, 4) << ',' << (s.azimuth_defined ? 1 : 0) << ','
         << fixed(s.azimuth_raw_deg, 4) << ',' << fixed(s.azimuth_vector_deg, 4) << ','
         << fixed(s.azimuth_compensated_deg, 4) << ',' << fixed(s.azimuth_true_deg, 4) << ','
-        << fixed(s.azimuth_grid_deg, 4) << ',' << fixed(s.toolface_deg, 4) << ',' << to_string(s.toolface_kind)
-        << ',' << fixed(s.total_gravity, 6) << ',' << fixed(s.total_field, 2) << ',' << fixed(s.dip_deg, 4) << ','
+        << fixed(s.azimuth_grid_deg, 4) << ',' << fixed(s.toolface_deg, 4) << ',' << to_string(s.toolface_kind) << ','
+        << fixed(s.total_gravity, 6) << ',' << fixed(s.total_field, 2) << ',' << fixed(s.dip_deg, 4) << ','
         << (s.qc.pass() ? 1 : 0) << ',' << err_cell(s.qc.gravity, 6) << ',' << err_cell(s.qc.field, 2) << ','
         << err_cell(s.qc.dip, 4) << ',' << failed << ',' << to_string(s.model) << ',' << s.fit_id;
     if (const std::optional<WellpathPoint>& p = path[i]) {

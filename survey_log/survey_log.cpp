@@ -116,8 +116,10 @@ int open_and_lock(const std::string& path, bool& created, struct stat& st) {
     int fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
     if (fd < 0 && errno == ENOENT) {
       fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC | O_CREAT | O_EXCL, 0640);
-      if (fd >= 0) created = true;
-      else if (errno == EEXIST) fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
+      if (fd >= 0)
+        created = true;
+      else if (errno == EEXIST)
+        fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
     }
     if (fd < 0) throw_errno("cannot open survey log", path);
     struct stat named {};
@@ -145,8 +147,8 @@ int open_and_lock(const std::string& path, bool& created, struct stat& st) {
 // Returns the new file's descriptor (O_APPEND, locked), or -1 with a message:
 // PATH is then as it was, unless only the directory's sync failed (the
 // rename is done; the descriptor is closed all the same).
-int replace_file(const std::string& directory, const std::string& path, std::string_view bytes,
-                 const struct stat& like, std::string& error) {
+int replace_file(const std::string& directory, const std::string& path, std::string_view bytes, const struct stat& like,
+                 std::string& error) {
   const std::string temp = path + ".new";
   // Only the holder of the log's lock writes PATH.new: a stale one (a crash
   // mid-upgrade) is simply overwritten.
@@ -202,8 +204,11 @@ SurveyLog::SurveyLog(const std::string& directory)
           "survey log " + path_ + ": " + why + "; nothing is appended to it, because its " +
           std::to_string(contents.report.records) +
           " surveys must keep the log id they were given (a new one would make them new surveys to a "
-          "receiver). Move it aside (mv " + path_ + " " + path_ + ".damaged) and a new log with a new log id "
-          "is started; `mwdctl surveys --file " + path_ + ".damaged` still lists its surveys");
+          "receiver). Move it aside (mv " +
+          path_ + " " + path_ +
+          ".damaged) and a new log with a new log id "
+          "is started; `mwdctl surveys --file " +
+          path_ + ".damaged` still lists its surveys");
     }
     report_ = std::move(contents.report);
     surveys_ = std::move(contents.surveys);
@@ -236,14 +241,14 @@ SurveyLog::SurveyLog(const std::string& directory)
       const bool had_records = report_.complete_bytes > 0;
       const int fd = replace_file(directory_, path_, upgraded, st, error);
       if (fd < 0)
-        throw std::runtime_error(
-            "cannot " +
-            std::string(had_records ? "upgrade survey log " + path_ + " to format version 2"
-                                    : "write the header of survey log " + path_) +
-            " (" + error + "); it is left as it was, without a log id" +
-            (torn_copy_.empty() ? std::string()
-                                : " (but its torn last record, " + std::to_string(report_.torn_tail_bytes) +
-                                      " bytes, was copied to " + torn_copy_ + " and cut off)"));
+        throw std::runtime_error("cannot " +
+                                 std::string(had_records ? "upgrade survey log " + path_ + " to format version 2"
+                                                         : "write the header of survey log " + path_) +
+                                 " (" + error + "); it is left as it was, without a log id" +
+                                 (torn_copy_.empty()
+                                      ? std::string()
+                                      : " (but its torn last record, " + std::to_string(report_.torn_tail_bytes) +
+                                            " bytes, was copied to " + torn_copy_ + " and cut off)"));
       close_fd();
       fd_ = fd;
       log_id_ = std::move(header.log_id);
@@ -370,7 +375,8 @@ bool SurveyLog::append(const StationSurvey& s, std::string& error) noexcept {
 
 bool SurveyLog::removed() const noexcept {
   if (fd_ < 0) return false;
-  struct stat open_st {}, path_st {};
+  struct stat open_st {
+  }, path_st{};
   if (::fstat(fd_, &open_st) != 0) return true;
   if (open_st.st_nlink == 0) return true;
   if (::stat(path_.c_str(), &path_st) != 0) return errno == ENOENT || errno == ENOTDIR;  // else: cannot tell

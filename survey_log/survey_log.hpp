@@ -118,17 +118,17 @@ class SurveyLog {
   std::string directory_;
   std::string path_;
   int fd_ = -1;
-  std::uint64_t size_ = 0;     // bytes of complete, acknowledged lines (the header's too)
+  std::uint64_t size_ = 0;  // bytes of complete, acknowledged lines (the header's too)
   std::uint64_t header_bytes_ = 0;
   std::string log_id_;
   std::string created_utc_;
   SurveyLogOpened opened_ = SurveyLogOpened::existing;
-  bool dirty_tail_ = false;    // a failed append left bytes we could not take back
+  bool dirty_tail_ = false;  // a failed append left bytes we could not take back
   std::uint64_t next_id_ = 1;
   SurveyLogReport report_;
   std::vector<StationSurvey> surveys_;
   std::string torn_copy_;
-  std::string line_;           // reused line buffer: no allocation per append once warm
+  std::string line_;  // reused line buffer: no allocation per append once warm
 };
 
 }  // namespace mwd::survey_log

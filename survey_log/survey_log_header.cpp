@@ -62,7 +62,10 @@ SurveyLogHeaderParse parse_checked(std::string_view line) {
 std::string survey_log_header_line(const SurveyLogHeader& h) {
   std::string out;
   text::JsonWriter w(out);
-  w.begin().field("format", kSurveyLogFormat).field("version", kSurveyLogFormatVersion).field("log_id", h.log_id)
+  w.begin()
+      .field("format", kSurveyLogFormat)
+      .field("version", kSurveyLogFormatVersion)
+      .field("log_id", h.log_id)
       .field("created_utc", h.created_utc);
   end_with_crc_member(w);
   w.finish_line();
@@ -73,8 +76,8 @@ bool new_survey_log_header(SurveyLogHeader& h, std::string& error) {
   if (!make_log_id(h.log_id, error)) return false;
   timespec ts{};
   ::clock_gettime(CLOCK_REALTIME, &ts);
-  h.created_utc = text::utc_time_text(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec,
-                                       text::UtcForm::iso_milli);
+  h.created_utc =
+      text::utc_time_text(static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec, text::UtcForm::iso_milli);
   return true;
 }
 

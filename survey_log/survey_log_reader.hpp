@@ -35,9 +35,9 @@ struct SurveyLogReport {
   std::size_t complete_bytes = 0;   // bytes before the torn tail: complete lines only
   std::uint64_t max_id = 0;         // highest survey id read (0: none)
   SurveyLogHeaderState header = SurveyLogHeaderState::none;
-  std::size_t header_bytes = 0;     // bytes of the header line with its '\n' (valid or damaged; 0: none)
-  std::string log_id;               // the header's (valid only; empty: unknown)
-  std::string created_utc;          // the header's (valid only)
+  std::size_t header_bytes = 0;  // bytes of the header line with its '\n' (valid or damaged; 0: none)
+  std::string log_id;            // the header's (valid only; empty: unknown)
+  std::string created_utc;       // the header's (valid only)
   std::vector<std::string> warnings;
 };
 

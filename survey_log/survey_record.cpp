@@ -2,10 +2,10 @@
 
 #include <limits>
 #include <new>
+#include <nlohmann/json.hpp>
 #include <type_traits>
 #include <utility>
 #include <variant>
-#include <nlohmann/json.hpp>
 
 #include "survey_log/checked_line.hpp"
 #include "text/json_writer.hpp"
@@ -23,10 +23,10 @@ namespace {
 // Every member is required: format version 1 has no optional one.
 
 // Decimals per kind of quantity: enough to carry what the sensors resolve.
-constexpr int kAngleDecimals = 4;     // deg
-constexpr int kFieldDecimals = 2;     // nT
-constexpr int kGravityDecimals = 6;   // g
-constexpr int kDepthDecimals = 3;     // m
+constexpr int kAngleDecimals = 4;    // deg
+constexpr int kFieldDecimals = 2;    // nT
+constexpr int kGravityDecimals = 6;  // g
+constexpr int kDepthDecimals = 3;    // m
 
 // Members that are not a plain member of StationSurvey.
 struct FormatName {};     // "format": kSurveyFormat
@@ -37,9 +37,9 @@ struct QcObject {};       // "qc": the pass flag and the three checks (kQcMember
 template <typename T>
 using Of = T StationSurvey::*;
 
-using Value = std::variant<FormatName, FormatVersion, UtcText, QcObject, Of<std::uint64_t>, Of<std::int64_t>,
-                           Of<std::uint32_t>, Of<double>, Of<bool>, Of<Eigen::Vector3d>, Of<SurveyTrigger>,
-                           Of<ToolfaceKind>, Of<CorrectionModel>>;
+using Value =
+    std::variant<FormatName, FormatVersion, UtcText, QcObject, Of<std::uint64_t>, Of<std::int64_t>, Of<std::uint32_t>,
+                 Of<double>, Of<bool>, Of<Eigen::Vector3d>, Of<SurveyTrigger>, Of<ToolfaceKind>, Of<CorrectionModel>>;
 
 struct Member {
   const char* name;
@@ -95,7 +95,7 @@ struct CheckMember {
   std::variant<bool QcCheck::*, double QcCheck::*> value;
 };
 const CheckMember kCheckMembers[] = {
-    {"checked", &QcCheck::checked}, {"pass", &QcCheck::pass},          {"value", &QcCheck::value},
+    {"checked", &QcCheck::checked},     {"pass", &QcCheck::pass},   {"value", &QcCheck::value},
     {"reference", &QcCheck::reference}, {"limit", &QcCheck::limit},
 };
 
@@ -106,9 +106,12 @@ constexpr CorrectionModel kModels[] = {CorrectionModel::none, CorrectionModel::p
                                        CorrectionModel::vector_polynomial};
 template <typename E>
 constexpr auto& names_of() {
-  if constexpr (std::is_same_v<E, SurveyTrigger>) return kTriggers;
-  else if constexpr (std::is_same_v<E, ToolfaceKind>) return kToolfaceKinds;
-  else return kModels;
+  if constexpr (std::is_same_v<E, SurveyTrigger>)
+    return kTriggers;
+  else if constexpr (std::is_same_v<E, ToolfaceKind>)
+    return kToolfaceKinds;
+  else
+    return kModels;
 }
 
 template <typename... F>
@@ -130,32 +133,31 @@ void write_check(text::JsonWriter& w, const QcMember& m, const QcCheck& c) {
 }
 
 void write_member(text::JsonWriter& w, const Member& m, const StationSurvey& s) {
-  std::visit(Overloaded{
-                 [&](FormatName) { w.field(m.name, kSurveyFormat); },
-                 [&](FormatVersion) { w.field(m.name, kSurveyFormatVersion); },
-                 [&](UtcText) {
-                   char utc[text::kUtcTextMax];
-                   const std::size_t n = text::format_utc_time(s.utc_ns, text::UtcForm::iso_milli, utc);
-                   w.field(m.name, std::string_view(utc, n));
-                 },
-                 [&](QcObject) {
-                   w.object(m.name).field("pass", s.qc.pass());
-                   for (const QcMember& q : kQcMembers) write_check(w, q, s.qc.*q.check);
-                   w.end();
-                 },
-                 [&](Of<std::uint64_t> p) { w.field(m.name, s.*p); },
-                 [&](Of<std::int64_t> p) { w.field(m.name, s.*p); },
-                 [&](Of<std::uint32_t> p) { w.field(m.name, static_cast<std::uint64_t>(s.*p)); },
-                 [&](Of<double> p) { w.field(m.name, s.*p, m.decimals); },
-                 [&](Of<bool> p) { w.field(m.name, s.*p); },
-                 [&](Of<Eigen::Vector3d> p) {
-                   w.array(m.name);
-                   for (int i = 0; i < 3; ++i) w.element((s.*p)[i], m.decimals);
-                   w.end_array();
-                 },
-                 [&](auto p) { w.field(m.name, to_string(s.*p)); },  // an enumeration, by name
-             },
-             m.value);
+  std::visit(
+      Overloaded{
+          [&](FormatName) { w.field(m.name, kSurveyFormat); },
+          [&](FormatVersion) { w.field(m.name, kSurveyFormatVersion); },
+          [&](UtcText) {
+            char utc[text::kUtcTextMax];
+            const std::size_t n = text::format_utc_time(s.utc_ns, text::UtcForm::iso_milli, utc);
+            w.field(m.name, std::string_view(utc, n));
+          },
+          [&](QcObject) {
+            w.object(m.name).field("pass", s.qc.pass());
+            for (const QcMember& q : kQcMembers) write_check(w, q, s.qc.*q.check);
+            w.end();
+          },
+          [&](Of<std::uint64_t> p) { w.field(m.name, s.*p); }, [&](Of<std::int64_t> p) { w.field(m.name, s.*p); },
+          [&](Of<std::uint32_t> p) { w.field(m.name, static_cast<std::uint64_t>(s.*p)); },
+          [&](Of<double> p) { w.field(m.name, s.*p, m.decimals); }, [&](Of<bool> p) { w.field(m.name, s.*p); },
+          [&](Of<Eigen::Vector3d> p) {
+            w.array(m.name);
+            for (int i = 0; i < 3; ++i) w.element((s.*p)[i], m.decimals);
+            w.end_array();
+          },
+          [&](auto p) { w.field(m.name, to_string(s.*p)); },  // an enumeration, by name
+      },
+      m.value);
 }
 
 // ---- reading ---------------------------------------------------------------
@@ -237,9 +239,12 @@ bool get_vec3(const json& obj, const char* key, Eigen::Vector3d& out, std::strin
   if (!v->is_array() || v->size() != 3) return wrong(key, "an array of 3 numbers", err);
   for (std::size_t i = 0; i < 3; ++i) {
     const json& e = (*v)[i];
-    if (e.is_null()) out[static_cast<Eigen::Index>(i)] = kNaN;
-    else if (e.is_number()) out[static_cast<Eigen::Index>(i)] = e.get<double>();
-    else return wrong(key, "an array of 3 numbers", err);
+    if (e.is_null())
+      out[static_cast<Eigen::Index>(i)] = kNaN;
+    else if (e.is_number())
+      out[static_cast<Eigen::Index>(i)] = e.get<double>();
+    else
+      return wrong(key, "an array of 3 numbers", err);
   }
   return true;
 }
@@ -271,58 +276,57 @@ bool read_check(const json& qc, const QcMember& m, QcCheck& c, std::string& err)
 }
 
 bool read_member(const json& doc, const Member& m, StationSurvey& s, std::string& err) {
-  return std::visit(
-      Overloaded{
-          [&](FormatName) {
-            std::string text;
-            if (!get_string(doc, m.name, text, err)) return false;
-            if (text == kSurveyFormat) return true;
-            err = "format is \"" + text + "\", not \"mwdd-survey\"";
-            return false;
-          },
-          [&](FormatVersion) {
-            std::int64_t version = 0;
-            if (!get_i64(doc, m.name, version, err)) return false;
-            if (version == kSurveyFormatVersion) return true;
-            err = "format version " + std::to_string(version) + " is not supported (this build reads " +
-                  std::to_string(kSurveyFormatVersion) + ")";
-            return false;
-          },
-          [&](UtcText) {
-            std::string text;
-            return get_string(doc, m.name, text, err);
-          },
-          [&](QcObject) {
-            const json* qc = member(doc, m.name, err);
-            if (!qc) return false;
-            if (!qc->is_object()) return wrong(m.name, "an object", err);
-            bool pass = false;
-            if (!get_bool(*qc, "pass", pass, err)) {
-              err = "qc: " + err;
-              return false;
-            }
-            for (const QcMember& q : kQcMembers)
-              if (!read_check(*qc, q, s.qc.*q.check, err)) return false;
-            return true;
-          },
-          [&](Of<std::uint64_t> p) { return get_u64(doc, m.name, s.*p, err); },
-          [&](Of<std::int64_t> p) { return get_i64(doc, m.name, s.*p, err); },
-          [&](Of<std::uint32_t> p) {
-            std::uint64_t v = 0;
-            if (!get_u64(doc, m.name, v, err)) return false;
-            if (v > std::numeric_limits<std::uint32_t>::max()) {
-              err = std::string("\"") + m.name + "\" is out of range";
-              return false;
-            }
-            s.*p = static_cast<std::uint32_t>(v);
-            return true;
-          },
-          [&](Of<double> p) { return get_number(doc, m.name, s.*p, err); },
-          [&](Of<bool> p) { return get_bool(doc, m.name, s.*p, err); },
-          [&](Of<Eigen::Vector3d> p) { return get_vec3(doc, m.name, s.*p, err); },
-          [&](auto p) { return get_enum(doc, m.name, s.*p, err); },
-      },
-      m.value);
+  return std::visit(Overloaded{
+                        [&](FormatName) {
+                          std::string text;
+                          if (!get_string(doc, m.name, text, err)) return false;
+                          if (text == kSurveyFormat) return true;
+                          err = "format is \"" + text + "\", not \"mwdd-survey\"";
+                          return false;
+                        },
+                        [&](FormatVersion) {
+                          std::int64_t version = 0;
+                          if (!get_i64(doc, m.name, version, err)) return false;
+                          if (version == kSurveyFormatVersion) return true;
+                          err = "format version " + std::to_string(version) + " is not supported (this build reads " +
+                                std::to_string(kSurveyFormatVersion) + ")";
+                          return false;
+                        },
+                        [&](UtcText) {
+                          std::string text;
+                          return get_string(doc, m.name, text, err);
+                        },
+                        [&](QcObject) {
+                          const json* qc = member(doc, m.name, err);
+                          if (!qc) return false;
+                          if (!qc->is_object()) return wrong(m.name, "an object", err);
+                          bool pass = false;
+                          if (!get_bool(*qc, "pass", pass, err)) {
+                            err = "qc: " + err;
+                            return false;
+                          }
+                          for (const QcMember& q : kQcMembers)
+                            if (!read_check(*qc, q, s.qc.*q.check, err)) return false;
+                          return true;
+                        },
+                        [&](Of<std::uint64_t> p) { return get_u64(doc, m.name, s.*p, err); },
+                        [&](Of<std::int64_t> p) { return get_i64(doc, m.name, s.*p, err); },
+                        [&](Of<std::uint32_t> p) {
+                          std::uint64_t v = 0;
+                          if (!get_u64(doc, m.name, v, err)) return false;
+                          if (v > std::numeric_limits<std::uint32_t>::max()) {
+                            err = std::string("\"") + m.name + "\" is out of range";
+                            return false;
+                          }
+                          s.*p = static_cast<std::uint32_t>(v);
+                          return true;
+                        },
+                        [&](Of<double> p) { return get_number(doc, m.name, s.*p, err); },
+                        [&](Of<bool> p) { return get_bool(doc, m.name, s.*p, err); },
+                        [&](Of<Eigen::Vector3d> p) { return get_vec3(doc, m.name, s.*p, err); },
+                        [&](auto p) { return get_enum(doc, m.name, s.*p, err); },
+                    },
+                    m.value);
 }
 
 SurveyLineParse fail(std::string reason) {

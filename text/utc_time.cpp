@@ -108,8 +108,7 @@ std::optional<std::int64_t> parse_utc_time(std::string_view t) noexcept {
     fraction_ns -= 1'000'000'000;
   }
   std::int64_t ns = 0;
-  if (__builtin_mul_overflow(seconds, std::int64_t{1'000'000'000}, &ns) ||
-      __builtin_add_overflow(ns, fraction_ns, &ns))
+  if (__builtin_mul_overflow(seconds, std::int64_t{1'000'000'000}, &ns) || __builtin_add_overflow(ns, fraction_ns, &ns))
     return std::nullopt;
   return ns;
 }

@@ -12,10 +12,10 @@
 namespace mwd::text {
 
 enum class UtcForm : std::uint8_t {
-  iso_milli,       // 2026-07-02T14:03:21.123Z     (survey records, the survey log's header)
-  iso_micro,       // 2026-12-14T04:05:06.789123Z  (the display protocol's "time")
-  spaced_seconds,  // 2026-07-02 14:03:21Z         (tables for people)
-  compact_seconds, // 20260702T140321Z             (file names)
+  iso_milli,        // 2026-07-02T14:03:21.123Z     (survey records, the survey log's header)
+  iso_micro,        // 2026-12-14T04:05:06.789123Z  (the display protocol's "time")
+  spaced_seconds,   // 2026-07-02 14:03:21Z         (tables for people)
+  compact_seconds,  // 20260702T140321Z             (file names)
 };
 
 // Room for the longest form and its NUL.

@@ -25,8 +25,8 @@ bool AckWindow::acknowledged(int mid) {
   const std::uint64_t id = it->second;
   by_mid_.erase(it);
   // order_ is sorted by id: find the survey by binary search.
-  const auto sent = std::lower_bound(order_.begin(), order_.end(), id,
-                                     [](const Sent& s, std::uint64_t v) { return s.id < v; });
+  const auto sent =
+      std::lower_bound(order_.begin(), order_.end(), id, [](const Sent& s, std::uint64_t v) { return s.id < v; });
   if (sent == order_.end() || sent->id != id) return false;
   sent->acked = true;
   bool moved = false;

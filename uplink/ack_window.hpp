@@ -36,7 +36,7 @@ class AckWindow {
   };
   std::uint64_t cursor_ = 0;
   std::uint64_t last_published_ = 0;
-  std::deque<Sent> order_;                        // published and not yet below the cursor, in id order
+  std::deque<Sent> order_;                         // published and not yet below the cursor, in id order
   std::unordered_map<int, std::uint64_t> by_mid_;  // mid -> survey id, until acknowledged
 };
 

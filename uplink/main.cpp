@@ -39,7 +39,8 @@ int print_ip_allow(const mwd::uplink::UplinkConfig& c) {
   std::set<std::string> addrs;
   for (addrinfo* a = res; a; a = a->ai_next) {
     char host[NI_MAXHOST];
-    if (::getnameinfo(a->ai_addr, a->ai_addrlen, host, sizeof host, nullptr, 0, NI_NUMERICHOST) == 0) addrs.insert(host);
+    if (::getnameinfo(a->ai_addr, a->ai_addrlen, host, sizeof host, nullptr, 0, NI_NUMERICHOST) == 0)
+      addrs.insert(host);
   }
   ::freeaddrinfo(res);
   std::cout << "# mwd-uplink.service may reach the MQTT broker " << c.host << " (from " << c.source << ")\n"
@@ -64,9 +65,12 @@ int main(int argc, char** argv) {
   bool ip_allow = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) path = argv[++i];
-    else if (a == "--check-config") check = true;
-    else if (a == "--ip-allow") ip_allow = true;
+    if (a == "--config" && i + 1 < argc)
+      path = argv[++i];
+    else if (a == "--check-config")
+      check = true;
+    else if (a == "--ip-allow")
+      ip_allow = true;
     else if (a == "--version") {
       std::cout << "mwd-uplink " MWD_RELEASE "\n";
       return 0;

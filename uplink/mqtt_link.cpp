@@ -35,8 +35,10 @@ std::string refusal_text(int rc) {
   // Mosquitto answers a wrong password with "not authorized" too.
   else if (rc == MQTT_RC_NOT_AUTHORIZED)
     s += " (check [auth] username and the password file; or the broker does not let this user or client id connect)";
-  else if (rc == MQTT_RC_CLIENTID_NOT_VALID) s += " (check [broker] client_id)";
-  else if (rc == MQTT_RC_UNSUPPORTED_PROTOCOL_VERSION) s += " (the broker does not speak MQTT 5)";
+  else if (rc == MQTT_RC_CLIENTID_NOT_VALID)
+    s += " (check [broker] client_id)";
+  else if (rc == MQTT_RC_UNSUPPORTED_PROTOCOL_VERSION)
+    s += " (the broker does not speak MQTT 5)";
   return s;
 }
 
@@ -77,15 +79,20 @@ void MqttLink::on_disconnect(mosquitto*, void* self, int rc, const mosquitto_pro
   auto* l = static_cast<MqttLink*>(self);
   if (l->lost_) return;
   l->lost_ = true;
-  if (rc == 0) l->lost_why_ = "disconnected";
+  if (rc == 0)
+    l->lost_why_ = "disconnected";
   else if (rc == MOSQ_ERR_KEEPALIVE)
-    l->lost_why_ = l->state_ == State::connected
-                       ? "the broker stopped answering (keep-alive timed out)"
-                       : "the broker stopped answering (keep-alive timed out; nothing answered at all: a firewall that "
-                         "drops the traffic, or the service's IPAddressAllow= without the broker: `mwd-uplink --ip-allow`)";
-  else if (rc == MOSQ_ERR_ERRNO && errno == 0) l->lost_why_ = "the broker closed the connection";
-  else if (rc > 0 && rc < 128) l->lost_why_ = std::string("connection lost: ") + mosquitto_strerror(rc);
-  else l->lost_why_ = std::string("the broker closed the session: ") + mosquitto_reason_string(rc);
+    l->lost_why_ =
+        l->state_ == State::connected
+            ? "the broker stopped answering (keep-alive timed out)"
+            : "the broker stopped answering (keep-alive timed out; nothing answered at all: a firewall that "
+              "drops the traffic, or the service's IPAddressAllow= without the broker: `mwd-uplink --ip-allow`)";
+  else if (rc == MOSQ_ERR_ERRNO && errno == 0)
+    l->lost_why_ = "the broker closed the connection";
+  else if (rc > 0 && rc < 128)
+    l->lost_why_ = std::string("connection lost: ") + mosquitto_strerror(rc);
+  else
+    l->lost_why_ = std::string("the broker closed the session: ") + mosquitto_reason_string(rc);
 }
 
 void MqttLink::on_publish(mosquitto*, void* self, int mid, int reason, const mosquitto_property*) {
@@ -119,7 +126,8 @@ std::string MqttLink::tls_detail() const {
   if (library_error_.find("host name verification failed") != std::string::npos)
     s = "the certificate does not name '" + config_.host + "' ([broker] host must be a name or address in it)";
   if (s.empty()) s = library_error_;
-  if (s.rfind("certificate has expired", 0) == 0) s += " (the broker's certificate is out of date)";
+  if (s.rfind("certificate has expired", 0) == 0)
+    s += " (the broker's certificate is out of date)";
   else if (s.rfind("unable to get local issuer", 0) == 0 || s.rfind("self-signed", 0) == 0 ||
            s.rfind("self signed", 0) == 0)
     s += " (the broker's certificate is not signed by [tls] ca_file)";
@@ -145,10 +153,12 @@ void MqttLink::attempt(double now) {
   mosquitto_publish_v5_callback_set(mosq_, &MqttLink::on_publish);
   mosquitto_log_callback_set(mosq_, &MqttLink::on_log);
   int rc = mosquitto_will_set_v5(mosq_, will_topic_.c_str(), 5, "false", 1, true, nullptr);
-  if (rc != MOSQ_ERR_SUCCESS) return fail_attempt(std::string("cannot set the last will: ") + mosquitto_strerror(rc), now);
+  if (rc != MOSQ_ERR_SUCCESS)
+    return fail_attempt(std::string("cannot set the last will: ") + mosquitto_strerror(rc), now);
   if (!config_.username.empty()) {
     rc = mosquitto_username_pw_set(mosq_, config_.username.c_str(), config_.password.c_str());
-    if (rc != MOSQ_ERR_SUCCESS) return fail_attempt(std::string("cannot set the user name: ") + mosquitto_strerror(rc), now);
+    if (rc != MOSQ_ERR_SUCCESS)
+      return fail_attempt(std::string("cannot set the user name: ") + mosquitto_strerror(rc), now);
   }
   if (config_.tls) {
     rc = mosquitto_tls_set(mosq_, config_.ca_file.c_str(), nullptr,
@@ -166,7 +176,8 @@ void MqttLink::attempt(double now) {
   if (rc != MOSQ_ERR_SUCCESS) {
     std::string why = rc == MOSQ_ERR_ERRNO ? std::string(text::errno_text(errno)) : mosquitto_strerror(rc);
     if (rc == MOSQ_ERR_ERRNO && errno == EPERM)
-      why += " (the service's IP address allow list does not include the broker: see docs/uplink.md, \"IPAddressAllow\")";
+      why +=
+          " (the service's IP address allow list does not include the broker: see docs/uplink.md, \"IPAddressAllow\")";
     if (rc == MOSQ_ERR_TLS) why = "TLS failed: " + tls_detail();
     return fail_attempt(why, now);
   }
@@ -189,7 +200,8 @@ void MqttLink::fail_attempt(const std::string& why, double now) {
 }
 
 bool MqttLink::can_publish_qos1() const noexcept {
-  return state_ == State::connected && static_cast<int>(qos1_mids_.size()) < std::min(config_.max_inflight, receive_maximum_);
+  return state_ == State::connected &&
+         static_cast<int>(qos1_mids_.size()) < std::min(config_.max_inflight, receive_maximum_);
 }
 
 void MqttLink::teardown() {
@@ -228,9 +240,12 @@ void MqttLink::service(bool readable, bool writable, double now) {
   }
   if (!lost_ && rc != MOSQ_ERR_SUCCESS) {
     lost_ = true;
-    if (rc == MOSQ_ERR_TLS || rc == MOSQ_ERR_TLS_HANDSHAKE) lost_why_ = "TLS failed: " + tls_detail();
-    else if (rc == MOSQ_ERR_ERRNO) lost_why_ = errno == 0 ? "the broker closed the connection" : text::errno_text(errno);
-    else lost_why_ = mosquitto_strerror(rc);
+    if (rc == MOSQ_ERR_TLS || rc == MOSQ_ERR_TLS_HANDSHAKE)
+      lost_why_ = "TLS failed: " + tls_detail();
+    else if (rc == MOSQ_ERR_ERRNO)
+      lost_why_ = errno == 0 ? "the broker closed the connection" : text::errno_text(errno);
+    else
+      lost_why_ = mosquitto_strerror(rc);
   }
   if (!lost_ && handshake && fd() < 0) {
     lost_ = true;

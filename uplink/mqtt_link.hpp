@@ -10,9 +10,9 @@
 #pragma once
 
 #include <functional>
-#include <unordered_set>
 #include <string>
 #include <string_view>
+#include <unordered_set>
 
 #include "uplink/uplink_config.hpp"
 
@@ -24,8 +24,8 @@ namespace mwd::uplink {
 class MqttLink {
  public:
   struct Callbacks {
-    std::function<void()> connected;                            // CONNACK accepted
-    std::function<void(const std::string& why)> disconnected;  // after connected()
+    std::function<void()> connected;                                       // CONNACK accepted
+    std::function<void(const std::string& why)> disconnected;              // after connected()
     std::function<void(int mid, bool accepted, int reason)> acknowledged;  // a QoS 1 PUBACK
   };
 
@@ -85,13 +85,13 @@ class MqttLink {
   double delay_s_;
   double attempt_started_ = 0.0;
   double connected_at_ = 0.0;
-  bool lost_ = false;           // set in a callback; acted on after the library returns
-  bool in_read_ = false;        // inside mosquitto_loop_read (where PUBACKs are handled)
+  bool lost_ = false;     // set in a callback; acted on after the library returns
+  bool in_read_ = false;  // inside mosquitto_loop_read (where PUBACKs are handled)
   std::string lost_why_;
-  std::string library_error_;   // the library's error lines during this attempt
+  std::string library_error_;  // the library's error lines during this attempt
   int verify_result_ = 0;
-  int receive_maximum_ = 65535;          // the broker's, from CONNACK
-  std::unordered_set<int> qos1_mids_;    // published at QoS 1, no PUBACK yet
+  int receive_maximum_ = 65535;        // the broker's, from CONNACK
+  std::unordered_set<int> qos1_mids_;  // published at QoS 1, no PUBACK yet
 };
 
 }  // namespace mwd::uplink

@@ -53,8 +53,7 @@ bool parse_cursor(const std::string& line, SurveyCursor& c, std::string& why) {
   return true;
 }
 
-CursorFile::CursorFile(std::string state_directory)
-    : dir_(std::move(state_directory)), path_(dir_ + "/cursor.json") {}
+CursorFile::CursorFile(std::string state_directory) : dir_(std::move(state_directory)), path_(dir_ + "/cursor.json") {}
 
 SurveyCursor CursorFile::load(std::string& error) {
   error.clear();
@@ -65,23 +64,22 @@ SurveyCursor CursorFile::load(std::string& error) {
     case SmallFileStatus::ok:
     case SmallFileStatus::too_long:  // not a cursor: moved aside below
       break;
-    case SmallFileStatus::missing:
-      return {};
+    case SmallFileStatus::missing: return {};
     case SmallFileStatus::cannot_open:
     case SmallFileStatus::cannot_read:
       error = path_ + ": " + text::errno_text(file.error_number) + " (publishing from the log's first survey)";
       return {};
     case SmallFileStatus::not_regular:
-    case SmallFileStatus::no_memory:
-      error = file.error + " (publishing from the log's first survey)";
-      return {};
+    case SmallFileStatus::no_memory: error = file.error + " (publishing from the log's first survey)"; return {};
   }
   std::string& text = file.bytes;
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   SurveyCursor c;
   std::string why;
-  if (file.status == SmallFileStatus::too_long) why = "longer than " + std::to_string(kMaxCursorBytes) + " bytes";
-  else if (parse_cursor(text, c, why)) return c;
+  if (file.status == SmallFileStatus::too_long)
+    why = "longer than " + std::to_string(kMaxCursorBytes) + " bytes";
+  else if (parse_cursor(text, c, why))
+    return c;
   const std::string aside = path_ + ".damaged-" + std::to_string(static_cast<long long>(std::time(nullptr)));
   const bool moved = ::rename(path_.c_str(), aside.c_str()) == 0;
   error = path_ + ": " + why + (moved ? "; moved aside to " + aside : "") +

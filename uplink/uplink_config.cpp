@@ -6,8 +6,8 @@
 #include <cstring>
 
 #include "daemon/base/config_reader.hpp"
-#include "daemon/base/log_level_config.hpp"
 #include "daemon/base/host_address.hpp"
+#include "daemon/base/log_level_config.hpp"
 #include "daemon/base/private_file.hpp"
 #include "text/errno_text.hpp"
 
@@ -50,12 +50,14 @@ UplinkConfig read(ConfigReader& r) {
   if (!is_host(c.host)) r.fail("broker", "host", "must be a host name or an IPv4 or IPv6 address");
   c.port = static_cast<std::uint16_t>(r.integer("broker", "port", c.tls ? 8883 : 1883, 1, 65535));
   c.client_id = r.string("broker", "client_id", "mwd-uplink-" + c.rig + "-" + c.well);
-  if (!is_client_id(c.client_id)) r.fail("broker", "client_id", "must be 1 to 64 printable ASCII characters, no spaces");
+  if (!is_client_id(c.client_id))
+    r.fail("broker", "client_id", "must be 1 to 64 printable ASCII characters, no spaces");
   c.keepalive_s = static_cast<int>(r.integer("broker", "keepalive_s", c.keepalive_s, 5, 3600));
   c.reconnect_min_s = r.number("broker", "reconnect_min_s", c.reconnect_min_s, 0.1, 600.0);
   c.reconnect_max_s = r.number("broker", "reconnect_max_s", c.reconnect_max_s, 0.1, 3600.0);
   if (c.reconnect_max_s < c.reconnect_min_s)
-    r.fail("broker", "reconnect_max_s", "must not be below reconnect_min_s (" + std::to_string(c.reconnect_min_s) + ")");
+    r.fail("broker", "reconnect_max_s",
+           "must not be below reconnect_min_s (" + std::to_string(c.reconnect_min_s) + ")");
   c.max_inflight = static_cast<int>(r.integer("broker", "max_inflight", c.max_inflight, 1, 10000));
   c.ack_timeout_s = r.number("broker", "ack_timeout_s", c.ack_timeout_s, 1.0, 3600.0);
 
@@ -76,11 +78,11 @@ UplinkConfig read(ConfigReader& r) {
 
   c.username = r.string("auth", "username", "");
   c.password_file = r.string("auth", "password_file", "");
-  if (!c.password_file.empty() && c.username.empty())
-    r.fail("auth", "password_file", "is given without a username");
+  if (!c.password_file.empty() && c.username.empty()) r.fail("auth", "password_file", "is given without a username");
   if (!c.username.empty() && !c.tls && !c.loopback_broker())
-    r.fail("auth", "username", "a password would cross the network in clear text to " + c.host +
-                                   ": enable [tls], or use a broker on this machine (127.0.0.1, ::1, localhost)");
+    r.fail("auth", "username",
+           "a password would cross the network in clear text to " + c.host +
+               ": enable [tls], or use a broker on this machine (127.0.0.1, ::1, localhost)");
 
   c.display_socket = r.string("display", "socket", c.display_socket);
   if (c.display_socket.empty() || c.display_socket.size() >= 108)
@@ -97,8 +99,10 @@ UplinkConfig read(ConfigReader& r) {
     std::string path = c.password_file;
     if (path.empty()) path = daemon::credential_path(kPasswordCredential);
     if (path.empty())
-      throw ConfigError(c.source + ": [auth] username needs a password: give password_file, or run under systemd "
-                        "with LoadCredential=" + std::string(kPasswordCredential) + ":/etc/mwd-uplink/password");
+      throw ConfigError(c.source +
+                        ": [auth] username needs a password: give password_file, or run under systemd "
+                        "with LoadCredential=" +
+                        std::string(kPasswordCredential) + ":/etc/mwd-uplink/password");
     c.password = daemon::read_private_file(path, "[auth] password file", 1024);
     if (c.password.empty() || c.password.find('\n') != std::string::npos)
       throw ConfigError("[auth] password file " + path + ": the password must be one non-empty line");

@@ -30,7 +30,7 @@ struct UplinkConfig {
   int keepalive_s = 30;
   double reconnect_min_s = 1.0;
   double reconnect_max_s = 60.0;
-  int max_inflight = 100;  // surveys published and not yet acknowledged
+  int max_inflight = 100;       // surveys published and not yet acknowledged
   double ack_timeout_s = 30.0;  // no PUBACK for this long while surveys are in flight: reconnect
 
   // [tls]: the broker's certificate is checked against ca_file and against

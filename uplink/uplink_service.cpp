@@ -24,12 +24,12 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kQueueLowWater = 1000;   // fetch more surveys while fewer are queued
-constexpr int kFetchLimit = 500;               // the protocol's largest "limit"
-constexpr double kCursorSaveIntervalS = 1.0;   // the flash matters: at most once a second
-constexpr double kRefetchIntervalS = 30.0;     // ask for surveys now and then even with no STATION line
-constexpr double kLinkIntervalS = 10.0;        // the backlog in `link`, at most this often
-constexpr double kLatestIntervalS = 1.0;       // survey/latest while a backlog drains
+constexpr std::size_t kQueueLowWater = 1000;  // fetch more surveys while fewer are queued
+constexpr int kFetchLimit = 500;              // the protocol's largest "limit"
+constexpr double kCursorSaveIntervalS = 1.0;  // the flash matters: at most once a second
+constexpr double kRefetchIntervalS = 30.0;    // ask for surveys now and then even with no STATION line
+constexpr double kLinkIntervalS = 10.0;       // the backlog in `link`, at most this often
+constexpr double kLatestIntervalS = 1.0;      // survey/latest while a backlog drains
 
 std::string utc_now() { return text::utc_time_text(realtime_ns(), text::UtcForm::iso_milli); }
 
@@ -45,9 +45,9 @@ UplinkService::UplinkService(const UplinkConfig& config)
       mqtt_(config, topics_.online,
             {[this] { on_broker_connected(); }, [this](const std::string&) { on_broker_lost(); },
              [this](int mid, bool ok, int reason) { on_ack(mid, ok, reason); }}),
-      display_(config.display_socket, {[this] { on_display_connected(); },
-                                       [this](const std::string&) { on_display_lost(); },
-                                       [this](std::string_view line) { on_line(line); }}) {
+      display_(config.display_socket,
+               {[this] { on_display_connected(); }, [this](const std::string&) { on_display_lost(); },
+                [this](std::string_view line) { on_line(line); }}) {
   fit_.topic = topics_.fit;
   vector_.topic = topics_.vector;
   qc_.topic = topics_.qc;
@@ -115,8 +115,9 @@ void UplinkService::on_line(std::string_view line) {
     if (id == 0 || reply_poisoned_) {
       // Never skip a survey: the records after it wait until it reads.
       if (!reply_poisoned_)
-        log::limited(log::Level::error, "bad-record",
-                     "a SURVEY_RECORD from mwdd without a valid id: the surveys from it on are asked for again in 30 s");
+        log::limited(
+            log::Level::error, "bad-record",
+            "a SURVEY_RECORD from mwdd without a valid id: the surveys from it on are asked for again in 30 s");
       reply_poisoned_ = true;
       return;
     }
@@ -127,8 +128,8 @@ void UplinkService::on_line(std::string_view line) {
     on_other_line(line);
   } catch (const nlohmann::json::exception& e) {
     // A member of an unexpected type: the line is counted out, never the service.
-    log::limited(log::Level::warning, "bad-member", std::string("a line from mwdd with a member of the wrong type: ") +
-                                                        e.what());
+    log::limited(log::Level::warning, "bad-member",
+                 std::string("a line from mwdd with a member of the wrong type: ") + e.what());
   }
 }
 
@@ -142,8 +143,9 @@ void UplinkService::on_other_line(std::string_view line) {
   const double now = monotonic_s();
   if (cls == "SURVEY_RECORD") {  // not in mwdd's exact form: as unreadable as a bad id
     if (!discard_reply_ && !reply_poisoned_)
-      log::limited(log::Level::error, "bad-record",
-                   "a SURVEY_RECORD from mwdd not in its exact form: the surveys from it on are asked for again in 30 s");
+      log::limited(
+          log::Level::error, "bad-record",
+          "a SURVEY_RECORD from mwdd not in its exact form: the surveys from it on are asked for again in 30 s");
     reply_poisoned_ = true;
   } else if (cls == "SURVEY") {
     if (j.value("valid", false)) {
@@ -383,9 +385,13 @@ void UplinkService::update_link(bool force, double now) {
   link_published_at_ = now;
   link_cursor_ = cursor_.acked_id;
   set_retained(link_, payloads_.object([&](text::JsonWriter& w) {
-    w.field("class", "LINK").field("time", utc_now()).field("mwdd", display_.connected() ? "connected" : "disconnected");
-    if (tool_state_.empty()) w.null_field("tool");
-    else w.field("tool", tool_state_);
+    w.field("class", "LINK")
+        .field("time", utc_now())
+        .field("mwdd", display_.connected() ? "connected" : "disconnected");
+    if (tool_state_.empty())
+      w.null_field("tool");
+    else
+      w.field("tool", tool_state_);
     w.field("log_id", cursor_.log_id).field("acked_id", cursor_.acked_id).field("backlog", backlog);
   }));
 }

@@ -79,13 +79,13 @@ class UplinkService {
   std::deque<Record> records_;
   std::size_t next_to_publish_ = 0;
   std::uint64_t last_fetched_ = 0;
-  std::vector<Record> reply_;    // the records of the reply being read, until its SURVEYS line
+  std::vector<Record> reply_;  // the records of the reply being read, until its SURVEYS line
   bool awaiting_reply_ = false;
   bool discard_reply_ = false;   // the reply in flight was asked for another log
   bool reply_poisoned_ = false;  // a record of this reply could not be read: keep none after it
   bool want_fetch_ = false;
-  bool log_known_ = false;       // mwdd named its log (STATE)
-  std::uint64_t next_id_ = 0;    // the id mwdd's next survey gets
+  bool log_known_ = false;     // mwdd named its log (STATE)
+  std::uint64_t next_id_ = 0;  // the id mwdd's next survey gets
   double last_state_request_ = -1e9;
   double last_fetch_ = -1e9;
 

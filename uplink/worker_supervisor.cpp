@@ -2,8 +2,8 @@
 
 #include <signal.h>
 #include <sys/prctl.h>
-#include <systemd/sd-daemon.h>
 #include <sys/wait.h>
+#include <systemd/sd-daemon.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -78,13 +78,13 @@ int run_supervised(const std::function<int()>& work, double min_delay_s, double 
                     WEXITSTATUS(status), delay);
     } else {
       const int sig = WTERMSIG(status);
-      std::snprintf(line, sizeof line,
-                    "the worker died of signal %d (%s)%s; starting it again in %.1f s (the cursor is on disk: "
-                    "nothing acknowledged is lost, nothing unacknowledged is skipped)",
-                    sig, ::strsignal(sig),
-                    sig == SIGABRT ? ", most likely the MQTT library's assertion on a malformed packet from the broker"
-                                   : "",
-                    delay);
+      std::snprintf(
+          line, sizeof line,
+          "the worker died of signal %d (%s)%s; starting it again in %.1f s (the cursor is on disk: "
+          "nothing acknowledged is lost, nothing unacknowledged is skipped)",
+          sig, ::strsignal(sig),
+          sig == SIGABRT ? ", most likely the MQTT library's assertion on a malformed packet from the broker" : "",
+          delay);
     }
     log::error(line);
     // Wait out the delay, but stop at once when asked to.

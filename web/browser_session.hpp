@@ -5,11 +5,11 @@
 // [web] write_stall_s, so that it never holds up the others.
 #pragma once
 
+#include <algorithm>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <memory>
@@ -31,8 +31,8 @@ class BrowserSession : public BrowserSink, public std::enable_shared_from_this<B
       : ws_(std::move(stream)),
         hub_(hub),
         buffer_limit_(config.browser_buffer_bytes),
-        survey_period_(std::chrono::duration_cast<Clock::duration>(
-            std::chrono::duration<double>(1.0 / config.survey_rate_hz))),
+        survey_period_(
+            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / config.survey_rate_hz))),
         peer_(std::move(peer)),
         slot_(std::move(slot)) {
     ws_.read_message_max(config.max_message_bytes);
@@ -83,8 +83,7 @@ class BrowserSession : public BrowserSink, public std::enable_shared_from_this<B
   }
 
   void check_stall(Clock::time_point limit) override {
-    if (open_ && writing_ && write_started_ < limit)
-      drop("a write waited more than write_stall_s: it stopped reading");
+    if (open_ && writing_ && write_started_ < limit) drop("a write waited more than write_stall_s: it stopped reading");
   }
 
   const std::string& peer() const override { return peer_; }
@@ -125,8 +124,7 @@ class BrowserSession : public BrowserSink, public std::enable_shared_from_this<B
     if (!open_) return;
     open_ = false;
     namespace websocket = boost::beast::websocket;
-    if (ec == websocket::error::message_too_big)
-      hub_.browser_dropped(*this, "a message larger than max_message_bytes");
+    if (ec == websocket::error::message_too_big) hub_.browser_dropped(*this, "a message larger than max_message_bytes");
     hub_.detach(this);
     queue_.clear();
     queued_bytes_ = 0;

@@ -50,10 +50,10 @@ bool is_reply_class(std::string_view cls) {
 
 DisplayHub::DisplayHub(boost::asio::io_context& io, const WebConfig& config)
     : config_(config),
-      upstream_(io, config.display_socket,
-                UpstreamLink::Callbacks{[this] { on_connected(); },
-                                        [this](const std::string& why) { on_disconnected(why); },
-                                        [this](std::string_view line) { on_line(line); }}),
+      upstream_(
+          io, config.display_socket,
+          UpstreamLink::Callbacks{[this] { on_connected(); }, [this](const std::string& why) { on_disconnected(why); },
+                                  [this](std::string_view line) { on_line(line); }}),
       table_(config.wellpath, config.table_rows),
       stall_limit_(std::chrono::milliseconds(static_cast<long long>(config.write_stall_s * 1000))) {}
 
@@ -130,11 +130,16 @@ void DisplayHub::handle_line(std::string_view line) {
     broadcast(last_survey_, true);
     return;
   }
-  if (cls == "SWEEP") last_sweep_ = message_of(std::string(line));
-  else if (cls == "FIT") fit_ = std::string(line);
-  else if (cls == "VECTOR") vector_ = std::string(line);
-  else if (cls == "STATUS") status_ = std::string(line);
-  else if (cls == "VERSION") log::info("mwdd: " + std::string(line));
+  if (cls == "SWEEP")
+    last_sweep_ = message_of(std::string(line));
+  else if (cls == "FIT")
+    fit_ = std::string(line);
+  else if (cls == "VECTOR")
+    vector_ = std::string(line);
+  else if (cls == "STATUS")
+    status_ = std::string(line);
+  else if (cls == "VERSION")
+    log::info("mwdd: " + std::string(line));
   broadcast(message_of(std::string(line)));
   if (cls == "STATION" && surveys_synced_ && line.find("\"logged\":true") != std::string_view::npos) {
     // A logged survey: the table grows by it. Before the surveys reply is in,
@@ -150,8 +155,10 @@ void DisplayHub::on_reply(const Pending& p, std::string_view cls, std::string_vi
       if (cls == "ERROR") log::warning("mwdd refused the watch command: " + std::string(line));
       return;
     case Pending::Kind::state:
-      if (cls == "STATE") on_state_reply(line);
-      else log::warning("mwdd refused the state command: " + std::string(line));
+      if (cls == "STATE")
+        on_state_reply(line);
+      else
+        log::warning("mwdd refused the state command: " + std::string(line));
       return;
     case Pending::Kind::surveys: {
       if (cls != "SURVEYS") {
@@ -222,7 +229,7 @@ void DisplayHub::on_state_reply(std::string_view line) {
   fit_ = member("fit");
   const auto log_id = j.find("log_id");
   log_id_ = log_id != j.end() && log_id->is_string() ? log_id->dump(-1, ' ', false, json::error_handler_t::replace)
-                                                      : std::string("\"\"");
+                                                     : std::string("\"\"");
   vector_ = member("vector");
   status_ = member("status");
   settings_ = member("settings");
@@ -296,11 +303,15 @@ void DisplayHub::send_result(const std::shared_ptr<BrowserSink>& to, const std::
   std::string m;
   text::JsonWriter w(m);
   w.begin().field("class", "COMMAND_RESULT");
-  if (id) w.field("id", *id);
-  else w.null_field("id");
+  if (id)
+    w.field("id", *id);
+  else
+    w.null_field("id");
   w.field("ok", ok);
-  if (reply_line.empty()) w.null_field("reply");
-  else w.raw_field("reply", reply_line);
+  if (reply_line.empty())
+    w.null_field("reply");
+  else
+    w.raw_field("reply", reply_line);
   w.field("error", valid_utf8(error)).end();
   w.finish();
   to->send(message_of(std::move(m)), false);
@@ -312,7 +323,8 @@ void DisplayHub::page_message(const std::shared_ptr<BrowserSink>& from, std::str
   } catch (const std::exception& e) {
     // Whatever a page sends never stops the service.
     ++counters_.bad_messages;
-    log::limited(log::Level::warning, "page-message", "a message from " + from->peer() + " was not handled: " + e.what());
+    log::limited(log::Level::warning, "page-message",
+                 "a message from " + from->peer() + " was not handled: " + e.what());
   }
 }
 

@@ -8,7 +8,7 @@
 namespace mwd::web {
 
 struct EmbeddedAsset {
-  std::string_view path;          // "/app.js"; "/" is index.html
+  std::string_view path;  // "/app.js"; "/" is index.html
   std::string_view content_type;
   std::string_view body;
 };

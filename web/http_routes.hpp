@@ -14,7 +14,7 @@ struct HttpAnswer {
   unsigned status = 200;
   std::string_view content_type;
   std::string body;
-  std::string content_disposition;  // for the CSV download
+  std::string content_disposition;   // for the CSV download
   bool allow_get_head_only = false;  // 405: Allow: GET, HEAD
 };
 

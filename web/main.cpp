@@ -21,8 +21,10 @@ int main(int argc, char** argv) {
   bool check = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) path = argv[++i];
-    else if (a == "--check-config") check = true;
+    if (a == "--config" && i + 1 < argc)
+      path = argv[++i];
+    else if (a == "--check-config")
+      check = true;
     else if (a == "--version") {
       std::cout << "mwd-web " MWD_RELEASE "\n";
       return 0;

@@ -26,7 +26,8 @@ bool token_equal(std::string_view given, std::string_view expected) noexcept {
   unsigned char diff = given.size() == expected.size() ? 0 : 1;
   const std::size_t n = given.size() < expected.size() ? given.size() : expected.size();
   for (std::size_t i = 0; i < n; ++i)
-    diff = static_cast<unsigned char>(diff | (static_cast<unsigned char>(given[i]) ^ static_cast<unsigned char>(expected[i])));
+    diff = static_cast<unsigned char>(diff |
+                                      (static_cast<unsigned char>(given[i]) ^ static_cast<unsigned char>(expected[i])));
   return diff == 0 && !expected.empty();
 }
 
@@ -91,8 +92,8 @@ PageCommand parse_page_command(std::string_view text, bool commands_enabled, std
         line += ",\"reference_azimuth_deg\":" + azimuth_text;
       } else {
         const std::string_view shown = utf8_prefix(key, 40);
-        out.error = "unknown member \"" + std::string(shown) + (shown.size() < key.size() ? "..." : "") + "\" in " +
-                    out.cmd;
+        out.error =
+            "unknown member \"" + std::string(shown) + (shown.size() < key.size() ? "..." : "") + "\" in " + out.cmd;
         return out;
       }
     }

@@ -18,9 +18,9 @@ struct PageCommand {
   };
   Outcome outcome = Outcome::invalid;
   std::optional<std::int64_t> id;
-  std::string cmd;    // "survey" or "calibrate" (when known)
-  std::string line;   // the mwdd command, with its '\n' (forward)
-  std::string error;  // why not (refused, invalid)
+  std::string cmd;      // "survey" or "calibrate" (when known)
+  std::string line;     // the mwdd command, with its '\n' (forward)
+  std::string error;    // why not (refused, invalid)
   std::string summary;  // what it asks, for the log: "survey md_m=1234.5 force=false"
 };
 

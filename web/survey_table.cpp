@@ -18,8 +18,10 @@ std::string_view survey_member(std::string_view line) noexcept {
   // and timestamps), so counting them finds its end.
   int depth = 0;
   for (std::size_t i = begin; i < line.size(); ++i) {
-    if (line[i] == '{') ++depth;
-    else if (line[i] == '}' && --depth == 0) return line.substr(begin, i - begin + 1);
+    if (line[i] == '{')
+      ++depth;
+    else if (line[i] == '}' && --depth == 0)
+      return line.substr(begin, i - begin + 1);
   }
   return {};
 }

@@ -73,20 +73,19 @@ void UpstreamLink::drop(const std::string& why) {
 
 void UpstreamLink::read() {
   const unsigned gen = generation_;
-  asio::async_read_until(socket_, asio::dynamic_buffer(in_, kMaxLineBytes), '\n',
-                         [this, gen](const error_code& e, std::size_t n) {
-                           if (gen != generation_ || stopped_) return;
-                           if (e) {
-                             drop(e == asio::error::eof ? "mwdd closed the display socket"
-                                                        : "display socket: " + e.message());
-                             return;
-                           }
-                           const std::string_view line(in_.data(), n - 1);
-                           if (cb_.line) cb_.line(line);
-                           if (gen != generation_) return;  // the callback dropped the link
-                           in_.erase(0, n);
-                           read();
-                         });
+  asio::async_read_until(
+      socket_, asio::dynamic_buffer(in_, kMaxLineBytes), '\n', [this, gen](const error_code& e, std::size_t n) {
+        if (gen != generation_ || stopped_) return;
+        if (e) {
+          drop(e == asio::error::eof ? "mwdd closed the display socket" : "display socket: " + e.message());
+          return;
+        }
+        const std::string_view line(in_.data(), n - 1);
+        if (cb_.line) cb_.line(line);
+        if (gen != generation_) return;  // the callback dropped the link
+        in_.erase(0, n);
+        read();
+      });
 }
 
 bool UpstreamLink::send(std::string line) {

@@ -8,8 +8,8 @@
 #include <cstring>
 
 #include "daemon/base/config_reader.hpp"
-#include "daemon/base/log_level_config.hpp"
 #include "daemon/base/host_address.hpp"
+#include "daemon/base/log_level_config.hpp"
 #include "daemon/base/private_file.hpp"
 #include "daemon/base/wellpath_config.hpp"
 #include "text/errno_text.hpp"
@@ -43,7 +43,8 @@ WebConfig read(ConfigReader& r) {
   WebConfig c;
   c.source = r.name();
   c.bind = r.string("web", "bind", c.bind);
-  if (!is_ip_literal(c.bind)) r.fail("web", "bind", "must be an IPv4 or IPv6 address (\"127.0.0.1\", \"0.0.0.0\", \"::\")");
+  if (!is_ip_literal(c.bind))
+    r.fail("web", "bind", "must be an IPv4 or IPv6 address (\"127.0.0.1\", \"0.0.0.0\", \"::\")");
   c.port = static_cast<std::uint16_t>(r.integer("web", "port", c.port, 0, 65535));
   if (auto names = r.string_list("web", "host_names")) {
     for (const auto& n : *names)
@@ -59,8 +60,7 @@ WebConfig read(ConfigReader& r) {
   // a file the service cannot read before systemd starts it.
   for (const char* key : {"tls_certificate", "tls_key"}) {
     const std::string& path = std::string_view(key) == "tls_certificate" ? c.tls_certificate : c.tls_key;
-    if (!path.empty() && ::access(path.c_str(), R_OK) != 0)
-      r.fail("web", key, path + ": " + text::errno_text(errno));
+    if (!path.empty() && ::access(path.c_str(), R_OK) != 0) r.fail("web", key, path + ": " + text::errno_text(errno));
   }
   c.max_browsers = static_cast<std::size_t>(r.integer("web", "max_browsers", 32, 1, 1000));
   c.max_message_bytes = static_cast<std::size_t>(r.integer("web", "max_message_bytes", 4096, 256, 65536));
@@ -78,7 +78,8 @@ WebConfig read(ConfigReader& r) {
   // The table goes to a page whole; a browser's buffer must hold it with
   // room to spare, or every page would be dropped as it connects.
   if (c.browser_buffer_bytes < c.table_rows * kTableRowBytes + 16 * 1024)
-    r.fail(r.has("page", "table_rows") ? "page" : "web", r.has("page", "table_rows") ? "table_rows" : "browser_buffer_bytes",
+    r.fail(r.has("page", "table_rows") ? "page" : "web",
+           r.has("page", "table_rows") ? "table_rows" : "browser_buffer_bytes",
            "[page] table_rows = " + std::to_string(c.table_rows) + " needs [web] browser_buffer_bytes of at least " +
                std::to_string(c.table_rows * kTableRowBytes + 16 * 1024) + " (the table goes to a page whole)");
 
@@ -97,8 +98,10 @@ WebConfig read(ConfigReader& r) {
     if (path.empty()) {
       const char* dir = std::getenv("CREDENTIALS_DIRECTORY");
       if (!dir || !*dir)
-        throw ConfigError(c.source + ": [commands] enabled needs a token: give token_file, or run under systemd with "
-                          "LoadCredential=" + std::string(kTokenCredential) + ":/etc/mwd-web/token");
+        throw ConfigError(c.source +
+                          ": [commands] enabled needs a token: give token_file, or run under systemd with "
+                          "LoadCredential=" +
+                          std::string(kTokenCredential) + ":/etc/mwd-web/token");
       path = std::string(dir) + "/" + kTokenCredential;
     }
     c.token = read_token(path);

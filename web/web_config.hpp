@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <string>
 
-#include "daemon/base/log.hpp"
 #include <vector>
+#include "daemon/base/log.hpp"
 
 #include "survey_log/survey_listing.hpp"
 
@@ -22,15 +22,15 @@ struct WebConfig {
 
   // [web]
   std::string bind = "127.0.0.1";
-  std::uint16_t port = 8080;  // 0: any free port (tests; the port is logged)
+  std::uint16_t port = 8080;            // 0: any free port (tests; the port is logged)
   std::vector<std::string> host_names;  // names besides IP literals and localhost that Host may carry
   std::string tls_certificate;          // PEM; with tls_key, the page is served over HTTPS
   std::string tls_key;
   std::size_t max_browsers = 32;
-  std::size_t max_message_bytes = 4096;           // a larger WebSocket message closes that connection
-  std::size_t browser_buffer_bytes = 1u << 20;    // a browser with more unsent is dropped
-  double survey_rate_hz = 10.0;                   // SURVEY lines to each browser, at most
-  double write_stall_s = 10.0;                    // a browser whose write waits this long is dropped
+  std::size_t max_message_bytes = 4096;         // a larger WebSocket message closes that connection
+  std::size_t browser_buffer_bytes = 1u << 20;  // a browser with more unsent is dropped
+  double survey_rate_hz = 10.0;                 // SURVEY lines to each browser, at most
+  double write_stall_s = 10.0;                  // a browser whose write waits this long is dropped
 
   // [display]: the mwdd display socket
   std::string display_socket = "/run/mwdd/display.sock";

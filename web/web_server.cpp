@@ -73,13 +73,15 @@ class Server {
     const std::string scheme = config_.tls() ? "https" : "http";
     const std::string host = config_.bind.find(':') != std::string::npos ? "[" + config_.bind + "]" : config_.bind;
     log::notice("mwd-web " MWD_RELEASE " serving " + scheme + "://" + host + ":" + std::to_string(policy_.port) +
-                "/ for mwdd at " + config_.display_socket + (config_.commands_enabled ? "; commands on" : "; commands off"));
+                "/ for mwdd at " + config_.display_socket +
+                (config_.commands_enabled ? "; commands on" : "; commands off"));
     if (!config_.tls() && !config_.loopback_bind())
       log::warning("serving plain HTTP on " + config_.bind +
                    ": anyone on that network can read the display's traffic (set [web] tls_certificate and tls_key)");
     if (!config_.loopback_bind())
-      log::notice("the screens' network must also be allowed by the unit (a drop-in with IPAddressAllow=, "
-                  "see rig-technician.md), or their connections time out");
+      log::notice(
+          "the screens' network must also be allowed by the unit (a drop-in with IPAddressAllow=, "
+          "see rig-technician.md), or their connections time out");
     hub_.start();
     accept();
     tick();
@@ -115,12 +117,12 @@ class Server {
         ConnectionSlot slot(connections_);
         if (tls_) {
           std::make_shared<HttpSession<beast::ssl_stream<beast::tcp_stream>>>(
-              beast::ssl_stream<beast::tcp_stream>(beast::tcp_stream(std::move(socket)), *tls_), hub_, config_,
-              policy_, std::move(peer), std::move(slot))
+              beast::ssl_stream<beast::tcp_stream>(beast::tcp_stream(std::move(socket)), *tls_), hub_, config_, policy_,
+              std::move(peer), std::move(slot))
               ->run();
         } else {
-          std::make_shared<HttpSession<beast::tcp_stream>>(beast::tcp_stream(std::move(socket)), hub_, config_,
-                                                           policy_, std::move(peer), std::move(slot))
+          std::make_shared<HttpSession<beast::tcp_stream>>(beast::tcp_stream(std::move(socket)), hub_, config_, policy_,
+                                                           std::move(peer), std::move(slot))
               ->run();
         }
       } else {

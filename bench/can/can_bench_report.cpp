@@ -15,12 +15,18 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     const double v = std::strtod(argv[i + 1], nullptr);
-    if (a == "--driver-frames") driver_frames = v;
-    else if (a == "--syncs") syncs = v;
-    else if (a == "--candump-samples") candump_samples = v;
-    else if (a == "--seconds") seconds = v;
-    else if (a == "--flood-frames") flood_frames = v;
-    else if (a == "--flood-seconds") flood_seconds = v;
+    if (a == "--driver-frames")
+      driver_frames = v;
+    else if (a == "--syncs")
+      syncs = v;
+    else if (a == "--candump-samples")
+      candump_samples = v;
+    else if (a == "--seconds")
+      seconds = v;
+    else if (a == "--flood-frames")
+      flood_frames = v;
+    else if (a == "--flood-seconds")
+      flood_seconds = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", argv[i]);
       return 2;

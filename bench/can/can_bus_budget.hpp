@@ -11,9 +11,7 @@ namespace mwd::bench {
 // the CRC (34 + 8n bits): at most one stuff bit per 4 after the first 5.
 constexpr int classic_frame_bits_worst(int n) { return 47 + 8 * n + (34 + 8 * n - 1) / 4; }
 
-constexpr int sample_bits_worst() {
-  return classic_frame_bits_worst(0) + 2 * classic_frame_bits_worst(7);
-}
+constexpr int sample_bits_worst() { return classic_frame_bits_worst(0) + 2 * classic_frame_bits_worst(7); }
 
 constexpr double max_samples_per_s(double bitrate) { return bitrate / sample_bits_worst(); }
 

@@ -74,10 +74,14 @@ int main(int argc, char** argv) {
   std::string send_line;
   for (int i = 2; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--warmup" && i + 1 < argc) warmup_s = std::atof(argv[++i]);
-    else if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
-    else if (a == "--latency") latency = true;
-    else if (a == "--send" && i + 1 < argc) send_line = std::string(argv[++i]) + "\n";
+    if (a == "--warmup" && i + 1 < argc)
+      warmup_s = std::atof(argv[++i]);
+    else if (a == "--seconds" && i + 1 < argc)
+      seconds = std::atof(argv[++i]);
+    else if (a == "--latency")
+      latency = true;
+    else if (a == "--send" && i + 1 < argc)
+      send_line = std::string(argv[++i]) + "\n";
     else {
       std::fprintf(stderr, "display_reader: unknown argument %s\n", argv[i]);
       return 2;
@@ -184,12 +188,12 @@ int main(int argc, char** argv) {
   if (latency && !lat_ns.empty()) {
     std::sort(lat_ns.begin(), lat_ns.end());
     const auto at = [&](double q) {
-      return static_cast<double>(lat_ns[std::min(lat_ns.size() - 1, static_cast<std::size_t>(
-                                                                         q * static_cast<double>(lat_ns.size())))]) *
+      return static_cast<double>(lat_ns[std::min(lat_ns.size() - 1,
+                                                 static_cast<std::size_t>(q * static_cast<double>(lat_ns.size())))]) *
              1e-6;
     };
-    std::printf(",\"latency_n\":%zu,\"p50_ms\":%.3f,\"p99_ms\":%.3f,\"max_ms\":%.3f", lat_ns.size(), at(0.5),
-                at(0.99), static_cast<double>(lat_ns.back()) * 1e-6);
+    std::printf(",\"latency_n\":%zu,\"p50_ms\":%.3f,\"p99_ms\":%.3f,\"max_ms\":%.3f", lat_ns.size(), at(0.5), at(0.99),
+                static_cast<double>(lat_ns.back()) * 1e-6);
   }
   std::printf("}\n");
   return 0;

@@ -213,10 +213,14 @@ int main(int argc, char** argv) {
     const int cycles = static_cast<int>(rate) * seconds;
     const Handoff f = periodic<FutexHandshake>(rate, cycles);
     const Handoff c = periodic<CondvarHandshake>(rate, cycles);
-    std::printf("  %4.0f Hz  flag + futex:            CPU %5.1f us per hand-off (%.2f %% of a core), wake p50 %5.1f us, p99 %6.1f us\n",
-                rate, f.cpu_us, f.cpu_us * rate / 1e4, f.p50_us, f.p99_us);
-    std::printf("  %4.0f Hz  mutex + condition var.:  CPU %5.1f us per hand-off (%.2f %% of a core), wake p50 %5.1f us, p99 %6.1f us\n",
-                rate, c.cpu_us, c.cpu_us * rate / 1e4, c.p50_us, c.p99_us);
+    std::printf(
+        "  %4.0f Hz  flag + futex:            CPU %5.1f us per hand-off (%.2f %% of a core), wake p50 %5.1f us, p99 "
+        "%6.1f us\n",
+        rate, f.cpu_us, f.cpu_us * rate / 1e4, f.p50_us, f.p99_us);
+    std::printf(
+        "  %4.0f Hz  mutex + condition var.:  CPU %5.1f us per hand-off (%.2f %% of a core), wake p50 %5.1f us, p99 "
+        "%6.1f us\n",
+        rate, c.cpu_us, c.cpu_us * rate / 1e4, c.p50_us, c.p99_us);
   }
   std::printf("the producer's check when the consumer is awake: flag + futex %.1f ns, mutex + condition var. %.1f ns\n",
               awake_ns<FutexHandshake>(10'000'000), awake_ns<CondvarHandshake>(10'000'000));

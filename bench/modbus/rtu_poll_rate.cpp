@@ -45,7 +45,7 @@ class SimProcess {
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
     if (posix_spawn(&pid_, sim.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&actions);
-    struct stat st{};
+    struct stat st {};
     for (int i = 0; i < 500 && pid_ > 0 && stat(link.c_str(), &st) != 0; ++i) usleep(10000);
   }
   ~SimProcess() {
@@ -93,8 +93,10 @@ double bare_libmodbus_rate(const std::string& link, double seconds, std::uint64_
   errors = 0;
   const double start = now_s();
   while (now_s() - start < seconds) {
-    if (modbus_read_input_registers(ctx, 0, 8, regs.data()) == 8) ++reads;
-    else ++errors;
+    if (modbus_read_input_registers(ctx, 0, 8, regs.data()) == 8)
+      ++reads;
+    else
+      ++errors;
   }
   const double elapsed = now_s() - start;
   modbus_close(ctx);

@@ -94,7 +94,8 @@ void BM_EncodeBlock(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(block.size()));
   state.counters["bytes_per_frame"] = static_cast<double>(bytes) / static_cast<double>(block.size());
-  state.counters["MiB_per_day_100Hz"] = static_cast<double>(bytes) / static_cast<double>(block.size()) * 100 * 86400 / (1 << 20);
+  state.counters["MiB_per_day_100Hz"] =
+      static_cast<double>(bytes) / static_cast<double>(block.size()) * 100 * 86400 / (1 << 20);
 }
 BENCHMARK(BM_EncodeBlock);
 

@@ -62,13 +62,18 @@ std::vector<Target> g_targets;
 // Records a target and returns the "target ... PASS/FAIL" text for the table.
 std::string check(const std::string& name, double measured, const std::string& relation, double bound) {
   bool pass = false;
-  if (relation == "<=") pass = measured <= bound;
-  else if (relation == ">=") pass = measured >= bound;
-  else pass = measured == bound;
+  if (relation == "<=")
+    pass = measured <= bound;
+  else if (relation == ">=")
+    pass = measured >= bound;
+  else
+    pass = measured == bound;
   g_targets.push_back({name, measured, relation, bound, pass});
   char buf[96];
-  if (relation == "==") std::snprintf(buf, sizeof buf, "target %-8s %s", bound != 0.0 ? "true" : "false", pass ? "PASS" : "FAIL");
-  else std::snprintf(buf, sizeof buf, "target %s %-5g %s", relation.c_str(), bound, pass ? "PASS" : "FAIL");
+  if (relation == "==")
+    std::snprintf(buf, sizeof buf, "target %-8s %s", bound != 0.0 ? "true" : "false", pass ? "PASS" : "FAIL");
+  else
+    std::snprintf(buf, sizeof buf, "target %s %-5g %s", relation.c_str(), bound, pass ? "PASS" : "FAIL");
   return buf;
 }
 
@@ -85,8 +90,8 @@ constexpr int kFramesPerRotation = 360;
 const Pose kCalibration{90.0, 30.0};
 // The tests' eight other stations (tests/core/vector_model_test.cpp) and one
 // at exactly I = 15, the issue's lower bound ("at inclinations of 15 deg and more").
-const Pose kOtherStations[] = {{3.0, 120.0},  {15.0, 300.0}, {20.0, 200.0},  {30.0, 300.0}, {45.0, 10.0},
-                               {60.0, 75.0},  {75.0, 250.0}, {110.0, 160.0}, {135.0, 330.0}};
+const Pose kOtherStations[] = {{3.0, 120.0}, {15.0, 300.0}, {20.0, 200.0},  {30.0, 300.0}, {45.0, 10.0},
+                               {60.0, 75.0}, {75.0, 250.0}, {110.0, 160.0}, {135.0, 330.0}};
 
 // mwdd's default calibration (config/mwdd.toml): 1/16384 g and 2.5 nT per count.
 mwd::SensorCalibration default_calibration() {
@@ -159,11 +164,11 @@ struct StationRow {
   Pose pose;
   double vs_true_bias_worst = 0.0;  // |estimated-bias correction - true-bias correction|
   double vs_truth_worst = 0.0;
-  double vs_truth_mean = 0.0;       // signed, circular mean of the station
-  double true_bias_worst = 0.0;     // the true-bias correction alone: the noise floor
+  double vs_truth_mean = 0.0;    // signed, circular mean of the station
+  double true_bias_worst = 0.0;  // the true-bias correction alone: the noise floor
   double true_bias_mean = 0.0;
   double raw_worst = 0.0;
-  double seed_worst = 0.0;          // raw + the seed polynomial's delta(toolface)
+  double seed_worst = 0.0;  // raw + the seed polynomial's delta(toolface)
 };
 
 struct Carry {
@@ -218,10 +223,14 @@ Carry carry(const std::vector<Station>& stations, const Eigen::Vector3d& bias, c
 json carry_json(const Carry& c) {
   json rows = json::array();
   for (const StationRow& r : c.rows)
-    rows.push_back({{"inclination_deg", r.pose.inclination_deg}, {"azimuth_deg", r.pose.azimuth_deg},
-                    {"worst_vs_true_bias_deg", r.vs_true_bias_worst}, {"worst_vs_truth_deg", r.vs_truth_worst},
-                    {"mean_error_deg", r.vs_truth_mean}, {"true_bias_worst_deg", r.true_bias_worst},
-                    {"true_bias_mean_deg", r.true_bias_mean}, {"raw_worst_deg", r.raw_worst},
+    rows.push_back({{"inclination_deg", r.pose.inclination_deg},
+                    {"azimuth_deg", r.pose.azimuth_deg},
+                    {"worst_vs_true_bias_deg", r.vs_true_bias_worst},
+                    {"worst_vs_truth_deg", r.vs_truth_worst},
+                    {"mean_error_deg", r.vs_truth_mean},
+                    {"true_bias_worst_deg", r.true_bias_worst},
+                    {"true_bias_mean_deg", r.true_bias_mean},
+                    {"raw_worst_deg", r.raw_worst},
                     {"seed_polynomial_worst_deg", r.seed_worst}});
   return {{"stations", rows},
           {"worst_vs_true_bias_deg", c.vs_true_bias_all},
@@ -246,11 +255,17 @@ void print_fit_line(const char* label, const mwd::VectorFit& f, const Eigen::Vec
 json fit_json(const mwd::VectorFit& f) {
   json st = json::array();
   for (const mwd::VectorStationResult& s : f.stations)
-    st.push_back({{"inclination_deg", s.inclination_deg}, {"azimuth_deg", s.azimuth_deg},
+    st.push_back({{"inclination_deg", s.inclination_deg},
+                  {"azimuth_deg", s.azimuth_deg},
                   {"azimuth_sigma_deg", s.azimuth_sigma_deg}});
-  return {{"status", mwd::to_string(f.status)}, {"weak", f.weak},     {"reason", f.reason},
-          {"bias", vec_json(f.bias)},           {"bias_sigma", vec_json(f.bias_sigma)},
-          {"residual_rms", f.residual_rms},     {"iterations", f.iterations}, {"stations", st}};
+  return {{"status", mwd::to_string(f.status)},
+          {"weak", f.weak},
+          {"reason", f.reason},
+          {"bias", vec_json(f.bias)},
+          {"bias_sigma", vec_json(f.bias_sigma)},
+          {"residual_rms", f.residual_rms},
+          {"iterations", f.iterations},
+          {"stations", st}};
 }
 
 // ---- the seed polynomial at the calibration station ----------------------------
@@ -299,8 +314,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 struct ProcessTiming {
   double mean_ns = 0.0;
-  double median_ns = 0.0;   // per frame, timed one by one
-  double worst_us = 0.0;    // the slowest single frame (machine noise included)
+  double median_ns = 0.0;  // per frame, timed one by one
+  double worst_us = 0.0;   // the slowest single frame (machine noise included)
   double p999_ns = 0.0;
   double sweep_frame_us = 0.0;  // mean of the frames that complete a sweep (refit, and solve in vector mode)
   std::uint64_t refits = 0;
@@ -347,7 +362,7 @@ ProcessTiming time_process(const mwd::ProcessorConfig& config, const std::vector
 // ---- the program: its arguments, then one function per section of the table ---
 
 struct Options {
-  bool json = false;                   // --json: one JSON document instead of the table
+  bool json = false;                    // --json: one JSON document instead of the table
   std::string data_dir = MWD_DATA_DIR;  // --data DIR: where paper/paper_table1.csv is
 };
 
@@ -373,10 +388,10 @@ struct Figures {
   Simulator sim;
   Eigen::Vector3d true_bias = sim.base.interference.bias;
   mwd::EarthField true_field = sim.base.field;
-  std::vector<Station> others;                    // one rotation at each of kOtherStations
-  std::vector<Sample> calib;                      // one rotation at kCalibration (figures 1, 2, 5)
-  std::vector<mwd::VectorSweep> calib_sweeps;     // calib as the one sweep of a solve
-  mwd::VectorFit fit1;                            // its fit with the exact field (figures 1, 3)
+  std::vector<Station> others;                 // one rotation at each of kOtherStations
+  std::vector<Sample> calib;                   // one rotation at kCalibration (figures 1, 2, 5)
+  std::vector<mwd::VectorSweep> calib_sweeps;  // calib as the one sweep of a solve
+  mwd::VectorFit fit1;                         // its fit with the exact field (figures 1, 3)
   json doc;
 };
 
@@ -387,12 +402,13 @@ void print_heading(Figures& f) {
   say("  tool: %.0f counts/g, %.2f counts/nT, noise %.4f g and %.0f nT per axis, bias (%.0f, %.0f, %.0f) nT\n",
       base.counts_per_g, base.counts_per_nt, base.gravity_noise_g, base.field_noise_nt, f.true_bias.x(),
       f.true_bias.y(), f.true_bias.z());
-  say("  field %.0f nT dip %.1f deg; %.0f rpm, %d frames per rotation (dt %.4f s); calibration 1/16384 g, 2.5 nT per count\n",
+  say("  field %.0f nT dip %.1f deg; %.0f rpm, %d frames per rotation (dt %.4f s); calibration 1/16384 g, 2.5 nT per "
+      "count\n",
       f.true_field.total, f.true_field.dip_deg, base.rpm, kFramesPerRotation, f.sim.dt_s());
-  f.doc["tool"] = {{"counts_per_g", base.counts_per_g},     {"counts_per_nt", base.counts_per_nt},
-                   {"gravity_noise_g", base.gravity_noise_g}, {"field_noise_nt", base.field_noise_nt},
-                   {"bias_nt", vec_json(f.true_bias)},       {"field_nt", f.true_field.total},
-                   {"dip_deg", f.true_field.dip_deg},        {"rpm", base.rpm},
+  f.doc["tool"] = {{"counts_per_g", base.counts_per_g},        {"counts_per_nt", base.counts_per_nt},
+                   {"gravity_noise_g", base.gravity_noise_g},  {"field_noise_nt", base.field_noise_nt},
+                   {"bias_nt", vec_json(f.true_bias)},         {"field_nt", f.true_field.total},
+                   {"dip_deg", f.true_field.dip_deg},          {"rpm", base.rpm},
                    {"frames_per_rotation", kFramesPerRotation}};
 }
 
@@ -463,20 +479,19 @@ void figure1_seed_polynomial(bool seed_ok, const mwd::SweepFit& seed_fit, const 
   double own_worst = 0.0;
   for (const Sample& s : seed_samples) {
     const mwd::Survey raw = mwd::compute_survey(s.frame.g, s.frame.h);
-    own_worst = std::max(own_worst, std::abs(angle_diff(raw.azimuth_deg + poly.evaluate_deg(raw.toolface_deg),
-                                                        kCalibration.azimuth_deg)));
+    own_worst =
+        std::max(own_worst,
+                 std::abs(angle_diff(raw.azimuth_deg + poly.evaluate_deg(raw.toolface_deg), kCalibration.azimuth_deg)));
   }
   say("   at its own station (2 fresh rotations): worst frame %.3f deg\n", own_worst);
-  say("   carried (column 'seed poly' above), I >= 15: %.1f .. %.1f deg   %s\n", c1.seed_best_ge15,
-      c1.seed_worst_ge15,
-      check("1 seed polynomial carried, worst at I >= 15 (deg; issue: tens of degrees)", c1.seed_worst_ge15, ">=",
-            10.0)
+  say("   carried (column 'seed poly' above), I >= 15: %.1f .. %.1f deg   %s\n", c1.seed_best_ge15, c1.seed_worst_ge15,
+      check("1 seed polynomial carried, worst at I >= 15 (deg; issue: tens of degrees)", c1.seed_worst_ge15, ">=", 10.0)
           .c_str());
-  fig1["seed_polynomial"] = {{"coefficients", std::vector<double>(poly.coefficients.begin(),
-                                                                  poly.coefficients.begin() +
-                                                                      mwd::trig_coefficient_count(poly.order))},
-                             {"own_station_worst_deg", own_worst},
-                             {"carried_worst_ge15_deg", c1.seed_worst_ge15}};
+  fig1["seed_polynomial"] = {
+      {"coefficients", std::vector<double>(poly.coefficients.begin(),
+                                           poly.coefficients.begin() + mwd::trig_coefficient_count(poly.order))},
+      {"own_station_worst_deg", own_worst},
+      {"carried_worst_ge15_deg", c1.seed_worst_ge15}};
 }
 
 // One station of the well through FrameProcessor (figure 1's last table).
@@ -533,24 +548,35 @@ void figure1_frame_processor(Figures& f, json& fig1) {
       r.worst_vector = std::max(r.worst_vector, std::abs(angle_diff(out.vector_survey.azimuth_deg, truth)));
     r.solution_stations = p.vector()->solution().valid ? p.vector()->solution().stations : 0;
   }
-  say("   station       | frames | no  | compensated vs truth  | h-b only | vector  | fits | model at end      | stations\n");
-  say("   I      A      |        | mdl | worst   last 2 turns  |    worst | inst/wk |      |                   | in sol.\n");
-  say("   --------------+--------+-----+-----------------------+----------+---------+------+-------------------+--------\n");
+  say("   station       | frames | no  | compensated vs truth  | h-b only | vector  | fits | model at end      | "
+      "stations\n");
+  say("   I      A      |        | mdl | worst   last 2 turns  |    worst | inst/wk |      |                   | in "
+      "sol.\n");
+  say("   "
+      "--------------+--------+-----+-----------------------+----------+---------+------+-------------------+--------"
+      "\n");
   double worst_ge15 = 0.0;
   json wj = json::array();
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const WellRow& r = rows[i];
     say("   %5.1f  %5.1f  | %6zu | %3zu | %6.3f   %6.3f       | %8.3f | %3zu/%-3zu | %4zu | %-17s | %d\n",
-        poses[i].inclination_deg, poses[i].azimuth_deg, r.frames, r.no_model, r.worst, r.worst_last2,
-        r.worst_vector, r.installs, r.weak, r.fits, mwd::to_string(r.last), r.solution_stations);
+        poses[i].inclination_deg, poses[i].azimuth_deg, r.frames, r.no_model, r.worst, r.worst_last2, r.worst_vector,
+        r.installs, r.weak, r.fits, mwd::to_string(r.last), r.solution_stations);
     if (poses[i].inclination_deg >= 15.0) worst_ge15 = std::max(worst_ge15, r.worst);
     json models;
     for (const auto& [m, n] : r.models) models[mwd::to_string(m)] = n;
-    wj.push_back({{"inclination_deg", poses[i].inclination_deg}, {"azimuth_deg", poses[i].azimuth_deg},
-                  {"frames", r.frames}, {"frames_without_model", r.no_model}, {"worst_compensated_deg", r.worst},
-                  {"worst_compensated_last_turns_deg", r.worst_last2}, {"worst_vector_only_deg", r.worst_vector},
-                  {"vector_installed", r.installs}, {"vector_weak", r.weak}, {"fits_installed", r.fits},
-                  {"models", models}, {"model_at_end", mwd::to_string(r.last)},
+    wj.push_back({{"inclination_deg", poses[i].inclination_deg},
+                  {"azimuth_deg", poses[i].azimuth_deg},
+                  {"frames", r.frames},
+                  {"frames_without_model", r.no_model},
+                  {"worst_compensated_deg", r.worst},
+                  {"worst_compensated_last_turns_deg", r.worst_last2},
+                  {"worst_vector_only_deg", r.worst_vector},
+                  {"vector_installed", r.installs},
+                  {"vector_weak", r.weak},
+                  {"fits_installed", r.fits},
+                  {"models", models},
+                  {"model_at_end", mwd::to_string(r.last)},
                   {"solution_stations", r.solution_stations}});
   }
   say("   (frames with no model are the calibration station's first sweep, before any solution)\n");
@@ -560,8 +586,8 @@ void figure1_frame_processor(Figures& f, json& fig1) {
           .c_str());
   say("   (this machine: the slowest sweep-completing frame, a joint solve of up to %d stations, took %.2f ms)\n",
       config.vector.max_stations, slowest_sweep_ms);
-  fig1["frame_processor"] = {{"stations", wj}, {"worst_compensated_ge15_deg", worst_ge15},
-                             {"slowest_sweep_frame_ms", slowest_sweep_ms}};
+  fig1["frame_processor"] = {
+      {"stations", wj}, {"worst_compensated_ge15_deg", worst_ge15}, {"slowest_sweep_frame_ms", slowest_sweep_ms}};
 }
 
 // 1. One sweep at I 90, A 30: its fit, the bias carried to the other stations
@@ -601,8 +627,11 @@ void figure2(Figures& f) {
         same_frame = std::max(same_frame, c.frame_ge15);
         same_mean = std::max(same_mean, c.mean_ge15);
       }
-      fig2.push_back({{"total_error_nt", db}, {"dip_error_deg", ddip}, {"fit", fit_json(fit)},
-                      {"worst_frame_ge15_deg", c.frame_ge15}, {"worst_mean_ge15_deg", c.mean_ge15}});
+      fig2.push_back({{"total_error_nt", db},
+                      {"dip_error_deg", ddip},
+                      {"fit", fit_json(fit)},
+                      {"worst_frame_ge15_deg", c.frame_ge15},
+                      {"worst_mean_ge15_deg", c.mean_ge15}});
     }
   say("   %-46s %7.4f deg  %s  (prototype ~0.55)\n", "worst frame, I >= 15, worst combination", wmm_frame,
       check("2 WMM-size reference error: worst frame at I >= 15 (deg)", wmm_frame, "<=", 0.7).c_str());
@@ -629,7 +658,8 @@ void figure2(Figures& f) {
       jf = std::max(jf, c.frame_ge15);
       jm = std::max(jm, c.mean_ge15);
     }
-  say("   info: the same errors with a joint solve of I 90 A 30 + I 60 A 75: worst frame %.4f deg, worst mean %.4f deg\n",
+  say("   info: the same errors with a joint solve of I 90 A 30 + I 60 A 75: worst frame %.4f deg, worst mean %.4f "
+      "deg\n",
       jf, jm);
   f.doc["figure2_joint_info"] = {{"worst_frame_ge15_deg", jf}, {"worst_mean_ge15_deg", jm}};
   f.doc["figure2"] = fig2;
@@ -658,8 +688,10 @@ void figure3(Figures& f) {
   say("   %-46s %7.4f deg  %s\n", "carried worst frame vs truth, I >= 15", c3.frame_ge15,
       check("3 joint solve carried, worst frame at I >= 15 (deg)", c3.frame_ge15, "<=", 0.5).c_str());
   say("   %-46s %7.4f deg  (info)\n", "carried worst station mean, I >= 15", c3.mean_ge15);
-  f.doc["figure3"] = {{"east_west", fit_json(f90)}, {"north_east_axial_sigma_nt", f.fit1.bias_sigma.z()},
-                      {"joint", fit_json(fj)}, {"joint_carried", carry_json(c3)}};
+  f.doc["figure3"] = {{"east_west", fit_json(f90)},
+                      {"north_east_axial_sigma_nt", f.fit1.bias_sigma.z()},
+                      {"joint", fit_json(fj)},
+                      {"joint_carried", carry_json(c3)}};
 }
 
 // 4. The paper's experiment 2 (raw counts) against experiment 1's mean field.
@@ -670,7 +702,8 @@ void figure4(Figures& f, const std::string& data_dir) {
   const std::vector<PaperRow> rows = load_paper(data_dir + "/paper/paper_table1.csv", error);
   std::vector<mwd::VectorSweep> exp(3);
   for (const PaperRow& r : rows)
-    if (r.experiment == 1 || r.experiment == 2) exp[static_cast<std::size_t>(r.experiment)].frames.push_back({r.g, r.h});
+    if (r.experiment == 1 || r.experiment == 2)
+      exp[static_cast<std::size_t>(r.experiment)].frames.push_back({r.g, r.h});
   if (!error.empty() || exp[2].frames.empty()) {
     say("   cannot reproduce: %s\n", error.empty() ? "no experiment 2 rows" : error.c_str());
     check("4 paper experiment 2 loaded", 0.0, "==", 1.0);
@@ -773,8 +806,8 @@ bool report_targets(json& doc) {
   std::string missed;
   json targets = json::array();
   for (const Target& t : g_targets) {
-    targets.push_back({{"name", t.name}, {"measured", t.measured}, {"relation", t.relation}, {"bound", t.bound},
-                       {"pass", t.pass}});
+    targets.push_back(
+        {{"name", t.name}, {"measured", t.measured}, {"relation", t.relation}, {"bound", t.bound}, {"pass", t.pass}});
     if (!t.pass) {
       char buf[64];
       std::snprintf(buf, sizeof buf, " (%.4g, target %s %g)", t.measured, t.relation.c_str(), t.bound);
@@ -783,8 +816,10 @@ bool report_targets(json& doc) {
   }
   doc["targets"] = targets;
   doc["all_targets_met"] = missed.empty();
-  if (g_text) std::printf("\n%s\n", missed.empty() ? "all targets met" : ("targets missed: " + missed).c_str());
-  else std::printf("%s\n", doc.dump(2).c_str());
+  if (g_text)
+    std::printf("\n%s\n", missed.empty() ? "all targets met" : ("targets missed: " + missed).c_str());
+  else
+    std::printf("%s\n", doc.dump(2).c_str());
   return missed.empty();
 }
 

@@ -10,9 +10,7 @@ std::string line_of(const toml::node& n) {
   const auto& src = n.source();
   return src.begin.line ? std::to_string(src.begin.line) : "?";
 }
-std::string dotted(std::string_view table, std::string_view key) {
-  return std::string(table) + "." + std::string(key);
-}
+std::string dotted(std::string_view table, std::string_view key) { return std::string(table) + "." + std::string(key); }
 }  // namespace
 
 ConfigReader ConfigReader::from_file(const std::string& path) {
@@ -75,7 +73,8 @@ void ConfigReader::set_resolved(std::string_view table, std::string_view key, st
 
 std::string ConfigReader::resolved_toml() const {
   std::ostringstream out;
-  out << toml::toml_formatter(resolved_, toml::toml_formatter::default_flags & ~toml::format_flags::allow_literal_strings);
+  out << toml::toml_formatter(resolved_,
+                              toml::toml_formatter::default_flags & ~toml::format_flags::allow_literal_strings);
   out << '\n';
   return out.str();
 }
@@ -87,14 +86,16 @@ double ConfigReader::number(std::string_view table, std::string_view key, double
   return v;
 }
 
-bool ConfigReader::optional_number(std::string_view table, std::string_view key, double min, double max,
-                                   double& out) {
+bool ConfigReader::optional_number(std::string_view table, std::string_view key, double min, double max, double& out) {
   const toml::node* n = find(table, key);
   if (!n) return false;
   double v;
-  if (const auto f = n->value_exact<double>()) v = *f;
-  else if (const auto i = n->value_exact<std::int64_t>()) v = static_cast<double>(*i);
-  else fail(table, key, "must be a number");
+  if (const auto f = n->value_exact<double>())
+    v = *f;
+  else if (const auto i = n->value_exact<std::int64_t>())
+    v = static_cast<double>(*i);
+  else
+    fail(table, key, "must be a number");
   if (!std::isfinite(v) || v < min || v > max) {
     std::ostringstream m;
     m << "must be between " << min << " and " << max << ", got " << v;
@@ -113,8 +114,8 @@ std::int64_t ConfigReader::integer(std::string_view table, std::string_view key,
     const auto i = n->value_exact<std::int64_t>();
     if (!i) fail(table, key, "must be a whole number");
     if (*i < min || *i > max)
-      fail(table, key, "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " +
-                           std::to_string(*i));
+      fail(table, key,
+           "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " + std::to_string(*i));
     v = *i;
   }
   resolved_table(table).insert_or_assign(key, v);
@@ -157,9 +158,12 @@ std::array<double, 3> ConfigReader::vector3(std::string_view table, std::string_
   std::array<double, 3> out{};
   for (std::size_t i = 0; i < 3; ++i) {
     const toml::node& e = *a->get(i);
-    if (const auto f = e.value_exact<double>()) out[i] = *f;
-    else if (const auto k = e.value_exact<std::int64_t>()) out[i] = static_cast<double>(*k);
-    else fail(table, key, "must be an array of three numbers");
+    if (const auto f = e.value_exact<double>())
+      out[i] = *f;
+    else if (const auto k = e.value_exact<std::int64_t>())
+      out[i] = static_cast<double>(*k);
+    else
+      fail(table, key, "must be an array of three numbers");
     if (!std::isfinite(out[i])) fail(table, key, "must hold finite numbers");
   }
   resolved_table(table).insert_or_assign(key, toml::array{out[0], out[1], out[2]});
@@ -206,8 +210,7 @@ void ConfigReader::finish() const {
   for (const auto& [tkey, tnode] : root_) {
     const std::string table(tkey.str());
     if (!tnode.is_table()) {
-      throw ConfigError(name_ + ":" + line_of(tnode) + ": " + table +
-                        ": unknown key (settings belong in a [table])");
+      throw ConfigError(name_ + ":" + line_of(tnode) + ": " + table + ": unknown key (settings belong in a [table])");
     }
     bool table_known = false;
     for (const auto& u : used_)

@@ -3,6 +3,7 @@
 // the keys nobody read. Errors name the file, line, key and reason.
 #pragma once
 
+#include <toml++/toml.h>
 #include <array>
 #include <optional>
 #include <set>
@@ -10,7 +11,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-#include <toml++/toml.h>
 
 namespace mwd::daemon {
 

@@ -74,7 +74,7 @@ void EventLoop::run() {
     for (int i = 0; i < n && running_; ++i) {
       const auto it = handlers_.find(events[static_cast<std::size_t>(i)].data.fd);
       if (it == handlers_.end()) continue;  // removed by an earlier handler in this batch
-      Handler h = it->second;  // a handler may remove itself
+      Handler h = it->second;               // a handler may remove itself
       h(events[static_cast<std::size_t>(i)].events);
     }
   }

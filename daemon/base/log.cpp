@@ -33,9 +33,7 @@ void emit_locked(Level level, std::string_view message) noexcept {
   if (static_cast<int>(level) > static_cast<int>(g_min)) return;
   char prefix[3] = {'<', static_cast<char>('0' + static_cast<int>(level)), '>'};
   char newline = '\n';
-  iovec parts[3] = {{prefix, sizeof prefix},
-                    {const_cast<char*>(message.data()), message.size()},
-                    {&newline, 1}};
+  iovec parts[3] = {{prefix, sizeof prefix}, {const_cast<char*>(message.data()), message.size()}, {&newline, 1}};
   ssize_t unused = ::writev(STDERR_FILENO, parts, 3);
   (void)unused;
 }

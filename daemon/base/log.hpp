@@ -38,8 +38,7 @@ void limited_format(Level level, std::string_view cause, MessageFormat format, c
                     double window_s) noexcept;
 
 template <typename Formatter>
-void limited_format(Level level, std::string_view cause, const Formatter& format, int burst,
-                    double window_s) noexcept {
+void limited_format(Level level, std::string_view cause, const Formatter& format, int burst, double window_s) noexcept {
   static_assert(std::is_nothrow_invocable_r_v<std::size_t, const Formatter&, char*, std::size_t>);
   limited_format(
       level, cause,

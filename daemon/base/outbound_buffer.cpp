@@ -44,8 +44,7 @@ SendOutcome OutboundBuffer::send_queued(int fd) noexcept {
       outcome.status = SendStatus::peer_gone;
       outcome.error = errno != 0 ? errno : EPIPE;  // as the failed send() left it
       return outcome;
-    case SendResult::done:
-      break;
+    case SendResult::done: break;
   }
   bytes_.clear();
   sent_ = 0;

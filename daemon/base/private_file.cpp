@@ -33,10 +33,8 @@ std::string read_private_file(const std::string& path, const std::string& what, 
       throw ConfigError(what + " " + path + ": " + text::errno_text(file.error_number));
     case SmallFileStatus::too_long:
       throw ConfigError(what + " " + path + ": longer than " + std::to_string(max_bytes) + " bytes");
-    case SmallFileStatus::no_memory:
-      throw std::bad_alloc();
-    default:
-      break;
+    case SmallFileStatus::no_memory: throw std::bad_alloc();
+    default: break;
   }
   std::string& text = file.bytes;
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();

@@ -52,8 +52,8 @@ SmallFile read_small_file(const std::string& path, const SmallFileOptions& optio
   int fd = -1;
   try {
     // With regular_only, O_NONBLOCK keeps open() of a FIFO from waiting for a writer.
-    fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | (options.no_follow ? O_NOFOLLOW : 0) |
-                                  (options.regular_only ? O_NONBLOCK : 0));
+    fd = ::open(path.c_str(),
+                O_RDONLY | O_CLOEXEC | (options.no_follow ? O_NOFOLLOW : 0) | (options.regular_only ? O_NONBLOCK : 0));
     if (fd < 0) {
       r.error_number = errno;
       r.status = r.error_number == ENOENT ? SmallFileStatus::missing : SmallFileStatus::cannot_open;

@@ -31,9 +31,9 @@ struct SmallFileOptions {
 
 struct SmallFile {
   SmallFileStatus status = SmallFileStatus::ok;
-  std::string bytes;   // everything read, when ok
+  std::string bytes;     // everything read, when ok
   int error_number = 0;  // errno of the failed open() or read()
-  unsigned mode = 0;   // st_mode of the opened file (0 if open() failed)
+  unsigned mode = 0;     // st_mode of the opened file (0 if open() failed)
   // When not ok: "cannot open PATH: REASON", "cannot read PATH: REASON",
   // "PATH: not a regular file", "PATH: longer than N bytes", ...
   std::string error;

@@ -13,21 +13,21 @@
 namespace mwd::daemon {
 
 struct Snapshot {
-  std::uint64_t seq = 0;        // frame sequence number
-  std::uint64_t frames = 0;     // frames processed so far (0: no frame yet)
-  std::int64_t mono_ns = 0;     // the frame's sample time, CLOCK_MONOTONIC
-  std::int64_t utc_ns = 0;      // the frame's sample time, UTC
-  bool valid = false;           // survey computed (not a rejected frame)
+  std::uint64_t seq = 0;     // frame sequence number
+  std::uint64_t frames = 0;  // frames processed so far (0: no frame yet)
+  std::int64_t mono_ns = 0;  // the frame's sample time, CLOCK_MONOTONIC
+  std::int64_t utc_ns = 0;   // the frame's sample time, UTC
+  bool valid = false;        // survey computed (not a rejected frame)
   bool azimuth_defined = false;
   double inclination_deg = 0.0;
-  double azimuth_raw_deg = 0.0;       // magnetic
+  double azimuth_raw_deg = 0.0;  // magnetic
   double azimuth_raw_true_deg = 0.0;
   double azimuth_raw_grid_deg = 0.0;
-  double azimuth_deg = 0.0;           // compensated, magnetic
+  double azimuth_deg = 0.0;  // compensated, magnetic
   double azimuth_true_deg = 0.0;
   double azimuth_grid_deg = 0.0;
   double toolface_deg = 0.0;
-  bool toolface_magnetic = false;     // toolface_deg is the magnetic toolface
+  bool toolface_magnetic = false;  // toolface_deg is the magnetic toolface
   double gravity_toolface_deg = 0.0;
   double magnetic_toolface_deg = 0.0;
   double total_gravity = 0.0;
@@ -41,14 +41,14 @@ struct Snapshot {
   int sectors = 0;
   // The vector model (azimuths of h - b) and the survey QC of this frame.
   bool has_vector = false;
-  double azimuth_vector_deg = 0.0;       // magnetic
+  double azimuth_vector_deg = 0.0;  // magnetic
   double azimuth_vector_true_deg = 0.0;
   double azimuth_vector_grid_deg = 0.0;
   bool qc_gravity_fail = false;
   bool qc_field_fail = false;
   bool qc_dip_fail = false;
-  std::uint64_t station_surveys = 0;     // station surveys taken since start
-  double still_s = 0.0;                  // how long the tool has been still (0: moving, or surveys off)
+  std::uint64_t station_surveys = 0;  // station surveys taken since start
+  double still_s = 0.0;               // how long the tool has been still (0: moving, or surveys off)
 };
 static_assert(std::is_trivially_copyable_v<Snapshot>);
 
@@ -77,7 +77,7 @@ class SnapshotCell {
  public:
   void publish(const Snapshot& s) noexcept {
     const std::uint32_t v = version_.load(std::memory_order_relaxed);  // the only writer
-    version_.store(v + 1, std::memory_order_relaxed);                   // odd: writing
+    version_.store(v + 1, std::memory_order_relaxed);                  // odd: writing
     std::uint64_t words[kWords] = {};
     std::memcpy(words, &s, sizeof s);
     for (std::size_t i = 0; i < kWords; ++i) words_[i].store(words[i], std::memory_order_release);

@@ -16,8 +16,8 @@ constexpr std::string_view kTable = "wellpath";
 constexpr double kMaxLength = kMaxWellpathLength;
 constexpr std::size_t kMaxWellpathFileBytes = 1 << 20;  // the file may be mwd-web's whole configuration
 constexpr std::array<std::string_view, 9> kKeys{
-    "tie_in_md",          "tie_in_tvd", "tie_in_north", "tie_in_east", "tie_in_inclination_deg", "tie_in_azimuth_deg",
-    "vs_azimuth_deg",     "units",      "north"};
+    "tie_in_md",          "tie_in_tvd",     "tie_in_north", "tie_in_east", "tie_in_inclination_deg",
+    "tie_in_azimuth_deg", "vs_azimuth_deg", "units",        "north"};
 
 std::string known_keys() {
   std::string s;

@@ -22,8 +22,7 @@ int inherited_plc_socket() noexcept {
   int found = -1;
   for (int i = 0; i < n; ++i) {
     const int fd = SD_LISTEN_FDS_START + i;
-    if (names && names[i] && std::strcmp(names[i], "plc") == 0 &&
-        sd_is_socket(fd, AF_UNSPEC, SOCK_STREAM, 1) > 0)
+    if (names && names[i] && std::strcmp(names[i], "plc") == 0 && sd_is_socket(fd, AF_UNSPEC, SOCK_STREAM, 1) > 0)
       found = fd;
   }
   if (names) {

@@ -10,7 +10,7 @@ namespace mwd::daemon::plc {
 
 struct ListenSocket {
   int fd = -1;
-  bool inherited = false;  // from systemd
+  bool inherited = false;   // from systemd
   std::string description;  // "127.0.0.1:1502" or "systemd socket 'plc'"
 };
 

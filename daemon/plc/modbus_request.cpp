@@ -19,7 +19,8 @@ ReadRequest check_request(std::span<const std::uint8_t> pdu) noexcept {
   }
   r.address = static_cast<std::uint16_t>(pdu[1] << 8 | pdu[2]);
   r.quantity = static_cast<std::uint16_t>(pdu[3] << 8 | pdu[4]);
-  if (r.quantity == 0 || r.quantity > kMaxReadQuantity) r.exception = ModbusException::illegal_data_value;
+  if (r.quantity == 0 || r.quantity > kMaxReadQuantity)
+    r.exception = ModbusException::illegal_data_value;
   else if (static_cast<std::uint32_t>(r.address) + r.quantity > reg::count)
     r.exception = ModbusException::illegal_data_address;
   return r;

@@ -81,6 +81,7 @@ Eviction choose_eviction(std::span<const ConnectionView> connections, const Peer
 // indices given), the oldest that never completed a request, else the one
 // idle longest. The peer's newest connection is the one it uses (a PLC that
 // lost power comes back on a new one while the old is half-open).
-Eviction choose_replacement(std::span<const ConnectionView> connections, std::span<const std::size_t> same_peer) noexcept;
+Eviction choose_replacement(std::span<const ConnectionView> connections,
+                            std::span<const std::size_t> same_peer) noexcept;
 
 }  // namespace mwd::daemon::plc

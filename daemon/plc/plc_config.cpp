@@ -20,11 +20,12 @@ void read_plc_config(ConfigReader& r, PlcConfig& out) {
   out.tcp.enabled = r.boolean(t, "enabled", out.tcp.enabled);
   out.tcp.bind = r.string(t, "bind", out.tcp.bind);
   if (!is_numeric_address(out.tcp.bind))
-    r.fail(t, "bind", "must be a numeric IPv4 or IPv6 address (e.g. \"127.0.0.1\", \"0.0.0.0\", \"::\"), got \"" +
-                          out.tcp.bind + "\"");
+    r.fail(t, "bind",
+           "must be a numeric IPv4 or IPv6 address (e.g. \"127.0.0.1\", \"0.0.0.0\", \"::\"), got \"" + out.tcp.bind +
+               "\"");
   out.tcp.port = static_cast<std::uint16_t>(r.integer(t, "port", out.tcp.port, 0, 65535));
-  out.tcp.max_clients = static_cast<std::size_t>(
-      r.integer(t, "max_clients", static_cast<std::int64_t>(out.tcp.max_clients), 1, 256));
+  out.tcp.max_clients =
+      static_cast<std::size_t>(r.integer(t, "max_clients", static_cast<std::int64_t>(out.tcp.max_clients), 1, 256));
   out.tcp.max_per_source = static_cast<std::size_t>(
       r.integer(t, "max_per_source", static_cast<std::int64_t>(out.tcp.max_per_source), 1, 256));
   if (out.tcp.max_per_source > out.tcp.max_clients)
@@ -49,9 +50,12 @@ void read_plc_config(ConfigReader& r, PlcConfig& out) {
   out.tcp.max_pending_reply_bytes = static_cast<std::size_t>(r.integer(
       t, "max_pending_reply_bytes", static_cast<std::int64_t>(out.tcp.max_pending_reply_bytes), 260, 1 << 20));
   const std::string order = r.string(t, "word_order", out.map.word_order == WordOrder::big ? "big" : "little");
-  if (order == "big") out.map.word_order = WordOrder::big;
-  else if (order == "little") out.map.word_order = WordOrder::little;
-  else r.fail(t, "word_order", "must be \"big\" (high word first, ABCD) or \"little\" (CDAB), got \"" + order + "\"");
+  if (order == "big")
+    out.map.word_order = WordOrder::big;
+  else if (order == "little")
+    out.map.word_order = WordOrder::little;
+  else
+    r.fail(t, "word_order", "must be \"big\" (high word first, ABCD) or \"little\" (CDAB), got \"" + order + "\"");
   out.map.data_valid_ms = r.integer(t, "data_valid_ms", out.map.data_valid_ms, 1, 600000);
 
   constexpr std::string_view s = "plc_rtu";
@@ -62,10 +66,14 @@ void read_plc_config(ConfigReader& r, PlcConfig& out) {
     r.fail(s, "device", "must be an absolute path (e.g. /dev/ttyUSB0), got \"" + out.rtu.device + "\"");
   out.rtu.baud = static_cast<int>(r.integer(s, "baud", out.rtu.baud, 1200, 921600));
   const std::string parity = r.string(s, "parity", std::string(1, out.rtu.parity));
-  if (parity == "N" || parity == "none") out.rtu.parity = 'N';
-  else if (parity == "E" || parity == "even") out.rtu.parity = 'E';
-  else if (parity == "O" || parity == "odd") out.rtu.parity = 'O';
-  else r.fail(s, "parity", "must be \"N\", \"E\" or \"O\" (none, even, odd), got \"" + parity + "\"");
+  if (parity == "N" || parity == "none")
+    out.rtu.parity = 'N';
+  else if (parity == "E" || parity == "even")
+    out.rtu.parity = 'E';
+  else if (parity == "O" || parity == "odd")
+    out.rtu.parity = 'O';
+  else
+    r.fail(s, "parity", "must be \"N\", \"E\" or \"O\" (none, even, odd), got \"" + parity + "\"");
   out.rtu.data_bits = static_cast<int>(r.integer(s, "data_bits", out.rtu.data_bits, 7, 8));
   out.rtu.stop_bits = static_cast<int>(r.integer(s, "stop_bits", out.rtu.stop_bits, 1, 2));
   out.rtu.slave_id = static_cast<int>(r.integer(s, "slave_id", out.rtu.slave_id, 1, 247));

@@ -28,15 +28,15 @@ struct PlcMapConfig {
 struct PlcTcpConfig {
   bool enabled = true;
   std::string bind = "127.0.0.1";
-  std::uint16_t port = 1502;  // 0: any free port (tests)
-  std::size_t max_clients = 16;       // when all are taken, a new connection evicts one (peer_policy.hpp)
-  std::size_t max_per_source = 2;     // connections from one address; a further one replaces its oldest
+  std::uint16_t port = 1502;             // 0: any free port (tests)
+  std::size_t max_clients = 16;          // when all are taken, a new connection evicts one (peer_policy.hpp)
+  std::size_t max_per_source = 2;        // connections from one address; a further one replaces its oldest
   double first_request_timeout_s = 5.0;  // no complete request this long after connecting: closed
-  double request_timeout_s = 2.0;     // a request begun and not complete this long after its first byte: closed
-  double idle_timeout_s = 60.0;       // no request for this long after the last one: closed
+  double request_timeout_s = 2.0;        // a request begun and not complete this long after its first byte: closed
+  double idle_timeout_s = 60.0;          // no request for this long after the last one: closed
   std::size_t max_pending_reply_bytes = 4096;  // replies the PLC has not read: beyond this, disconnected
-  std::vector<AddressRange> allow;    // empty: any address; else only these (at accept)
-  std::vector<std::string> allow_text;  // as written, for the start-up line
+  std::vector<AddressRange> allow;             // empty: any address; else only these (at accept)
+  std::vector<std::string> allow_text;         // as written, for the start-up line
 };
 
 struct PlcRtuConfig {

@@ -29,8 +29,7 @@ std::int64_t rtu_silence_ns(const PlcRtuConfig& c) noexcept {
   return std::max<std::int64_t>(static_cast<std::int64_t>(t35), 5'000'000);
 }
 
-PlcRtuSlave::PlcRtuSlave(EventLoop& loop, const PlcRtuConfig& config, const ImageSource& image,
-                         PlcCounters& counters)
+PlcRtuSlave::PlcRtuSlave(EventLoop& loop, const PlcRtuConfig& config, const ImageSource& image, PlcCounters& counters)
     : loop_(loop),
       config_(config),
       image_(image),
@@ -124,8 +123,7 @@ void PlcRtuSlave::on_readable(std::uint32_t events) noexcept {
     in = in.subspan(r.consumed);
     if (r.event == RtuEvent::frame) {
       if (framer_.frame_is_request()) answer(framer_.frame());  // a reply is another slave's (or our echo)
-    }
-    else if (r.event == RtuEvent::bad_crc && framer_.frame()[0] == config_.slave_id) {
+    } else if (r.event == RtuEvent::bad_crc && framer_.frame()[0] == config_.slave_id) {
       ++counters_.rtu_crc_errors;
       log::limited(log::Level::warning, "plc-rtu-crc", "plc_rtu: request with a bad CRC ignored");
     }

@@ -82,10 +82,11 @@ void PlcServer::retry() noexcept {
 void PlcServer::describe() {
   std::string what = tcp_what_;
   if (!rtu_what_.empty()) what += (what.empty() ? "" : ", ") + rtu_what_;
-  if (config_.tcp.enabled && !tcp_) what += std::string(what.empty() ? "" : ", ") + "TCP waiting for " +
-                                            config_.tcp.bind + ":" + std::to_string(config_.tcp.port);
-  if (config_.rtu.enabled && !rtu_) what += std::string(what.empty() ? "" : ", ") + "RTU waiting for " +
-                                            config_.rtu.device;
+  if (config_.tcp.enabled && !tcp_)
+    what += std::string(what.empty() ? "" : ", ") + "TCP waiting for " + config_.tcp.bind + ":" +
+            std::to_string(config_.tcp.port);
+  if (config_.rtu.enabled && !rtu_)
+    what += std::string(what.empty() ? "" : ", ") + "RTU waiting for " + config_.rtu.device;
   description_ = what.empty() ? "off" : what;
 }
 

@@ -9,8 +9,8 @@
 namespace mwd::daemon::plc {
 
 struct PlcSources {
-  std::function<Snapshot()> snapshot;      // one consistent copy (SnapshotCell::read)
-  std::function<bool()> link_up;           // the tool link is up
+  std::function<Snapshot()> snapshot;         // one consistent copy (SnapshotCell::read)
+  std::function<bool()> link_up;              // the tool link is up
   std::function<std::int64_t()> now_mono_ns;  // CLOCK_MONOTONIC, as Snapshot::mono_ns
 };
 

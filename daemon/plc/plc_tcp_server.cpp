@@ -22,8 +22,7 @@ constexpr int kClientSendBuffer = 16384;  // small, so a PLC that stops reading 
 constexpr std::size_t kReadChunk = 2048;  // per readiness event: one busy PLC cannot starve the loop
 }  // namespace
 
-PlcTcpServer::PlcTcpServer(EventLoop& loop, const PlcTcpConfig& config, const ImageSource& image,
-                           PlcCounters& counters)
+PlcTcpServer::PlcTcpServer(EventLoop& loop, const PlcTcpConfig& config, const ImageSource& image, PlcCounters& counters)
     : loop_(loop), config_(config), image_(image), counters_(counters), allow_(config.allow) {}
 
 PlcTcpServer::~PlcTcpServer() { close(); }
@@ -114,8 +113,8 @@ bool PlcTcpServer::admit(const PeerAddress& peer) noexcept {
     const auto describe = [&](const Eviction& e) {
       const ConnectionView& v = views[e.index];
       return e.reason == EvictReason::never_requested
-                 ? "it had sent no complete request in " +
-                       std::to_string((now_ns() - v.connected_ns) / 1'000'000) + " ms"
+                 ? "it had sent no complete request in " + std::to_string((now_ns() - v.connected_ns) / 1'000'000) +
+                       " ms"
                  : "idle for " + std::to_string((now_ns() - v.last_request_ns) / 1'000'000) + " ms";
     };
     if (same.size() >= config_.max_per_source) {
@@ -130,8 +129,8 @@ bool PlcTcpServer::admit(const PeerAddress& peer) noexcept {
       ++counters_.evicted;
       log::limited(log::Level::warning, "plc-evicted",
                    "PLC connection from " + to_string(views[e.index].peer) + " evicted for one from " +
-                       to_string(peer) + " (" + describe(e) + "; plc.max_clients = " +
-                       std::to_string(config_.max_clients) + " reached)");
+                       to_string(peer) + " (" + describe(e) +
+                       "; plc.max_clients = " + std::to_string(config_.max_clients) + " reached)");
       drop(fds[e.index]);
     }
     return true;
@@ -169,8 +168,10 @@ void PlcTcpServer::close_expired() noexcept {
       deadline = false;
     }
     if (!why) continue;
-    if (deadline) ++counters_.deadline_closed;
-    else ++counters_.idle_closed;
+    if (deadline)
+      ++counters_.deadline_closed;
+    else
+      ++counters_.idle_closed;
     log::limited(log::Level::info, deadline ? "plc-deadline" : "plc-idle",
                  "PLC connection from " + to_string(c.peer) + " closed: " + why);
     drop(fd);
@@ -212,17 +213,14 @@ bool PlcTcpServer::serve_frames(Client& c, const std::uint8_t* data, std::size_t
     if (exception) ++counters_.exceptions;
     c.last_request_ns = now;
     switch (c.out.enqueue({reinterpret_cast<const char*>(reply), 6 + len})) {
-      case EnqueueStatus::queued:
-        break;
+      case EnqueueStatus::queued: break;
       case EnqueueStatus::over_limit:
         ++counters_.slow_readers_dropped;
         log::limited(log::Level::warning, "plc-slow-reader",
                      "PLC disconnected: it does not read its replies (plc.max_pending_reply_bytes)");
         drop(c.fd);
         return false;
-      case EnqueueStatus::no_memory:
-        drop(c.fd);
-        return false;
+      case EnqueueStatus::no_memory: drop(c.fd); return false;
     }
   }
   return true;
@@ -234,8 +232,7 @@ bool PlcTcpServer::write_some(Client& c) noexcept {
     drop(c.fd);
     return false;
   }
-  if (sent.interest_changed)
-    loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP | (c.out.wants_writable() ? EPOLLOUT : 0u));
+  if (sent.interest_changed) loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP | (c.out.wants_writable() ? EPOLLOUT : 0u));
   return true;
 }
 

@@ -47,15 +47,15 @@ class PlcTcpServer {
     MbapFramer framer;
     OutboundBuffer out;  // replies the PLC has not read yet
     std::int64_t connected_ns = 0;
-    std::int64_t last_request_ns = 0;     // 0: no complete request yet
-    std::int64_t request_start_ns = 0;    // first byte of the partial request in the framer
+    std::int64_t last_request_ns = 0;   // 0: no complete request yet
+    std::int64_t request_start_ns = 0;  // first byte of the partial request in the framer
   };
   void accept_clients() noexcept;
   // Makes room for a new connection from `peer`: false if it is to be refused.
   bool admit(const PeerAddress& peer) noexcept;
   void on_client(int fd, std::uint32_t events) noexcept;
   bool serve_frames(Client& c, const std::uint8_t* data, std::size_t n) noexcept;  // false: dropped
-  bool write_some(Client& c) noexcept;  // false: dropped
+  bool write_some(Client& c) noexcept;                                             // false: dropped
   void drop(int fd) noexcept;
   void close_expired() noexcept;  // deadlines and the idle timeout
   std::int64_t now_ns() const noexcept;

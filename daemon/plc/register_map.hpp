@@ -7,9 +7,9 @@
 #include <array>
 #include <cstdint>
 
+#include "daemon/base/snapshot.hpp"
 #include "daemon/plc/plc_config.hpp"
 #include "daemon/plc/plc_counters.hpp"
-#include "daemon/base/snapshot.hpp"
 
 namespace mwd::daemon::plc {
 
@@ -24,7 +24,7 @@ inline constexpr std::uint16_t sweep_coverage_pct = 5;
 inline constexpr std::uint16_t sectors_filled = 6;
 inline constexpr std::uint16_t sectors = 7;
 // Scaled integers.
-inline constexpr std::uint16_t inclination = 10;  // uint16, deg x100
+inline constexpr std::uint16_t inclination = 10;      // uint16, deg x100
 inline constexpr std::uint16_t azimuth_raw_mag = 11;  // uint16, deg x100, 0..35999
 inline constexpr std::uint16_t azimuth_raw_true = 12;
 inline constexpr std::uint16_t azimuth_raw_grid = 13;
@@ -35,15 +35,15 @@ inline constexpr std::uint16_t toolface = 17;
 inline constexpr std::uint16_t toolface_kind = 18;  // 0 gravity, 1 magnetic
 inline constexpr std::uint16_t gravity_toolface = 19;
 inline constexpr std::uint16_t magnetic_toolface = 20;
-inline constexpr std::uint16_t total_gravity = 21;  // uint16, g x10000
-inline constexpr std::uint16_t total_field = 22;    // uint16, nT / 10
-inline constexpr std::uint16_t dip = 23;            // int16, deg x100
-inline constexpr std::uint16_t fit_residual_rms = 24;  // uint16, deg x1000
-inline constexpr std::uint16_t correction = 25;     // int16, deg x100 (compensated - raw)
+inline constexpr std::uint16_t total_gravity = 21;       // uint16, g x10000
+inline constexpr std::uint16_t total_field = 22;         // uint16, nT / 10
+inline constexpr std::uint16_t dip = 23;                 // int16, deg x100
+inline constexpr std::uint16_t fit_residual_rms = 24;    // uint16, deg x1000
+inline constexpr std::uint16_t correction = 25;          // int16, deg x100 (compensated - raw)
 inline constexpr std::uint16_t azimuth_vector_mag = 26;  // uint16, deg x100: vector model (h - b)
 inline constexpr std::uint16_t azimuth_vector_true = 27;
 inline constexpr std::uint16_t azimuth_vector_grid = 28;
-inline constexpr std::uint16_t station_surveys = 29;     // station surveys taken, mod 65536
+inline constexpr std::uint16_t station_surveys = 29;  // station surveys taken, mod 65536
 // Server diagnostics (uint16, mod 65536).
 inline constexpr std::uint16_t diag_clients = 30;
 inline constexpr std::uint16_t diag_refused = 31;
@@ -52,9 +52,9 @@ inline constexpr std::uint16_t diag_idle_closed = 33;
 inline constexpr std::uint16_t diag_bad_frames = 34;
 inline constexpr std::uint16_t diag_exceptions = 35;
 inline constexpr std::uint16_t diag_rtu_crc_errors = 36;
-inline constexpr std::uint16_t diag_evicted = 37;         // max_clients reached: a connection made room
+inline constexpr std::uint16_t diag_evicted = 37;          // max_clients reached: a connection made room
 inline constexpr std::uint16_t diag_deadline_closed = 38;  // first_request_timeout_s / request_timeout_s
-inline constexpr std::uint16_t diag_replaced = 39;        // max_per_source reached: the address's oldest closed
+inline constexpr std::uint16_t diag_replaced = 39;         // max_per_source reached: the address's oldest closed
 // float32 copies, two registers each, in the configured word order.
 inline constexpr std::uint16_t f_inclination = 100;
 inline constexpr std::uint16_t f_azimuth_raw_mag = 102;
@@ -89,8 +89,8 @@ inline constexpr std::uint16_t fit_stale = 1u << 2;
 inline constexpr std::uint16_t link_up = 1u << 3;
 inline constexpr std::uint16_t azimuth_undefined = 1u << 4;
 inline constexpr std::uint16_t toolface_magnetic = 1u << 5;
-inline constexpr std::uint16_t frame_received = 1u << 6;  // at least one frame since start
-inline constexpr std::uint16_t frame_rejected = 1u << 7;  // the latest frame was rejected
+inline constexpr std::uint16_t frame_received = 1u << 6;   // at least one frame since start
+inline constexpr std::uint16_t frame_rejected = 1u << 7;   // the latest frame was rejected
 inline constexpr std::uint16_t qc_gravity_fail = 1u << 8;  // |g| off 1 g by more than the QC limit
 inline constexpr std::uint16_t qc_field_fail = 1u << 9;    // |B| off the reference field
 inline constexpr std::uint16_t qc_dip_fail = 1u << 10;     // dip off the reference dip
@@ -98,8 +98,8 @@ inline constexpr std::uint16_t vector_model = 1u << 11;    // a vector model is 
 inline constexpr std::uint16_t replay = 1u << 12;          // the data is a replayed recording, not live
 }  // namespace status_bit
 
-inline constexpr std::uint16_t kSentinelU16 = 0xFFFF;  // unsigned value unavailable
-inline constexpr std::uint16_t kSentinelS16 = 0x8000;  // signed value unavailable (-32768)
+inline constexpr std::uint16_t kSentinelU16 = 0xFFFF;      // unsigned value unavailable
+inline constexpr std::uint16_t kSentinelS16 = 0x8000;      // signed value unavailable (-32768)
 inline constexpr std::uint32_t kSentinelF32 = 0x7FC00000;  // float unavailable (quiet NaN)
 
 using RegisterImage = std::array<std::uint16_t, reg::count>;
@@ -114,7 +114,7 @@ struct ImageInputs {
 void build_register_image(const ImageInputs& in, const PlcMapConfig& config, RegisterImage& out) noexcept;
 
 // Scalings, exposed for the tests and the documentation's examples.
-std::uint16_t angle_x100(double deg) noexcept;        // wrapped into 0..35999; NaN: sentinel
+std::uint16_t angle_x100(double deg) noexcept;                   // wrapped into 0..35999; NaN: sentinel
 std::uint16_t unsigned_scaled(double v, double scale) noexcept;  // clamped 0..65534; NaN: sentinel
 std::uint16_t signed_scaled(double v, double scale) noexcept;    // clamped -32767..32767; NaN: sentinel
 

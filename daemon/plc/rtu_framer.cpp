@@ -8,12 +8,22 @@ namespace mwd::daemon::plc {
 int rtu_request_length(std::span<const std::uint8_t> h) noexcept {
   if (h.size() < 2) return 0;
   switch (h[1]) {
-    case 0x01: case 0x02: case 0x03: case 0x04: case 0x05: case 0x06: return 8;
-    case 0x07: case 0x0B: case 0x0C: case 0x11: return 4;
+    case 0x01:
+    case 0x02:
+    case 0x03:
+    case 0x04:
+    case 0x05:
+    case 0x06: return 8;
+    case 0x07:
+    case 0x0B:
+    case 0x0C:
+    case 0x11: return 4;
     case 0x16: return 10;
-    case 0x0F: case 0x10: return h.size() < 7 ? 0 : 9 + h[6];
+    case 0x0F:
+    case 0x10: return h.size() < 7 ? 0 : 9 + h[6];
     case 0x17: return h.size() < 11 ? 0 : 13 + h[10];
-    case 0x14: case 0x15: return h.size() < 3 ? 0 : 5 + h[2];
+    case 0x14:
+    case 0x15: return h.size() < 3 ? 0 : 5 + h[2];
     default: return -1;
   }
 }
@@ -22,9 +32,20 @@ int rtu_reply_length(std::span<const std::uint8_t> h) noexcept {
   if (h.size() < 2) return 0;
   if (h[1] & 0x80) return 5;  // exception: address, function | 0x80, code, CRC
   switch (h[1]) {
-    case 0x01: case 0x02: case 0x03: case 0x04: case 0x0C: case 0x11: case 0x14: case 0x15: case 0x17:
-      return h.size() < 3 ? 0 : 5 + h[2];  // address, function, byte count, data, CRC
-    case 0x05: case 0x06: case 0x0B: case 0x0F: case 0x10: return 8;
+    case 0x01:
+    case 0x02:
+    case 0x03:
+    case 0x04:
+    case 0x0C:
+    case 0x11:
+    case 0x14:
+    case 0x15:
+    case 0x17: return h.size() < 3 ? 0 : 5 + h[2];  // address, function, byte count, data, CRC
+    case 0x05:
+    case 0x06:
+    case 0x0B:
+    case 0x0F:
+    case 0x10: return 8;
     case 0x07: return 5;
     case 0x16: return 10;
     default: return -1;
@@ -78,8 +99,7 @@ void RtuFramer::settle() noexcept {
       aligned_ = false;
       break;
     case RtuEvent::too_long:
-    case RtuEvent::none:
-      break;
+    case RtuEvent::none: break;
   }
   pending_ = RtuEvent::none;
   frame_off_ = frame_len_ = 0;

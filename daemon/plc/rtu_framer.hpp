@@ -36,10 +36,10 @@ int rtu_request_length(std::span<const std::uint8_t> head) noexcept;
 int rtu_reply_length(std::span<const std::uint8_t> head) noexcept;
 
 enum class RtuEvent {
-  none,       // need more
-  frame,      // frame() is a complete ADU with a good CRC (see frame_is_request())
-  bad_crc,    // frame() is the candidate that failed its CRC under every reading; resynchronising
-  too_long,   // no frame within 256 bytes of an aligned start; resynchronising
+  none,      // need more
+  frame,     // frame() is a complete ADU with a good CRC (see frame_is_request())
+  bad_crc,   // frame() is the candidate that failed its CRC under every reading; resynchronising
+  too_long,  // no frame within 256 bytes of an aligned start; resynchronising
 };
 
 class RtuFramer {
@@ -77,7 +77,7 @@ class RtuFramer {
   std::size_t frame_off_ = 0, frame_len_ = 0;
   bool frame_request_ = false;
   RtuEvent pending_ = RtuEvent::none;  // the last event, applied at the next push
-  bool aligned_ = true;  // buf_[0] starts right after a silence or a frame
+  bool aligned_ = true;                // buf_[0] starts right after a silence or a frame
   std::int64_t last_byte_ns_ = 0;
   std::int64_t silence_ns_;
   std::uint64_t discarded_ = 0;

@@ -30,9 +30,12 @@ void read_wits_config(ConfigReader& r, WitsConfig& c) {
   c.interval_s = r.number("wits", "interval_s", c.interval_s, 0.1, 3600.0);
   c.max_clients = static_cast<std::size_t>(r.integer("wits", "max_clients", 4, 1, 64));
   const std::string north = r.string("wits", "north", "true");
-  if (north == "true") c.record.north = WitsNorth::true_north;
-  else if (north == "grid") c.record.north = WitsNorth::grid_north;
-  else r.fail("wits", "north", "must be \"true\" or \"grid\"");
+  if (north == "true")
+    c.record.north = WitsNorth::true_north;
+  else if (north == "grid")
+    c.record.north = WitsNorth::grid_north;
+  else
+    r.fail("wits", "north", "must be \"true\" or \"grid\"");
   c.record.decimals = static_cast<int>(r.integer("wits", "decimals", c.record.decimals, 0, 4));
   in_addr a{};
   if (::inet_pton(AF_INET, c.bind.c_str(), &a) != 1) r.fail("wits", "bind", "must be an IPv4 address");
@@ -63,7 +66,8 @@ speed_t speed_of(int baud) {
 void WitsOutput::open_serial() {
   serial_fd_ = ::open(config_.serial_device.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (serial_fd_ < 0)
-    throw std::runtime_error("wits.serial_device: cannot open " + config_.serial_device + ": " + text::errno_text(errno));
+    throw std::runtime_error("wits.serial_device: cannot open " + config_.serial_device + ": " +
+                             text::errno_text(errno));
   termios t{};
   if (::tcgetattr(serial_fd_, &t) == 0) {
     ::cfmakeraw(&t);

@@ -21,8 +21,8 @@ class ConfigReader;
 struct WitsConfig {
   bool enabled = false;
   std::string bind = "127.0.0.1";
-  int port = 0;                  // 0: no TCP output
-  std::string serial_device;     // "": no serial output
+  int port = 0;               // 0: no TCP output
+  std::string serial_device;  // "": no serial output
   int baud = 9600;
   double interval_s = 1.0;
   std::size_t max_clients = 4;

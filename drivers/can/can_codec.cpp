@@ -35,13 +35,9 @@ CanFrame frame(std::uint32_t id, std::uint8_t len) noexcept {
   return f;
 }
 
-bool is_nmt_state(std::uint8_t b) noexcept {
-  return b == 0x00 || b == 0x04 || b == 0x05 || b == 0x7F;
-}
+bool is_nmt_state(std::uint8_t b) noexcept { return b == 0x00 || b == 0x04 || b == 0x05 || b == 0x7F; }
 
-bool is_nmt_command(std::uint8_t b) noexcept {
-  return b == 0x01 || b == 0x02 || b == 0x80 || b == 0x81 || b == 0x82;
-}
+bool is_nmt_command(std::uint8_t b) noexcept { return b == 0x01 || b == 0x02 || b == 0x80 || b == 0x81 || b == 0x82; }
 
 DecodedMessage with(DecodeStatus s, MessageKind k) noexcept {
   DecodedMessage m;
@@ -90,19 +86,31 @@ const char* to_string(DecodeStatus s) noexcept {
 }
 
 CanCodec::CanCodec(const CanLinkConfig& c) noexcept
-    : sync_id_(c.sync_id), nmt_id_(c.nmt_id), tpdo1_id_(c.tpdo1()), tpdo2_id_(c.tpdo2()),
-      heartbeat_id_(c.heartbeat()), emcy_id_(c.emcy()), node_(static_cast<std::uint8_t>(c.node_id)),
-      fd_(c.fd), g_scale_(c.g_scale), h_scale_(c.h_scale) {}
+    : sync_id_(c.sync_id),
+      nmt_id_(c.nmt_id),
+      tpdo1_id_(c.tpdo1()),
+      tpdo2_id_(c.tpdo2()),
+      heartbeat_id_(c.heartbeat()),
+      emcy_id_(c.emcy()),
+      node_(static_cast<std::uint8_t>(c.node_id)),
+      fd_(c.fd),
+      g_scale_(c.g_scale),
+      h_scale_(c.h_scale) {}
 
 DecodedMessage CanCodec::decode_from_tool(const CanFrame& f) const noexcept {
   if (f.extended) return with(DecodeStatus::extended_id, MessageKind::unknown);
   if (f.len > f.data.size()) return with(DecodeStatus::wrong_length, MessageKind::unknown);
   MessageKind kind = MessageKind::unknown;
-  if (f.id == tpdo1_id_) kind = fd_ ? MessageKind::full_sample : MessageKind::gravity_half;
-  else if (f.id == tpdo2_id_ && !fd_) kind = MessageKind::field_half;
-  else if (f.id == heartbeat_id_) kind = MessageKind::heartbeat;
-  else if (f.id == emcy_id_) kind = MessageKind::emcy;
-  else return with(DecodeStatus::unknown_id, MessageKind::unknown);
+  if (f.id == tpdo1_id_)
+    kind = fd_ ? MessageKind::full_sample : MessageKind::gravity_half;
+  else if (f.id == tpdo2_id_ && !fd_)
+    kind = MessageKind::field_half;
+  else if (f.id == heartbeat_id_)
+    kind = MessageKind::heartbeat;
+  else if (f.id == emcy_id_)
+    kind = MessageKind::emcy;
+  else
+    return with(DecodeStatus::unknown_id, MessageKind::unknown);
   if (f.remote) return with(DecodeStatus::remote_frame, kind);
 
   DecodedMessage m = with(DecodeStatus::ok, kind);
@@ -111,8 +119,10 @@ DecodedMessage CanCodec::decode_from_tool(const CanFrame& f) const noexcept {
     case MessageKind::field_half:
       if (f.fd) return with(DecodeStatus::wrong_format, kind);
       if (f.len != kTpduLength) return with(DecodeStatus::wrong_length, kind);
-      if (kind == MessageKind::gravity_half) m.g = triple(f, 0, g_scale_);
-      else m.h = triple(f, 0, h_scale_);
+      if (kind == MessageKind::gravity_half)
+        m.g = triple(f, 0, g_scale_);
+      else
+        m.h = triple(f, 0, h_scale_);
       m.counter = f.data[6];
       return m;
     case MessageKind::full_sample:
@@ -133,8 +143,7 @@ DecodedMessage CanCodec::decode_from_tool(const CanFrame& f) const noexcept {
       m.emcy_code = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
       m.emcy_register = f.data[2];
       return m;
-    default:
-      return with(DecodeStatus::unknown_id, MessageKind::unknown);
+    default: return with(DecodeStatus::unknown_id, MessageKind::unknown);
   }
 }
 
@@ -142,9 +151,12 @@ DecodedMessage CanCodec::decode_from_master(const CanFrame& f) const noexcept {
   if (f.extended) return with(DecodeStatus::extended_id, MessageKind::unknown);
   if (f.len > f.data.size()) return with(DecodeStatus::wrong_length, MessageKind::unknown);
   MessageKind kind = MessageKind::unknown;
-  if (f.id == sync_id_) kind = MessageKind::sync;
-  else if (f.id == nmt_id_) kind = MessageKind::nmt;
-  else return with(DecodeStatus::unknown_id, kind);
+  if (f.id == sync_id_)
+    kind = MessageKind::sync;
+  else if (f.id == nmt_id_)
+    kind = MessageKind::nmt;
+  else
+    return with(DecodeStatus::unknown_id, kind);
   if (f.remote) return with(DecodeStatus::remote_frame, kind);
   DecodedMessage m = with(DecodeStatus::ok, kind);
   if (kind == MessageKind::sync) {

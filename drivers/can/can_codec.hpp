@@ -30,7 +30,7 @@ enum class NmtCommand : std::uint8_t {
   reset_communication = 0x82,
 };
 
-constexpr std::uint8_t kTpduLength = 7;     // three int16 LE + 8-bit counter
+constexpr std::uint8_t kTpduLength = 7;       // three int16 LE + 8-bit counter
 constexpr std::uint8_t kFdSampleLength = 16;  // six int16 LE + counter + 3 reserved (FD length 16)
 
 enum class MessageKind : std::uint8_t { gravity_half, field_half, full_sample, heartbeat, emcy, sync, nmt, unknown };
@@ -38,12 +38,12 @@ const char* to_string(MessageKind k) noexcept;
 
 enum class DecodeStatus : std::uint8_t {
   ok,
-  unknown_id,     // not an identifier this link uses
-  wrong_length,   // right identifier, wrong payload length
-  remote_frame,   // RTR frames carry no data
-  extended_id,    // 29-bit identifier; the link uses 11-bit ones
-  bad_value,      // e.g. a heartbeat state byte that is no NMT state
-  wrong_format,   // classic frame where FD is configured, or the reverse
+  unknown_id,    // not an identifier this link uses
+  wrong_length,  // right identifier, wrong payload length
+  remote_frame,  // RTR frames carry no data
+  extended_id,   // 29-bit identifier; the link uses 11-bit ones
+  bad_value,     // e.g. a heartbeat state byte that is no NMT state
+  wrong_format,  // classic frame where FD is configured, or the reverse
 };
 const char* to_string(DecodeStatus s) noexcept;
 
@@ -53,9 +53,9 @@ struct DecodedMessage {
   std::array<std::int16_t, 3> g{};  // gravity_half / full_sample (scaled)
   std::array<std::int16_t, 3> h{};  // field_half / full_sample (scaled)
   std::uint8_t counter = 0;
-  NmtState nmt_state = NmtState::boot_up;  // heartbeat
-  std::uint16_t emcy_code = 0;             // emcy
-  std::uint8_t emcy_register = 0;          // emcy
+  NmtState nmt_state = NmtState::boot_up;      // heartbeat
+  std::uint16_t emcy_code = 0;                 // emcy
+  std::uint8_t emcy_register = 0;              // emcy
   NmtCommand nmt_command = NmtCommand::start;  // nmt (the tool's side)
   std::uint8_t nmt_node = 0;                   // nmt: 0 = all nodes
 };

@@ -43,8 +43,9 @@ void CanLinkConfig::validate() const {
   // The receive identifiers must differ from each other and from what we send,
   // or one message would be decoded as another.
   const std::pair<const char*, std::uint32_t> ids[] = {
-      {"can.sync_id", sync_id},       {"can.nmt_id", nmt_id},         {"can.tpdo1_id", tpdo1()},
-      {"can.tpdo2_id", fd ? 0xFFFFFFFFu : tpdo2()}, {"can.heartbeat_id", heartbeat()}, {"can.emcy_id", emcy()}};
+      {"can.sync_id", sync_id},          {"can.nmt_id", nmt_id},
+      {"can.tpdo1_id", tpdo1()},         {"can.tpdo2_id", fd ? 0xFFFFFFFFu : tpdo2()},
+      {"can.heartbeat_id", heartbeat()}, {"can.emcy_id", emcy()}};
   for (std::size_t i = 0; i < std::size(ids); ++i)
     for (std::size_t j = i + 1; j < std::size(ids); ++j)
       if (ids[i].second == ids[j].second && ids[i].second != 0xFFFFFFFFu)

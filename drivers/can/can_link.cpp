@@ -124,8 +124,10 @@ void SocketCanLink::send(const CanFrame& f, std::int64_t now) noexcept {
   const IoStatus s = socket_.send(f, kTxRetryBudgetMs, tx_);
   counters_.tx_retries += tx_.retries - retries_before;
   counters_.tx_errors += tx_.errors - errors_before;
-  if (s == IoStatus::down) go_down(now);
-  else if (s != IoStatus::ok) set_error(socket_.last_error());
+  if (s == IoStatus::down)
+    go_down(now);
+  else if (s != IoStatus::ok)
+    set_error(socket_.last_error());
 }
 
 void SocketCanLink::handle_error_frame(const ReceivedFrame& rx) noexcept {
@@ -142,7 +144,8 @@ void SocketCanLink::handle_error_frame(const ReceivedFrame& rx) noexcept {
 void SocketCanLink::handle(const ReceivedFrame& rx, std::span<RawFrame> out, std::size_t& n,
                            std::int64_t now) noexcept {
   if (rx.has_drop_count) {
-    counters_.kernel_drops += static_cast<std::uint32_t>(rx.kernel_drops - last_drop_total_);  // wraps as the kernel's does
+    counters_.kernel_drops +=
+        static_cast<std::uint32_t>(rx.kernel_drops - last_drop_total_);  // wraps as the kernel's does
     last_drop_total_ = rx.kernel_drops;
   }
   if (rx.is_error) {
@@ -166,8 +169,7 @@ void SocketCanLink::handle(const ReceivedFrame& rx, std::span<RawFrame> out, std
       ++counters_.heartbeats;
       last_heartbeat_ns_ = now;
       tool_state_ = m.nmt_state;
-      if (config_.send_nmt_start &&
-          (m.nmt_state == NmtState::boot_up || m.nmt_state == NmtState::pre_operational))
+      if (config_.send_nmt_start && (m.nmt_state == NmtState::boot_up || m.nmt_state == NmtState::pre_operational))
         send(codec_.nmt(NmtCommand::start, codec_.node()), now);
       return;
     case MessageKind::emcy:
@@ -205,17 +207,18 @@ void SocketCanLink::handle(const ReceivedFrame& rx, std::span<RawFrame> out, std
       any_frame_ = true;
       return;
     }
-    default:
-      ++counters_.bad_frames;
-      return;
+    default: ++counters_.bad_frames; return;
   }
 }
 
 void SocketCanLink::update_state(std::int64_t now) noexcept {
   LinkState next;
-  if (!opened_) next = LinkState::closed;
-  else if (!socket_.is_open() || bus_off_) next = LinkState::down;
-  else if (now - last_heartbeat_ns_ > heartbeat_timeout_ns_) next = LinkState::tool_offline;
+  if (!opened_)
+    next = LinkState::closed;
+  else if (!socket_.is_open() || bus_off_)
+    next = LinkState::down;
+  else if (now - last_heartbeat_ns_ > heartbeat_timeout_ns_)
+    next = LinkState::tool_offline;
   else {
     // Up only when the tool is operational (not booting or stopped) and a frame is recent.
     const bool operational = !tool_state_ || *tool_state_ == NmtState::operational;
@@ -267,7 +270,7 @@ std::size_t SocketCanLink::poll(std::span<RawFrame> out, int max_wait_ms) noexce
     // (which ends this call), or a pending half's pairing timeout.
     std::int64_t wake = std::min(deadline, next_sync_ns_);
     const std::int64_t pair_deadline = pairer_.next_deadline();  // INT64_MAX when nothing is pending
-    if (pair_deadline < wake) wake = pair_deadline + 1;         // expire() drops strictly after the timeout
+    if (pair_deadline < wake) wake = pair_deadline + 1;          // expire() drops strictly after the timeout
     if (n > 0) wake = now;  // frames in hand: drain what is queued, then return them
     ReceivedFrame rx;
     const IoStatus s = socket_.receive(rx, wait_ms(now, wake));
@@ -296,8 +299,6 @@ std::size_t SocketCanLink::poll(std::span<RawFrame> out, int max_wait_ms) noexce
   return n;
 }
 
-std::unique_ptr<ToolLink> make_can_link(const CanLinkConfig& config) {
-  return std::make_unique<SocketCanLink>(config);
-}
+std::unique_ptr<ToolLink> make_can_link(const CanLinkConfig& config) { return std::make_unique<SocketCanLink>(config); }
 
 }  // namespace mwd::drivers::can

@@ -52,15 +52,15 @@ class SocketCanLink final : public ToolLink {
   std::int64_t period_ns_;
   std::int64_t heartbeat_timeout_ns_;
 
-  bool opened_ = false;          // between open() and close()
-  bool bus_off_ = false;         // controller reported bus-off, not yet restarted
+  bool opened_ = false;   // between open() and close()
+  bool bus_off_ = false;  // controller reported bus-off, not yet restarted
   LinkState state_ = LinkState::closed;
   LinkCounters counters_;
   TxStats tx_;
   std::string last_error_;
   std::optional<NmtState> tool_state_;
   std::uint64_t emcy_count_ = 0;
-  std::uint32_t last_drop_total_ = 0;   // SO_RXQ_OVFL total of the current socket
+  std::uint32_t last_drop_total_ = 0;  // SO_RXQ_OVFL total of the current socket
   std::int64_t next_sync_ns_ = 0;
   std::int64_t last_heartbeat_ns_ = 0;  // or the time the socket came up, before any heartbeat
   std::int64_t last_frame_ns_ = 0;

@@ -3,8 +3,8 @@
 
 #include <linux/can.h>
 #include <linux/can/raw.h>
-#include <net/if_arp.h>
 #include <net/if.h>
+#include <net/if_arp.h>
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
@@ -57,7 +57,9 @@ InterfaceInfo query_interface(const std::string& name) noexcept {
 }
 
 CanSocket::CanSocket(CanSocket&& other) noexcept
-    : fd_(std::exchange(other.fd_, -1)), ifindex_(other.ifindex_), fd_frames_(other.fd_frames_),
+    : fd_(std::exchange(other.fd_, -1)),
+      ifindex_(other.ifindex_),
+      fd_frames_(other.fd_frames_),
       last_error_(std::move(other.last_error_)) {}
 
 CanSocket& CanSocket::operator=(CanSocket&& other) noexcept {

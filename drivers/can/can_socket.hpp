@@ -29,10 +29,10 @@ struct CanSocketOptions {
 
 struct ReceivedFrame {
   CanFrame frame;
-  bool is_error = false;          // an error frame: frame.id holds the class bits
-  std::int64_t mono_ns = 0;       // kernel receive time moved onto CLOCK_MONOTONIC
-  std::int64_t utc_ns = 0;        // kernel receive time (SO_TIMESTAMP), CLOCK_REALTIME
-  std::uint32_t kernel_drops = 0; // SO_RXQ_OVFL running total for this socket
+  bool is_error = false;           // an error frame: frame.id holds the class bits
+  std::int64_t mono_ns = 0;        // kernel receive time moved onto CLOCK_MONOTONIC
+  std::int64_t utc_ns = 0;         // kernel receive time (SO_TIMESTAMP), CLOCK_REALTIME
+  std::uint32_t kernel_drops = 0;  // SO_RXQ_OVFL running total for this socket
   bool has_drop_count = false;
 };
 
@@ -43,10 +43,10 @@ struct TxStats {
 
 // Interface facts from the kernel, for open and for reconnect checks.
 struct InterfaceInfo {
-  unsigned index = 0;  // 0: no such interface
-  bool up = false;     // IFF_UP
-  int mtu = 0;         // 16 classic, 72 CAN FD
-  bool is_can = false; // ARPHRD_CAN (vcan, a CAN controller), not e.g. Ethernet
+  unsigned index = 0;   // 0: no such interface
+  bool up = false;      // IFF_UP
+  int mtu = 0;          // 16 classic, 72 CAN FD
+  bool is_can = false;  // ARPHRD_CAN (vcan, a CAN controller), not e.g. Ethernet
 };
 InterfaceInfo query_interface(const std::string& name) noexcept;
 

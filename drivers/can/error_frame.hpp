@@ -15,14 +15,14 @@ std::uint32_t default_error_mask(bool include_bus_errors) noexcept;
 
 struct ErrorFrameReport {
   bool bus_off = false;
-  bool error_passive = false;  // rx or tx error-passive
-  bool warning = false;        // rx or tx error warning level
-  bool restarted = false;      // controller restarted (after bus-off)
-  bool back_to_active = false; // controller back to error-active
+  bool error_passive = false;   // rx or tx error-passive
+  bool warning = false;         // rx or tx error warning level
+  bool restarted = false;       // controller restarted (after bus-off)
+  bool back_to_active = false;  // controller back to error-active
   bool controller_overflow = false;
-  bool bus_error = false;      // protocol violation / bus error class
-  bool other = false;          // any other class bit
-  std::uint32_t classes = 0;   // the class bits as received
+  bool bus_error = false;     // protocol violation / bus error class
+  bool other = false;         // any other class bit
+  std::uint32_t classes = 0;  // the class bits as received
 
   // e.g. "bus-off", "error-passive (rx)", "controller restarted"
   std::string describe() const;

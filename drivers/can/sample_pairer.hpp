@@ -20,8 +20,8 @@ struct ReceiveTime {
 enum class Half : std::uint8_t { gravity, field };
 
 struct OfferResult {
-  bool complete = false;     // out holds a complete frame (seq not set)
-  std::uint32_t dropped = 0; // halves dropped by this offer (displaced)
+  bool complete = false;      // out holds a complete frame (seq not set)
+  std::uint32_t dropped = 0;  // halves dropped by this offer (displaced)
 };
 
 class SamplePairer {
@@ -30,8 +30,8 @@ class SamplePairer {
 
   // Offers one half. The completed frame takes the receive time of the
   // earlier half: that is the closer one to when the tool sampled.
-  OfferResult offer(Half half, const std::array<std::int16_t, 3>& values, std::uint8_t counter,
-                    ReceiveTime at, RawFrame& out) noexcept;
+  OfferResult offer(Half half, const std::array<std::int16_t, 3>& values, std::uint8_t counter, ReceiveTime at,
+                    RawFrame& out) noexcept;
 
   // Drops halves older than the timeout at now_mono_ns; returns how many.
   std::uint32_t expire(std::int64_t now_mono_ns) noexcept;

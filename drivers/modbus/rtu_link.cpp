@@ -31,7 +31,6 @@ constexpr int kNotYet = std::numeric_limits<int>::min();
 // 50 ms after its sample, and below it the wake-ups saved do not matter.
 constexpr double kPipelineMinRateHz = 20.0;
 
-
 void sleep_until_mono(std::int64_t t_ns) noexcept {
   timespec ts{static_cast<time_t>(t_ns / 1'000'000'000), static_cast<long>(t_ns % 1'000'000'000)};
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
@@ -47,11 +46,14 @@ void set_timeout(modbus_t* ctx, int (*setter)(modbus_t*, std::uint32_t, std::uin
 // register_address of the slave, with its CRC (low byte first).
 std::array<std::uint8_t, kReadRequestBytes> read_request(const RtuLinkConfig& c) noexcept {
   const auto fc = static_cast<std::uint8_t>(c.function == ReadFunction::input_registers ? 0x04 : 0x03);
-  std::array<std::uint8_t, kReadRequestBytes> req{static_cast<std::uint8_t>(c.slave_id), fc,
+  std::array<std::uint8_t, kReadRequestBytes> req{static_cast<std::uint8_t>(c.slave_id),
+                                                  fc,
                                                   static_cast<std::uint8_t>(c.register_address >> 8),
                                                   static_cast<std::uint8_t>(c.register_address & 0xFF),
                                                   static_cast<std::uint8_t>(c.register_count >> 8),
-                                                  static_cast<std::uint8_t>(c.register_count & 0xFF), 0, 0};
+                                                  static_cast<std::uint8_t>(c.register_count & 0xFF),
+                                                  0,
+                                                  0};
   const std::uint16_t crc = crc16(std::span<const std::uint8_t>(req.data(), 6));
   req[6] = static_cast<std::uint8_t>(crc & 0xFF);
   req[7] = static_cast<std::uint8_t>(crc >> 8);
@@ -195,9 +197,7 @@ class RtuLink final : public ToolLink {
     return finish(rc == kNotYet ? -ETIMEDOUT : rc, frame, deadline);
   }
 
-  std::int64_t next_due() const noexcept {
-    return state_ == LinkState::tool_offline ? next_probe_ns_ : next_poll_ns_;
-  }
+  std::int64_t next_due() const noexcept { return state_ == LinkState::tool_offline ? next_probe_ns_ : next_poll_ns_; }
 
   // What a transaction's outcome does: a frame (returns 1), or a counted failure.
   std::size_t finish(int rc, RawFrame& frame, std::int64_t deadline) noexcept {

@@ -13,8 +13,8 @@ namespace mwd::drivers::rtu {
 namespace {
 
 // The rates termios can set on Linux (libmodbus refuses others).
-constexpr std::array<int, 19> kBaudRates{1200,   2400,   4800,   9600,    19200,   38400,  57600,
-                                         115200, 230400, 460800, 500000,  576000,  921600, 1000000,
+constexpr std::array<int, 19> kBaudRates{1200,    2400,    4800,    9600,    19200,  38400,  57600,
+                                         115200,  230400,  460800,  500000,  576000, 921600, 1000000,
                                          1152000, 1500000, 2000000, 3000000, 4000000};
 
 [[noreturn]] void fail(const std::string& key, const std::string& why) {
@@ -33,8 +33,7 @@ void RtuLinkConfig::validate() const {
   if (device.empty()) fail("rtu.device", "a serial device is needed (e.g. /dev/ttyUSB0)");
   if (std::find(kBaudRates.begin(), kBaudRates.end(), serial.baud) == kBaudRates.end())
     fail("rtu.baud", std::to_string(serial.baud) + " is not a standard rate (1200 ... 4000000)");
-  if (serial.parity != 'N' && serial.parity != 'E' && serial.parity != 'O')
-    fail("rtu.parity", "must be N, E or O");
+  if (serial.parity != 'N' && serial.parity != 'E' && serial.parity != 'O') fail("rtu.parity", "must be N, E or O");
   if (serial.data_bits != 8) fail("rtu.data_bits", "Modbus-RTU needs 8 data bits");
   if (serial.stop_bits != 1 && serial.stop_bits != 2) fail("rtu.stop_bits", "must be 1 or 2");
   if (slave_id < 1 || slave_id > 247) fail("rtu.slave_id", "must be 1 to 247 (0 is broadcast, which has no reply)");
@@ -58,8 +57,8 @@ void RtuLinkConfig::validate() const {
     char line[32];
     std::snprintf(line, sizeof line, "%d %d%c%d", serial.baud, serial.data_bits, serial.parity, serial.stop_bits);
     fail("rtu.poll_rate_hz", format_hz(poll_rate_hz) + " Hz is faster than " + line + " allows for " +
-                                 std::to_string(register_count) + " registers: at most " + format_hz(max_hz) +
-                                 " Hz (" + std::to_string(kReadRequestBytes + read_response_bytes(register_count)) +
+                                 std::to_string(register_count) + " registers: at most " + format_hz(max_hz) + " Hz (" +
+                                 std::to_string(kReadRequestBytes + read_response_bytes(register_count)) +
                                  " bytes of " + std::to_string(bits_per_character(serial)) +
                                  " bits and two inter-frame silences per poll)");
   }

@@ -13,10 +13,10 @@
 
 namespace mwd::drivers::rtu {
 
-constexpr int kAxisRegisters = 6;      // the minimum a read must cover
+constexpr int kAxisRegisters = 6;  // the minimum a read must cover
 constexpr int kCounterRegister = 6;
 constexpr int kStatusRegister = 7;
-constexpr int kMapRegisters = 8;       // the whole map
+constexpr int kMapRegisters = 8;  // the whole map
 
 // Status word bits (the rest are reserved and sent as 0).
 constexpr std::uint16_t kStatusSaturated = 0x0001;  // a value was clipped to int16

@@ -10,9 +10,7 @@ double character_time_s(const SerialFormat& f) noexcept {
   return static_cast<double>(bits_per_character(f)) / static_cast<double>(f.baud);
 }
 
-double frame_silence_s(const SerialFormat& f) noexcept {
-  return f.baud > 19200 ? 1.75e-3 : 3.5 * character_time_s(f);
-}
+double frame_silence_s(const SerialFormat& f) noexcept { return f.baud > 19200 ? 1.75e-3 : 3.5 * character_time_s(f); }
 
 double poll_transaction_s(const SerialFormat& f, int register_count) noexcept {
   const int bytes = kReadRequestBytes + read_response_bytes(register_count);

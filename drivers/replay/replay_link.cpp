@@ -26,7 +26,8 @@ std::vector<std::string> expand_recordings(const std::vector<std::string>& paths
       std::vector<std::string> inside;
       for (const auto& e : std::filesystem::directory_iterator(p, ec))
         if (e.path().extension() == record::kFileSuffix) inside.push_back(e.path().string());
-      if (inside.empty()) throw std::invalid_argument(p + ": no " + std::string(record::kFileSuffix) + " files in this directory");
+      if (inside.empty())
+        throw std::invalid_argument(p + ": no " + std::string(record::kFileSuffix) + " files in this directory");
       std::sort(inside.begin(), inside.end());
       files.insert(files.end(), inside.begin(), inside.end());
     } else if (std::filesystem::exists(p, ec)) {
@@ -148,8 +149,10 @@ std::size_t ReplayLink::poll(std::span<RawFrame> out, int max_wait_ms) noexcept 
     if (!have_pending_) {
       if (!next_frame()) {
         state_ = LinkState::tool_offline;
-        if (error_.empty()) error_ = "end of recording";
-        else if (error_.find("end of recording") == std::string::npos) error_ += "; end of recording";
+        if (error_.empty())
+          error_ = "end of recording";
+        else if (error_.find("end of recording") == std::string::npos)
+          error_ += "; end of recording";
         break;
       }
       have_pending_ = true;
@@ -161,7 +164,8 @@ std::size_t ReplayLink::poll(std::span<RawFrame> out, int max_wait_ms) noexcept 
     }
     // When this frame is due: its recorded offset from the first, at speed.
     const std::int64_t rec_offset = pending_.mono_ns + shift_ - origin_rec_mono_;
-    const std::int64_t due = origin_now_mono_ + static_cast<std::int64_t>(static_cast<double>(rec_offset) / config_.speed);
+    const std::int64_t due =
+        origin_now_mono_ + static_cast<std::int64_t>(static_cast<double>(rec_offset) / config_.speed);
     const std::int64_t t = clock_ns(CLOCK_MONOTONIC);
     if (due > t) {
       if (n > 0 || due > deadline) {
@@ -175,7 +179,7 @@ std::size_t ReplayLink::poll(std::span<RawFrame> out, int max_wait_ms) noexcept 
     // The monotonic time is when the frame is played: the clock the display
     // clients' throttles, their connection times and the PLC's data age live in.
     f.mono_ns = std::max(clock_ns(CLOCK_MONOTONIC), due);
-    f.seq = pending_.seq + seq_shift_;          // recorded gaps stay visible; a loop goes on counting
+    f.seq = pending_.seq + seq_shift_;  // recorded gaps stay visible; a loop goes on counting
     last_seq_ = f.seq;
     out[n++] = f;
     ++counters_.frames;

@@ -25,7 +25,7 @@ struct ReplayLinkConfig {
   std::vector<std::string> files;  // recordings in time order (a directory: its .mwdrec files)
   double speed = 1.0;              // 1: real time
   bool loop = false;
-  void validate() const;           // throws std::invalid_argument naming the setting
+  void validate() const;  // throws std::invalid_argument naming the setting
 };
 
 // The files a list of recordings and directories stands for, sorted within
@@ -57,9 +57,9 @@ class ReplayLink final : public ToolLink {
   RawFrame pending_{};
   bool have_pending_ = false;
   bool have_origin_ = false;
-  std::int64_t origin_rec_mono_ = 0;   // the first frame's recorded monotonic time
-  std::int64_t origin_now_mono_ = 0;   // when it was played
-  std::int64_t shift_ = 0;             // added to recorded times after a loop
+  std::int64_t origin_rec_mono_ = 0;  // the first frame's recorded monotonic time
+  std::int64_t origin_now_mono_ = 0;  // when it was played
+  std::int64_t shift_ = 0;            // added to recorded times after a loop
   std::int64_t last_rec_mono_ = 0;
   std::uint64_t seq_shift_ = 0, last_seq_ = 0;
   std::string run_;  // the run of the file being played

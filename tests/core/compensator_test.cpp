@@ -75,8 +75,7 @@ TEST(Compensator, SweepMeanFitNeverReplacesAGivenReferenceFitAtTheSameStation) {
   tol.window_frames = 5;
   Compensator c(tol);
   ASSERT_EQ(c.install(constant_fit(1.0, 45.0, 101.0, true)), InstallResult::installed);
-  EXPECT_EQ(c.install(constant_fit(0.0, 45.0, 100.0, false)),
-            InstallResult::refused_would_replace_given_reference);
+  EXPECT_EQ(c.install(constant_fit(0.0, 45.0, 100.0, false)), InstallResult::refused_would_replace_given_reference);
   EXPECT_TRUE(c.fit().reference_given);
   // A new given-reference fit may replace it.
   EXPECT_EQ(c.install(constant_fit(2.0, 45.0, 102.0, true)), InstallResult::installed);

@@ -141,14 +141,19 @@ TEST(ProcessorConfigCheck, NamesTheSettingAndTheBound) {
        Setting::qc_field_tolerance_nt, Bound::range},
       {"qc dip tolerance 90", [](ProcessorConfig& c) { c.qc.dip_tolerance_deg = 90.0; }, Setting::qc_dip_tolerance_deg,
        Bound::range},
-      {"field total 0", [](ProcessorConfig& c) { c.reference_field = EarthField{0.0, 60.0}; },
+      {"field total 0",
+       [](ProcessorConfig& c) {
+         c.reference_field = EarthField{0.0, 60.0};
+       },
        Setting::reference_field_total, Bound::positive_number},
-      {"field dip 90", [](ProcessorConfig& c) { c.reference_field = EarthField{50000.0, 90.0}; },
+      {"field dip 90",
+       [](ProcessorConfig& c) {
+         c.reference_field = EarthField{50000.0, 90.0};
+       },
        Setting::reference_field_dip_deg, Bound::range},
       {"vector stations 21", [](ProcessorConfig& c) { c.vector.max_stations = 21; }, Setting::vector_max_stations,
        Bound::range},
-      {"vector same inclination 0",
-       [](ProcessorConfig& c) { c.vector.same_station_inclination_deg = 0.0; },
+      {"vector same inclination 0", [](ProcessorConfig& c) { c.vector.same_station_inclination_deg = 0.0; },
        Setting::vector_same_station_inclination_deg, Bound::range},
       {"vector same azimuth 91", [](ProcessorConfig& c) { c.vector.same_station_azimuth_deg = 91.0; },
        Setting::vector_same_station_azimuth_deg, Bound::range},
@@ -167,8 +172,7 @@ TEST(ProcessorConfigCheck, NamesTheSettingAndTheBound) {
        Setting::still_max_gravity_axis_change_g, Bound::range},
       {"command window 11", [](ProcessorConfig& c) { c.still.command_window_s = 11.0; },
        Setting::still_command_window_s, Bound::range},
-      {"frame rate 0", [](ProcessorConfig& c) { c.max_frame_rate_hz = 0.0; }, Setting::max_frame_rate_hz,
-       Bound::range},
+      {"frame rate 0", [](ProcessorConfig& c) { c.max_frame_rate_hz = 0.0; }, Setting::max_frame_rate_hz, Bound::range},
   };
   for (const Bad& b : bad) {
     ProcessorConfig c = with_field();

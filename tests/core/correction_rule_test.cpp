@@ -24,11 +24,9 @@ CorrectionChoice choose(FitStatus fit, bool fit_on_vector, bool vector_in_force,
   return choose_correction({fit, fit_on_vector, vector_in_force, mode, site});
 }
 
-std::string describe(FitStatus fit, bool fit_on_vector, bool vector_in_force, ReferenceMode mode,
-                     CorrectionSite site) {
+std::string describe(FitStatus fit, bool fit_on_vector, bool vector_in_force, ReferenceMode mode, CorrectionSite site) {
   return std::string(to_string(fit)) + (fit_on_vector ? ", fit on vector" : ", fit on raw") +
-         (vector_in_force ? ", vector in force" : ", no vector") + ", mode " + to_string(mode) + ", " +
-         to_string(site);
+         (vector_in_force ? ", vector in force" : ", no vector") + ", mode " + to_string(mode) + ", " + to_string(site);
 }
 
 // One row per case that matters. "no fit" stands for no_fit, fitting and
@@ -46,22 +44,57 @@ struct Row {
 
 constexpr Row kRows[] = {
     // fit active at its station
-    {Fit::active, true, true, true, {M::vector_polynomial, R::fit_on_vector_at_station}, {M::vector_polynomial, R::fit_on_vector_at_station}},
-    {Fit::active, true, true, false, {M::vector_polynomial, R::fit_on_vector_at_station}, {M::vector_polynomial, R::fit_on_vector_at_station}},
-    {Fit::active, true, false, true, {M::polynomial, R::fit_basis_not_in_force}, {M::polynomial, R::fit_basis_not_in_force}},
-    {Fit::active, true, false, false, {M::polynomial, R::fit_basis_not_in_force}, {M::polynomial, R::fit_basis_not_in_force}},
-    {Fit::active, false, true, true, {M::vector, R::vector_mode_over_raw_fit}, {M::polynomial, R::fit_at_station}},  // differ
+    {Fit::active,
+     true,
+     true,
+     true,
+     {M::vector_polynomial, R::fit_on_vector_at_station},
+     {M::vector_polynomial, R::fit_on_vector_at_station}},
+    {Fit::active,
+     true,
+     true,
+     false,
+     {M::vector_polynomial, R::fit_on_vector_at_station},
+     {M::vector_polynomial, R::fit_on_vector_at_station}},
+    {Fit::active,
+     true,
+     false,
+     true,
+     {M::polynomial, R::fit_basis_not_in_force},
+     {M::polynomial, R::fit_basis_not_in_force}},
+    {Fit::active,
+     true,
+     false,
+     false,
+     {M::polynomial, R::fit_basis_not_in_force},
+     {M::polynomial, R::fit_basis_not_in_force}},
+    {Fit::active,
+     false,
+     true,
+     true,
+     {M::vector, R::vector_mode_over_raw_fit},
+     {M::polynomial, R::fit_at_station}},  // differ
     {Fit::active, false, true, false, {M::polynomial, R::fit_at_station}, {M::polynomial, R::fit_at_station}},
     {Fit::active, false, false, true, {M::polynomial, R::fit_at_station}, {M::polynomial, R::fit_at_station}},
     {Fit::active, false, false, false, {M::polynomial, R::fit_at_station}, {M::polynomial, R::fit_at_station}},
     // fit stale: the tool has left its station
     {Fit::stale, true, true, true, {M::vector, R::stale_fit_on_vector}, {M::vector, R::stale_fit_on_vector}},
     {Fit::stale, true, true, false, {M::vector, R::stale_fit_on_vector}, {M::vector, R::stale_fit_on_vector}},
-    {Fit::stale, true, false, true, {M::polynomial, R::stale_fit_kept}, {M::none, R::stale_fit_dropped}},  // differ
+    {Fit::stale, true, false, true, {M::polynomial, R::stale_fit_kept}, {M::none, R::stale_fit_dropped}},   // differ
     {Fit::stale, true, false, false, {M::polynomial, R::stale_fit_kept}, {M::none, R::stale_fit_dropped}},  // differ
-    {Fit::stale, false, true, true, {M::vector, R::vector_mode_over_raw_fit}, {M::vector, R::stale_fit_dropped_for_vector}},
-    {Fit::stale, false, true, false, {M::polynomial, R::stale_fit_kept}, {M::vector, R::stale_fit_dropped_for_vector}},  // differ
-    {Fit::stale, false, false, true, {M::polynomial, R::stale_fit_kept}, {M::none, R::stale_fit_dropped}},  // differ
+    {Fit::stale,
+     false,
+     true,
+     true,
+     {M::vector, R::vector_mode_over_raw_fit},
+     {M::vector, R::stale_fit_dropped_for_vector}},
+    {Fit::stale,
+     false,
+     true,
+     false,
+     {M::polynomial, R::stale_fit_kept},
+     {M::vector, R::stale_fit_dropped_for_vector}},                                                          // differ
+    {Fit::stale, false, false, true, {M::polynomial, R::stale_fit_kept}, {M::none, R::stale_fit_dropped}},   // differ
     {Fit::stale, false, false, false, {M::polynomial, R::stale_fit_kept}, {M::none, R::stale_fit_dropped}},  // differ
     // no fit in force (whatever fit_on_vector says: there is no fit)
     {Fit::none, false, true, true, {M::vector, R::vector_mode_without_fit}, {M::vector, R::vector_without_fit}},
@@ -77,9 +110,11 @@ TEST(CorrectionRule, EveryCase) {
     if (row.fit == Fit::active) statuses = {FitStatus::active};
     if (row.fit == Fit::stale) statuses = {FitStatus::stale};
     if (row.fit == Fit::none) statuses = {FitStatus::no_fit, FitStatus::fitting, FitStatus::refused};
-    const std::vector<ReferenceMode> modes =
-        row.vector_mode ? std::vector{ReferenceMode::vector} : std::vector{ReferenceMode::fixed, ReferenceMode::sweep_mean};
-    const std::vector<bool> on_vector = row.fit == Fit::none ? std::vector{false, true} : std::vector{row.fit_on_vector};
+    const std::vector<ReferenceMode> modes = row.vector_mode
+                                                 ? std::vector{ReferenceMode::vector}
+                                                 : std::vector{ReferenceMode::fixed, ReferenceMode::sweep_mean};
+    const std::vector<bool> on_vector =
+        row.fit == Fit::none ? std::vector{false, true} : std::vector{row.fit_on_vector};
     for (FitStatus status : statuses)
       for (ReferenceMode mode : modes)
         for (bool v : on_vector)

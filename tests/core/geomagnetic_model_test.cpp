@@ -81,10 +81,10 @@ TEST(GeomagneticModel, ReproducesAllTwelvePublishedTestValues) {
   double worst_nt = 0.0, worst_deg = 0.0;
   for (const TestValue& t : rows) {
     const auto f = mwd::evaluate_geomagnetic_field(model, {t.lat_deg, t.lon_deg, t.height_km}, t.year);
-    SCOPED_TRACE(testing::Message() << "year " << t.year << " height " << t.height_km << " km lat "
-                                    << t.lat_deg << " lon " << t.lon_deg);
-    const std::pair<double, double> field_pairs[] = {{f.north_nt, t.x}, {f.east_nt, t.y}, {f.down_nt, t.z},
-                                                     {f.horizontal_nt, t.h}, {f.total_nt, t.f}};
+    SCOPED_TRACE(testing::Message() << "year " << t.year << " height " << t.height_km << " km lat " << t.lat_deg
+                                    << " lon " << t.lon_deg);
+    const std::pair<double, double> field_pairs[] = {
+        {f.north_nt, t.x}, {f.east_nt, t.y}, {f.down_nt, t.z}, {f.horizontal_nt, t.h}, {f.total_nt, t.f}};
     const char* field_names[] = {"x", "y", "z", "h", "f"};
     for (int i = 0; i < 5; ++i) {
       EXPECT_NEAR(field_pairs[i].first, field_pairs[i].second, 0.1) << field_names[i];
@@ -96,8 +96,7 @@ TEST(GeomagneticModel, ReproducesAllTwelvePublishedTestValues) {
     EXPECT_TRUE(f.date_in_validity);
     EXPECT_TRUE(f.warning.empty());
   }
-  std::cout << "largest error against the published values: " << worst_nt << " nT, " << worst_deg
-            << " deg\n";
+  std::cout << "largest error against the published values: " << worst_nt << " nT, " << worst_deg << " deg\n";
 }
 
 TEST(GeomagneticModel, ComponentsAreConsistent) {

@@ -44,8 +44,7 @@ WellpathPoint start_at(const TieIn& t) { return {t.md, t.tvd, t.north, t.east, 0
 // its digits look transposed from 1.00428, which the formula gives.
 TEST(MinimumCurvature, PublishedTextbookExample) {
   const TieIn tie{3500.0, 0.0, 0.0, 0.0, 15.0, 20.0};
-  const WellpathPoint p =
-      minimum_curvature_step(start_at(tie), {3500.0, 15.0, 20.0}, {3600.0, 25.0, 45.0}, 0.0, 100.0);
+  const WellpathPoint p = minimum_curvature_step(start_at(tie), {3500.0, 15.0, 20.0}, {3600.0, 25.0, 45.0}, 0.0, 100.0);
   EXPECT_NEAR(p.dogleg_deg, 12.95, 0.005);
   EXPECT_NEAR(deg_to_rad(p.dogleg_deg), 0.22605, 0.000005);
   EXPECT_NEAR(p.north, 27.22, 0.005);
@@ -176,9 +175,9 @@ TEST(MinimumCurvature, StationsInAnyOrderGiveTheSamePath) {
 
 TEST(MinimumCurvature, OfStationsAtOneMdTheLastGivenIsUsed) {
   const TieIn tie{};
-  const auto out = wellpath(tie, 0.0, 30.0,
-                            {{100.0, 10.0, 0.0}, {50.0, 0.0, 0.0}, {100.0, 20.0, 90.0}, {150.0, 20.0, 90.0},
-                             {100.0, 30.0, 180.0}});
+  const auto out =
+      wellpath(tie, 0.0, 30.0,
+               {{100.0, 10.0, 0.0}, {50.0, 0.0, 0.0}, {100.0, 20.0, 90.0}, {150.0, 20.0, 90.0}, {100.0, 30.0, 180.0}});
   EXPECT_FALSE(out[0]);
   EXPECT_FALSE(out[2]);
   ASSERT_TRUE(out[1] && out[3] && out[4]);
@@ -196,13 +195,13 @@ TEST(MinimumCurvature, OfStationsAtOneMdTheLastGivenIsUsed) {
 TEST(MinimumCurvature, StationsOffThePath) {
   const TieIn tie{500.0, 480.0, 10.0, 5.0, 8.0, 120.0};
   const auto out = wellpath(tie, 0.0, 30.0,
-                            {{kNaN, 10.0, 120.0},      // no depth
-                             {600.0, kNaN, 120.0},     // no inclination
-                             {500.0, 9.0, 120.0},      // at the tie-in
-                             {450.0, 9.0, 120.0},      // above it
-                             {650.0, 12.0, kNaN},      // azimuth undefined, but not vertical
+                            {{kNaN, 10.0, 120.0},   // no depth
+                             {600.0, kNaN, 120.0},  // no inclination
+                             {500.0, 9.0, 120.0},   // at the tie-in
+                             {450.0, 9.0, 120.0},   // above it
+                             {650.0, 12.0, kNaN},   // azimuth undefined, but not vertical
                              {std::numeric_limits<double>::infinity(), 10.0, 120.0},
-                             {700.0, 10.0, 121.0}});   // on the path
+                             {700.0, 10.0, 121.0}});  // on the path
   for (int i = 0; i < 6; ++i) EXPECT_FALSE(out[i]) << i;
   ASSERT_TRUE(out[6]);
   // Chained straight from the tie-in: the stations off the path are skipped.
@@ -259,8 +258,12 @@ TEST(MinimumCurvature, FeetAndMetresAgree) {
   std::vector<WellpathStation> feet;
   for (const WellpathStation& s : metres) feet.push_back({s.md / kFootInMetres, s.inclination_deg, s.azimuth_deg});
   const TieIn tie_m{1000.0, 995.0, 3.0, -2.0, 1.0, 190.0};
-  const TieIn tie_ft{tie_m.md / kFootInMetres, tie_m.tvd / kFootInMetres, tie_m.north / kFootInMetres,
-                     tie_m.east / kFootInMetres, 1.0, 190.0};
+  const TieIn tie_ft{tie_m.md / kFootInMetres,
+                     tie_m.tvd / kFootInMetres,
+                     tie_m.north / kFootInMetres,
+                     tie_m.east / kFootInMetres,
+                     1.0,
+                     190.0};
   const auto m = wellpath(tie_m, 210.0, 30.0, metres);
   const auto f = wellpath(tie_ft, 210.0, 100.0, feet);
   for (std::size_t i = 0; i < metres.size(); ++i) {

@@ -22,8 +22,8 @@ using test::StationTestTool;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Event {
-  int frame = 0;      // index since the start of the run
-  double t_s = 0.0;   // time of that frame
+  int frame = 0;     // index since the start of the run
+  double t_s = 0.0;  // time of that frame
   StationEvent kind = StationEvent::none;
   AveragedFrame survey;
 };
@@ -73,19 +73,18 @@ TEST_P(RotatingTool, NeverGivesAStillSurvey) {
   EXPECT_LT(d.still_seconds(), 2.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    RatesInclinationsAndSpeeds, RotatingTool,
-    ::testing::Values(RotationCase{1.0, 90.0, 10.0}, RotationCase{10.0, 90.0, 10.0},
-                      RotationCase{100.0, 90.0, 10.0}, RotationCase{1000.0, 90.0, 10.0},
-                      RotationCase{10.0, 30.0, 1.0},    // slow: 0.6 deg a frame
-                      RotationCase{10.0, 3.0, 10.0},    // near vertical: magnetic toolface
-                      RotationCase{100.0, 3.0, 1.0},    // near vertical, slow: 0.06 deg a frame
-                      RotationCase{1000.0, 45.0, 60.0}),
-    [](const ::testing::TestParamInfo<RotationCase>& p) {
-      return std::to_string(static_cast<int>(p.param.rate_hz)) + "Hz_I" +
-             std::to_string(static_cast<int>(p.param.inclination_deg)) + "_" +
-             std::to_string(static_cast<int>(p.param.rpm)) + "rpm";
-    });
+INSTANTIATE_TEST_SUITE_P(RatesInclinationsAndSpeeds, RotatingTool,
+                         ::testing::Values(RotationCase{1.0, 90.0, 10.0}, RotationCase{10.0, 90.0, 10.0},
+                                           RotationCase{100.0, 90.0, 10.0}, RotationCase{1000.0, 90.0, 10.0},
+                                           RotationCase{10.0, 30.0, 1.0},  // slow: 0.6 deg a frame
+                                           RotationCase{10.0, 3.0, 10.0},  // near vertical: magnetic toolface
+                                           RotationCase{100.0, 3.0, 1.0},  // near vertical, slow: 0.06 deg a frame
+                                           RotationCase{1000.0, 45.0, 60.0}),
+                         [](const ::testing::TestParamInfo<RotationCase>& p) {
+                           return std::to_string(static_cast<int>(p.param.rate_hz)) + "Hz_I" +
+                                  std::to_string(static_cast<int>(p.param.inclination_deg)) + "_" +
+                                  std::to_string(static_cast<int>(p.param.rpm)) + "rpm";
+                         });
 
 // ---- rotation stops --------------------------------------------------------
 
@@ -111,7 +110,8 @@ TEST_P(RotationStops, GivesOneSurveyAfterTheStillTimeWithTheTrueMeans) {
   const Attitude still{c.inclination_deg, az, stop_tf};
   const std::int64_t first_still_ns = tool.mono_ns();
   const int still_frames = static_cast<int>(60.0 * c.rate_hz);
-  const std::vector<Event> events = run(d, tool, still_frames, fixed(still.inclination_deg, az, stop_tf), rotating_frames);
+  const std::vector<Event> events =
+      run(d, tool, still_frames, fixed(still.inclination_deg, az, stop_tf), rotating_frames);
 
   ASSERT_EQ(events.size(), 1u);
   const Event& e = events.front();

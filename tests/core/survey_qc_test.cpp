@@ -10,8 +10,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "core/survey.hpp"
 #include "core/sensor_model.hpp"
+#include "core/survey.hpp"
 
 namespace mwd {
 namespace {

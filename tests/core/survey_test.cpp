@@ -22,8 +22,7 @@ TEST(Survey, RoundTripsTheAttitudeOverAGrid) {
         const SensorReadings r = ideal_readings({inc, az, tf}, field, {}, 1.0);
         const Survey s = compute_survey(r.g, r.h);
         ASSERT_TRUE(s.ok());
-        worst = std::max({worst, std::abs(s.inclination_deg - inc),
-                          std::abs(angle_diff(s.azimuth_deg, az)),
+        worst = std::max({worst, std::abs(s.inclination_deg - inc), std::abs(angle_diff(s.azimuth_deg, az)),
                           std::abs(angle_diff(s.gravity_toolface_deg, tf))});
         ASSERT_NEAR(s.inclination_deg, inc, 1e-9) << inc << " " << az << " " << tf;
         ASSERT_NEAR(angle_diff(s.azimuth_deg, az), 0.0, 1e-9) << inc << " " << az << " " << tf;

@@ -125,7 +125,7 @@ TEST(SweepCollector, ToolfaceKindChangeRestarts) {
   SweepConfig cfg;
   cfg.inclination_tolerance_deg = 5.0;
   SweepCollector c(cfg);
-  c.add(at(6.0, 10.0, 0.0), 1);                                          // gravity toolface
+  c.add(at(6.0, 10.0, 0.0), 1);                                                   // gravity toolface
   EXPECT_EQ(c.add(at(4.0, 10.0, 30.0), 2), SweepEvent::restarted_toolface_kind);  // magnetic
 }
 

@@ -108,8 +108,7 @@ TEST(TrigFit, RefusesIllConditionedDesigns) {
     delta.push_back(0.1 * i);
   }
   const TrigFit fit = fit_trig_polynomial(phi, delta, 3);
-  EXPECT_TRUE(fit.status == TrigFitStatus::ill_conditioned ||
-              fit.status == TrigFitStatus::rank_deficient);
+  EXPECT_TRUE(fit.status == TrigFitStatus::ill_conditioned || fit.status == TrigFitStatus::rank_deficient);
   EXPECT_GT(fit.condition, 1e3);
   TrigFitLimits loose;
   loose.max_condition = 1e20;
@@ -138,8 +137,7 @@ TEST(TrigFit, RefusesBadArguments) {
   EXPECT_EQ(fit_trig_polynomial(a, d, 3).status, TrigFitStatus::non_finite_input);
   std::vector<double> a2 = a;
   a2[0] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(fit_trig_polynomial(a2, std::vector<double>(a.size(), 1.0), 3).status,
-            TrigFitStatus::non_finite_input);
+  EXPECT_EQ(fit_trig_polynomial(a2, std::vector<double>(a.size(), 1.0), 3).status, TrigFitStatus::non_finite_input);
 }
 
 }  // namespace

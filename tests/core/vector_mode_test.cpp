@@ -53,8 +53,7 @@ struct Feed {
   bool last_stale = false;
 };
 
-Feed feed(FrameProcessor& p, SyntheticTool& tool, const SyntheticStation& st, int frames,
-          bool measure = true) {
+Feed feed(FrameProcessor& p, SyntheticTool& tool, const SyntheticStation& st, int frames, bool measure = true) {
   Feed f;
   for (const Frame& fr : tool.rotation(st, frames, 0.37)) {
     const ProcessedFrame out = p.process(fr);
@@ -123,8 +122,8 @@ TEST(VectorMode, OneSweepGivesTheBiasAndCarriesItToOtherStations) {
     FrameProcessor q(vector_config());
     feed(q, tool, station(90.0, 30.0), 360, false);
     const Feed carried = feed(q, tool, station(inc, az), 360);
-    std::printf("I %.0f A %.0f carried: worst %.3f deg, mean error %.4f deg\n", inc, az,
-                carried.worst_vector_error_deg, angle_diff(carried.vector.mean_deg(), az));
+    std::printf("I %.0f A %.0f carried: worst %.3f deg, mean error %.4f deg\n", inc, az, carried.worst_vector_error_deg,
+                angle_diff(carried.vector.mean_deg(), az));
     EXPECT_LT(carried.worst_vector_error_deg, 0.5) << inc << " " << az;
     EXPECT_LT(std::abs(angle_diff(carried.vector.mean_deg(), az)), 0.15);
     const Feed refitted = feed(q, tool, station(inc, az), 360);

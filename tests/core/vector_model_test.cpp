@@ -32,8 +32,8 @@ struct StationPose {
 // Eight stations away from the calibration sweep, one of them near vertical.
 // (At I = 15 the noise alone, with the true bias, already reaches 0.5 deg in
 // some frames, so the lowest non-vertical station here is at 20.)
-const StationPose kOtherStations[] = {{3.0, 120.0},  {20.0, 200.0}, {30.0, 300.0}, {45.0, 10.0},
-                                      {60.0, 75.0},  {75.0, 250.0}, {110.0, 160.0}, {135.0, 330.0}};
+const StationPose kOtherStations[] = {{3.0, 120.0}, {20.0, 200.0}, {30.0, 300.0},  {45.0, 10.0},
+                                      {60.0, 75.0}, {75.0, 250.0}, {110.0, 160.0}, {135.0, 330.0}};
 
 VectorSweep make_sweep(test::SyntheticTool& tool, StationPose pose) {
   test::SyntheticStation st;
@@ -49,9 +49,9 @@ VectorSweep make_sweep(test::SyntheticTool& tool, StationPose pose) {
 }
 
 struct CarryErrors {
-  double worst_vs_true_bias_deg = 0.0;     // every station, against the true-bias correction
-  double worst_frame_vs_truth_deg = 0.0;   // stations at I >= 15
-  double worst_mean_vs_truth_deg = 0.0;    // stations at I >= 15
+  double worst_vs_true_bias_deg = 0.0;    // every station, against the true-bias correction
+  double worst_frame_vs_truth_deg = 0.0;  // stations at I >= 15
+  double worst_mean_vs_truth_deg = 0.0;   // stations at I >= 15
 };
 
 // Applies an estimated bias at the other stations and measures the azimuth errors.
@@ -65,8 +65,7 @@ CarryErrors carry_to_other_stations(const Eigen::Vector3d& bias, std::uint32_t s
     for (const VectorFrame& f : sweep.frames) {
       const double corrected = vector_corrected_azimuth_deg(f.g, f.h, bias);
       const double with_true_bias = vector_corrected_azimuth_deg(f.g, f.h, kTrueBias);
-      e.worst_vs_true_bias_deg =
-          std::max(e.worst_vs_true_bias_deg, std::abs(angle_diff(corrected, with_true_bias)));
+      e.worst_vs_true_bias_deg = std::max(e.worst_vs_true_bias_deg, std::abs(angle_diff(corrected, with_true_bias)));
       mean.add(corrected);
       station_worst = std::max(station_worst, std::abs(angle_diff(corrected, pose.azimuth_deg)));
       station_worst_true_bias =
@@ -82,16 +81,17 @@ CarryErrors carry_to_other_stations(const Eigen::Vector3d& bias, std::uint32_t s
       e.worst_mean_vs_truth_deg =
           std::max(e.worst_mean_vs_truth_deg, std::abs(angle_diff(mean.mean_deg(), pose.azimuth_deg)));
   }
-  std::printf("carried: worst vs true-bias correction %.4f deg, worst frame vs truth (I>=15) %.4f deg, "
-              "worst station mean %.4f deg\n",
-              e.worst_vs_true_bias_deg, e.worst_frame_vs_truth_deg, e.worst_mean_vs_truth_deg);
+  std::printf(
+      "carried: worst vs true-bias correction %.4f deg, worst frame vs truth (I>=15) %.4f deg, "
+      "worst station mean %.4f deg\n",
+      e.worst_vs_true_bias_deg, e.worst_frame_vs_truth_deg, e.worst_mean_vs_truth_deg);
   return e;
 }
 
 void print_fit(const char* label, const VectorFit& fit) {
-  std::printf("%s: bias (%.2f, %.2f, %.2f) sigma (%.3g, %.3g, %.3g), rms %.3g, %d iterations, weak %d\n",
-              label, fit.bias.x(), fit.bias.y(), fit.bias.z(), fit.bias_sigma.x(), fit.bias_sigma.y(),
-              fit.bias_sigma.z(), fit.residual_rms, fit.iterations, fit.weak ? 1 : 0);
+  std::printf("%s: bias (%.2f, %.2f, %.2f) sigma (%.3g, %.3g, %.3g), rms %.3g, %d iterations, weak %d\n", label,
+              fit.bias.x(), fit.bias.y(), fit.bias.z(), fit.bias_sigma.x(), fit.bias_sigma.y(), fit.bias_sigma.z(),
+              fit.residual_rms, fit.iterations, fit.weak ? 1 : 0);
   for (const VectorStationResult& st : fit.stations)
     std::printf("  station: I %.3f A %.4f sigma %.4g deg (%zu frames)\n", st.inclination_deg, st.azimuth_deg,
                 st.azimuth_sigma_deg, st.frames);
@@ -101,7 +101,8 @@ void print_fit(const char* label, const VectorFit& fit) {
 TEST(VectorModel, NoiselessSweepRecoversBiasAndAzimuthExactly) {
   std::vector<VectorSweep> sweeps(1);
   for (int i = 0; i < 36; ++i) {
-    const SensorReadings r = ideal_readings({70.0, 123.0, 10.0 * i}, kTrueField, {kTrueBias, Eigen::Matrix3d::Identity()});
+    const SensorReadings r =
+        ideal_readings({70.0, 123.0, 10.0 * i}, kTrueField, {kTrueBias, Eigen::Matrix3d::Identity()});
     sweeps[0].frames.push_back({r.g, r.h});
   }
   const VectorFit fit = fit_vector_model(sweeps, kTrueField);
@@ -123,7 +124,7 @@ TEST(VectorModel, OneSweepAtNinetyThirtyRecoversBiasAndCarriesToOtherStations) {
   std::printf("bias error (largest component) %.3f nT\n", bias_error);
   EXPECT_LT(bias_error, 50.0);
   EXPECT_NEAR(angle_diff(fit.stations[0].azimuth_deg, 30.0), 0.0, 0.05);
-    // Per axis: 20 nT of fluxgate noise plus the accelerometer noise seen through
+  // Per axis: 20 nT of fluxgate noise plus the accelerometer noise seen through
   // the attitude (0.5 mg of 50000 nT is 25 nT, about 17 nT per axis on average).
   EXPECT_GT(fit.residual_rms, kFieldNoise);
   EXPECT_LT(fit.residual_rms, 35.0);
@@ -170,7 +171,8 @@ TEST(VectorModel, HorizontalEastWestSweepIsTheNoGoZone) {
   EXPECT_GT(weak.bias_sigma.z(), 100.0 * good.bias_sigma.z());
   // Away from the zone the axial sigma is what the geometry predicts: at I = 90
   // hz = Bh cos A + bz, and A comes from hx, hy, so sigma_bz = sigma / (sqrt(n) cos A).
-  const double per_axis_sigma = good.residual_rms * std::sqrt(3.0 * kFramesPerRotation / (3.0 * kFramesPerRotation - 4.0));
+  const double per_axis_sigma =
+      good.residual_rms * std::sqrt(3.0 * kFramesPerRotation / (3.0 * kFramesPerRotation - 4.0));
   EXPECT_NEAR(good.bias_sigma.z(), per_axis_sigma / (std::sqrt(kFramesPerRotation) * std::cos(deg_to_rad(30.0))),
               0.1 * good.bias_sigma.z());
   RecordProperty("axial_sigma_no_go_nt", std::to_string(weak.bias_sigma.z()));

@@ -62,7 +62,8 @@ TEST(DaemonConfig, ErrorsNameFileLineKeyAndReason) {
   EXPECT_EQ(error_of("[sweep]\nsectors = \"twelve\"\n"), "test.toml:2: sweep.sectors: must be a whole number");
   EXPECT_EQ(error_of("[sweep]\nsectorz = 12\n"), "test.toml:2: sweep.sectorz: unknown key");
   EXPECT_EQ(error_of("\n\n[sweeps]\nsectors = 12\n"), "test.toml:3: [sweeps]: unknown table");
-  EXPECT_EQ(error_of("[link]\nkind = \"usb\"\n"), "test.toml:2: link.kind: must be \"can\", \"rtu\", \"sim\" or \"replay\", got \"usb\"");
+  EXPECT_EQ(error_of("[link]\nkind = \"usb\"\n"),
+            "test.toml:2: link.kind: must be \"can\", \"rtu\", \"sim\" or \"replay\", got \"usb\"");
   EXPECT_NE(error_of("[fit]\norder = 6\n").find("fit.order"), std::string::npos);
   EXPECT_NE(error_of("[calibration]\naxes = [\"+x\", \"+x\", \"+z\"]\n").find("calibration.axes"), std::string::npos);
   EXPECT_NE(error_of("[display]\nmode = \"rw\"\n").find("test.toml:2: display.mode"), std::string::npos);
@@ -117,8 +118,8 @@ grid_convergence_deg = 0.5
   EXPECT_DOUBLE_EQ(c.pipeline.processor.north.declination_deg, 1.25);
   EXPECT_DOUBLE_EQ(c.pipeline.processor.north.grid_convergence_deg, 0.5);
 
-  const DaemonConfig manual = load_config_string("[field]\ntotal_nt = 49000.0\ndip_deg = 65.5\n[north]\ndeclination_deg = 3.0\n",
-                                                 "manual.toml");
+  const DaemonConfig manual = load_config_string(
+      "[field]\ntotal_nt = 49000.0\ndip_deg = 65.5\n[north]\ndeclination_deg = 3.0\n", "manual.toml");
   EXPECT_TRUE(manual.field.configured);
   EXPECT_FALSE(manual.field.uses_model);
   EXPECT_DOUBLE_EQ(manual.pipeline.processor.reference_field->dip_deg, 65.5);

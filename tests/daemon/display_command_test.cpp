@@ -55,9 +55,9 @@ TEST(DisplayCommand, ParsesTheProtocol12Commands) {
   ASSERT_TRUE(some.ok) << some.error;
   EXPECT_EQ(some.command.since, 41u);
   EXPECT_EQ(some.command.limit, 500u);
-  for (const char* bad : {R"({"cmd":"surveys","since":-1})", R"({"cmd":"surveys","since":1.5})",
-                          R"({"cmd":"surveys","since":"3"})", R"({"cmd":"surveys","limit":0})",
-                          R"({"cmd":"surveys","limit":501})", R"({"cmd":"surveys","limit":2.0})"}) {
+  for (const char* bad :
+       {R"({"cmd":"surveys","since":-1})", R"({"cmd":"surveys","since":1.5})", R"({"cmd":"surveys","since":"3"})",
+        R"({"cmd":"surveys","limit":0})", R"({"cmd":"surveys","limit":501})", R"({"cmd":"surveys","limit":2.0})"}) {
     const auto p = parse_display_command(bad);
     EXPECT_FALSE(p.ok) << bad;
     EXPECT_NE(p.error.find("surveys:"), std::string::npos) << p.error;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "daemon/config_diff.hpp"
 #include "daemon/base/config_reader.hpp"
+#include "daemon/config_diff.hpp"
 #include "daemon/daemon_config.hpp"
 #include "daemon/display_protocol.hpp"
 
@@ -69,7 +69,8 @@ TEST(ResolvedConfig, KeepsTheDateTheModelWasEvaluatedFor) {
 
 TEST(ResolvedConfig, DifferencesNameTheKeyAndBothValues) {
   const DaemonConfig a = load_config_string("[qc]\ndip_tolerance_deg = 0.25\n", "a.toml");
-  const DaemonConfig b = load_config_string("[qc]\ndip_tolerance_deg = 0.2\n[field]\ntotal_nt = 50312.0\ndip_deg = 60.41\n", "b.toml");
+  const DaemonConfig b =
+      load_config_string("[qc]\ndip_tolerance_deg = 0.2\n[field]\ntotal_nt = 50312.0\ndip_deg = 60.41\n", "b.toml");
   const auto d = config_differences(a.resolved_toml, b.resolved_toml);
   bool dip = false, total = false;
   for (const auto& x : d) {
@@ -102,7 +103,8 @@ TEST(DisplayProtocol, MarkReplayAddsTheLastMember) {
   const std::size_t n = mark_replay(line, std::strlen(line), sizeof line);
   EXPECT_EQ(std::string(line, n), "{\"class\":\"SURVEY\",\"seq\":3,\"replay\":true}\n");
   char tight[32] = "{\"class\":\"SURVEY\",\"seq\":3}\n";
-  EXPECT_EQ(mark_replay(tight, std::strlen(tight), std::strlen(tight) + 4), std::strlen(tight));  // does not fit: unchanged
+  EXPECT_EQ(mark_replay(tight, std::strlen(tight), std::strlen(tight) + 4),
+            std::strlen(tight));  // does not fit: unchanged
 }
 
 }  // namespace

@@ -34,8 +34,8 @@ TEST(GridConvergence, ZeroOnTheCentralMeridian) {
 TEST(GridConvergence, SignFollowsSideOfMeridianAndHemisphere) {
   const UtmZone north31{31, Hemisphere::north};
   const UtmZone south31{31, Hemisphere::south};
-  EXPECT_GT(mwd::geo::utm_grid_convergence_deg(57.0, 5.0, north31), 0.0);  // east, north
-  EXPECT_LT(mwd::geo::utm_grid_convergence_deg(57.0, 1.0, north31), 0.0);  // west, north
+  EXPECT_GT(mwd::geo::utm_grid_convergence_deg(57.0, 5.0, north31), 0.0);   // east, north
+  EXPECT_LT(mwd::geo::utm_grid_convergence_deg(57.0, 1.0, north31), 0.0);   // west, north
   EXPECT_LT(mwd::geo::utm_grid_convergence_deg(-20.0, 5.0, south31), 0.0);  // east, south
   EXPECT_GT(mwd::geo::utm_grid_convergence_deg(-20.0, 1.0, south31), 0.0);  // west, south
 }
@@ -46,13 +46,13 @@ TEST(GridConvergence, MatchesTheFirstOrderFormulaAcrossZones) {
     UtmZone zone;
   };
   const Site sites[] = {
-      {57.15, 2.10, {31, Hemisphere::north}},    // North Sea
-      {61.00, 5.90, {31, Hemisphere::north}},    // zone edge
-      {29.70, -95.40, {15, Hemisphere::north}},  // Houston
-      {70.20, -148.50, {6, Hemisphere::north}},  // North Slope
-      {-22.90, -43.20, {23, Hemisphere::south}}, // offshore Brazil
-      {-25.00, 115.00, {50, Hemisphere::south}}, // Western Australia
-      {24.50, 54.40, {40, Hemisphere::north}},   // Abu Dhabi
+      {57.15, 2.10, {31, Hemisphere::north}},     // North Sea
+      {61.00, 5.90, {31, Hemisphere::north}},     // zone edge
+      {29.70, -95.40, {15, Hemisphere::north}},   // Houston
+      {70.20, -148.50, {6, Hemisphere::north}},   // North Slope
+      {-22.90, -43.20, {23, Hemisphere::south}},  // offshore Brazil
+      {-25.00, 115.00, {50, Hemisphere::south}},  // Western Australia
+      {24.50, 54.40, {40, Hemisphere::north}},    // Abu Dhabi
   };
   for (const Site& s : sites) {
     const double lon0 = mwd::geo::utm_central_meridian_deg(s.zone.number);

@@ -101,10 +101,8 @@ std::string make_file(std::uint8_t mode, std::string_view rest) {
       fix_block_crcs(file, kFileHeaderBytes + json_bytes);
       return file;
     }
-    case 3:
-      return encode_file_header("{}") + stored_block(rest);
-    default:
-      return std::string(rest);
+    case 3: return encode_file_header("{}") + stored_block(rest);
+    default: return std::string(rest);
   }
 }
 

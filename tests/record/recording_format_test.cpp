@@ -128,7 +128,8 @@ std::vector<Record> many_records(std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<Record> out;
   out.reserve(n);
-  RawFrame f = make_frame(1000, 5'000'000'000, 1'700'000'000'000'000'000, {100, -200, 16000}, {-3000, 2000, 9000}, 0, 3);
+  RawFrame f =
+      make_frame(1000, 5'000'000'000, 1'700'000'000'000'000'000, {100, -200, 16000}, {-3000, 2000, 9000}, 0, 3);
   auto axis = [&](std::int16_t v) {
     const int step = static_cast<int>(rng() % 41) - 20;
     const int next = std::clamp(int{v} + step, -32768, 32767);
@@ -153,10 +154,11 @@ std::vector<Record> many_records(std::size_t n, std::uint64_t seed) {
       continue;
     }
     if (roll < 9) {  // a wild frame
-      f = make_frame(rng(), static_cast<std::int64_t>(rng()), static_cast<std::int64_t>(rng()),
-                     {static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng())},
-                     {static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng())},
-                     static_cast<std::uint8_t>(rng()), static_cast<std::uint16_t>(rng()));
+      f = make_frame(
+          rng(), static_cast<std::int64_t>(rng()), static_cast<std::int64_t>(rng()),
+          {static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng())},
+          {static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng())},
+          static_cast<std::uint8_t>(rng()), static_cast<std::uint16_t>(rng()));
     } else {
       ++f.seq;
       f.mono_ns += 10'000'000 + static_cast<std::int64_t>(rng() % 1000);
@@ -200,9 +202,7 @@ void expect_same_record(const Record& want, const Record& got, std::size_t index
       EXPECT_STREQ(drivers::to_string(want.link_state), drivers::to_string(got.link_state));
       EXPECT_EQ(want.after_seq, got.after_seq);
       break;
-    case RecordKind::lost:
-      EXPECT_EQ(want.count, got.count);
-      break;
+    case RecordKind::lost: EXPECT_EQ(want.count, got.count); break;
   }
 }
 
@@ -264,8 +264,8 @@ SampleFile sample_file(const std::vector<std::vector<Record>>& blocks, int level
 SampleFile three_block_file(int level) {
   const std::vector<Record> b1{link_event(LinkState::up, 0), frame_record(1, 100, 200, {1, 2, 3}, {4, 5, 6}, 1, 0),
                                calibrate(90.0, 2), frame_record(2, 110, 210, {2, 3, 4}, {5, 6, 7}, 2, 0)};
-  const std::vector<Record> b2{frame_record(3, 120, 220, {-1, -2, -3}, {-4, -5, -6}, 3, 1),
-                               survey(1500.25, false, 4), frame_record(4, 130, 230, kHigh, kLow, 4, 1),
+  const std::vector<Record> b2{frame_record(3, 120, 220, {-1, -2, -3}, {-4, -5, -6}, 3, 1), survey(1500.25, false, 4),
+                               frame_record(4, 130, 230, kHigh, kLow, 4, 1),
                                frame_record(5, 140, 240, kLow, kHigh, 5, 1)};
   const std::vector<Record> b3{lost(7), frame_record(13, 220, 320, {0, 0, 0}, {0, 0, 0}, 13, 2),
                                link_event(LinkState::down, 13)};
@@ -443,10 +443,9 @@ TEST_P(RecordRoundTrip, DecodeAppendsToWhatIsThere) {
   expect_same_records(want, got);
 }
 
-INSTANTIATE_TEST_SUITE_P(Levels, RecordRoundTrip, ::testing::Values(3, 0),
-                         [](const ::testing::TestParamInfo<int>& i) {
-                           return i.param == 0 ? std::string("stored") : "zstd" + std::to_string(i.param);
-                         });
+INSTANTIATE_TEST_SUITE_P(Levels, RecordRoundTrip, ::testing::Values(3, 0), [](const ::testing::TestParamInfo<int>& i) {
+  return i.param == 0 ? std::string("stored") : "zstd" + std::to_string(i.param);
+});
 
 // More records than one block may hold (the reader refuses blocks of more
 // than kMaxBlockRecords): what encode_block writes must still read back.
@@ -498,8 +497,8 @@ TEST(RecordHeader, EveryMemberRoundTrips) {
   const std::string json = header_to_json(h);
   EXPECT_TRUE(contains(json, "\"format\":\"mwdd-recording\"")) << json;
   RecordingHeader back;
-  back.source = back.release = back.run = back.link = back.config_file = back.config_toml = back.note =
-      back.fit_state = "stale";
+  back.source = back.release = back.run = back.link = back.config_file = back.config_toml = back.note = back.fit_state =
+      "stale";
   back.start_exact = true;
   std::string error;
   ASSERT_TRUE(header_from_json(json, back, error)) << error;
@@ -612,10 +611,9 @@ TEST_P(RecordTruncation, AtEveryByteOffset) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Levels, RecordTruncation, ::testing::Values(3, 0),
-                         [](const ::testing::TestParamInfo<int>& i) {
-                           return i.param == 0 ? std::string("stored") : "zstd" + std::to_string(i.param);
-                         });
+INSTANTIATE_TEST_SUITE_P(Levels, RecordTruncation, ::testing::Values(3, 0), [](const ::testing::TestParamInfo<int>& i) {
+  return i.param == 0 ? std::string("stored") : "zstd" + std::to_string(i.param);
+});
 
 // ---------------------------------------------------------------- damage
 
@@ -694,10 +692,9 @@ TEST_P(RecordDamage, GarbageBetweenBlocksIsSkipped) {
   EXPECT_EQ(r.end_problem, r.problems[0]);  // no truncation on top
 }
 
-INSTANTIATE_TEST_SUITE_P(Levels, RecordDamage, ::testing::Values(3, 0),
-                         [](const ::testing::TestParamInfo<int>& i) {
-                           return i.param == 0 ? std::string("stored") : "zstd" + std::to_string(i.param);
-                         });
+INSTANTIATE_TEST_SUITE_P(Levels, RecordDamage, ::testing::Values(3, 0), [](const ::testing::TestParamInfo<int>& i) {
+  return i.param == 0 ? std::string("stored") : "zstd" + std::to_string(i.param);
+});
 
 // ---------------------------------------------------------------- the layout
 
@@ -749,23 +746,22 @@ TEST(RecordLayout, FileHeaderIsAsDocumented) {
 // then each event with the number of frames before it.
 TEST(RecordLayout, StoredBlockIsAsDocumented) {
   const std::vector<Record> records{frame_record(10, 100, 1100, {1, -1, 300}, {0, 0, -300}, 255, 7),
-                                    calibrate(45.0, 11),
-                                    frame_record(11, 90, 1095, {2, -1, 300}, {0, 0, -300}, 0, 7)};
+                                    calibrate(45.0, 11), frame_record(11, 90, 1095, {2, -1, 300}, {0, 0, -300}, 0, 7)};
   std::string payload;
-  put_varint(payload, 2);  // frames
-  put_varint(payload, 1);  // events
-  for (std::int64_t d : {10, 1}) put_svarint(payload, d);       // seq
-  for (std::int64_t d : {100, -10}) put_svarint(payload, d);    // mono
-  for (std::int64_t d : {1000, 5}) put_svarint(payload, d);     // utc - mono
-  for (std::int64_t d : {1, 1}) put_svarint(payload, d);        // gx
-  for (std::int64_t d : {-1, 0}) put_svarint(payload, d);       // gy
-  for (std::int64_t d : {300, 0}) put_svarint(payload, d);      // gz
-  for (std::int64_t d : {0, 0}) put_svarint(payload, d);        // hx
-  for (std::int64_t d : {0, 0}) put_svarint(payload, d);        // hy
-  for (std::int64_t d : {-300, 0}) put_svarint(payload, d);     // hz
-  for (std::int64_t d : {255, -255}) put_svarint(payload, d);   // counter
-  for (std::int64_t d : {7, 0}) put_svarint(payload, d);        // status
-  put_varint(payload, 1);  // one frame before the calibration
+  put_varint(payload, 2);                                      // frames
+  put_varint(payload, 1);                                      // events
+  for (std::int64_t d : {10, 1}) put_svarint(payload, d);      // seq
+  for (std::int64_t d : {100, -10}) put_svarint(payload, d);   // mono
+  for (std::int64_t d : {1000, 5}) put_svarint(payload, d);    // utc - mono
+  for (std::int64_t d : {1, 1}) put_svarint(payload, d);       // gx
+  for (std::int64_t d : {-1, 0}) put_svarint(payload, d);      // gy
+  for (std::int64_t d : {300, 0}) put_svarint(payload, d);     // gz
+  for (std::int64_t d : {0, 0}) put_svarint(payload, d);       // hx
+  for (std::int64_t d : {0, 0}) put_svarint(payload, d);       // hy
+  for (std::int64_t d : {-300, 0}) put_svarint(payload, d);    // hz
+  for (std::int64_t d : {255, -255}) put_svarint(payload, d);  // counter
+  for (std::int64_t d : {7, 0}) put_svarint(payload, d);       // status
+  put_varint(payload, 1);                                      // one frame before the calibration
   payload.push_back(static_cast<char>(RecordKind::calibrate));
   put_f64(payload, 45.0);
   put_varint(payload, 11);
@@ -807,9 +803,9 @@ TEST(RecordDamage, ChecksummedButInvalidPayloadsAreDamage) {
   put_f64(survey_force_2, 10.0);
   survey_force_2 += std::string("\x02\x00", 2);
   std::string g_out_of_range = head(1, 0);
-  put_svarint(g_out_of_range, 0);  // seq
-  put_svarint(g_out_of_range, 0);  // mono
-  put_svarint(g_out_of_range, 0);  // utc
+  put_svarint(g_out_of_range, 0);      // seq
+  put_svarint(g_out_of_range, 0);      // mono
+  put_svarint(g_out_of_range, 0);      // utc
   put_svarint(g_out_of_range, 32768);  // gx
   g_out_of_range += std::string(7, '\0');
   std::string counter_256 = head(1, 0) + std::string(9, '\0');

@@ -3,8 +3,8 @@
 namespace mwd::test {
 
 Frame SyntheticTool::frame(const SyntheticStation& st, double toolface_deg, std::int64_t mono_ns) {
-  const SensorReadings r = ideal_readings({st.inclination_deg, st.azimuth_deg, toolface_deg},
-                                          st.field, st.interference);
+  const SensorReadings r =
+      ideal_readings({st.inclination_deg, st.azimuth_deg, toolface_deg}, st.field, st.interference);
   std::normal_distribution<double> gn(0.0, st.gravity_noise > 0 ? st.gravity_noise : 1.0);
   std::normal_distribution<double> hn(0.0, st.field_noise > 0 ? st.field_noise : 1.0);
   Frame f;
@@ -21,8 +21,7 @@ Frame SyntheticTool::frame(const SyntheticStation& st, double toolface_deg, std:
   return f;
 }
 
-std::vector<Frame> SyntheticTool::rotation(const SyntheticStation& st, int n, double start_deg,
-                                           std::int64_t dt_ns) {
+std::vector<Frame> SyntheticTool::rotation(const SyntheticStation& st, int n, double start_deg, std::int64_t dt_ns) {
   std::vector<Frame> out;
   out.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {

@@ -32,7 +32,7 @@ StationSurvey sample_survey(std::uint64_t id) {
     s.qc = SurveyQc{};  // nothing checked (no reference field configured)
   } else if (id % 3 == 1) {
     s.qc.field = {true, false, 50535.5, 50123.5, 300.0};  // +412 nT
-    s.qc.dip = {true, false, 67.9, 67.05, 0.45};           // +0.85 deg
+    s.qc.dip = {true, false, 67.9, 67.05, 0.45};          // +0.85 deg
   } else {
     s.qc.field = {true, true, 50130.25, 50123.5, 300.0};
     s.qc.dip = {true, true, 67.1, 67.05, 0.45};

@@ -117,8 +117,7 @@ TEST(SurveyLog, TornAtEveryByteRepairsOnlyTheTail) {
   for (std::size_t cut = 0; cut <= full.bytes.size(); ++cut) {
     SCOPED_TRACE("cut at " + std::to_string(cut));
     std::size_t complete = 0, boundary = 0;
-    while (complete < full.line_ends.size() && full.line_ends[complete] <= cut)
-      boundary = full.line_ends[complete++];
+    while (complete < full.line_ends.size() && full.line_ends[complete] <= cut) boundary = full.line_ends[complete++];
     ScratchDir dir;
     write_bytes(dir.log(), full.bytes.substr(0, cut));
     {
@@ -203,7 +202,7 @@ TEST(SurveyLog, CorruptRecordInTheMiddleIsSkippedAndTheFileLeftAlone) {
   ScratchDir dir;
   auto log5 = sample_log(5);
   log5.bytes[log5.line_ends[1] + 100] ^= 0x10;  // record 3
-  log5.bytes.insert(0, sample_header());         // a version-2 log: opened as it is
+  log5.bytes.insert(0, sample_header());        // a version-2 log: opened as it is
   write_bytes(dir.log(), log5.bytes);
   struct stat before {};
   ASSERT_EQ(::stat(dir.log().c_str(), &before), 0);
@@ -269,7 +268,7 @@ int append_against_file_size_limit(const std::string& dir, off_t allowed_extra) 
     std::fprintf(stderr, "error message: %s\n", error.c_str());
     return 14;
   }
-  if (log.next_id() != 3) return 15;  // the id was not used up
+  if (log.next_id() != 3) return 15;                                          // the id was not used up
   if (::stat(log.path().c_str(), &st) != 0 || st.st_size != size) return 16;  // partial line taken back
   if (::setrlimit(RLIMIT_FSIZE, &old) != 0) return 17;
   error.clear();

@@ -40,7 +40,8 @@ TEST(SurveyLogIdentity, ANewLogBeginsWithAHeaderAndAUuidV4) {
     SurveyLog log(dir.str());
     EXPECT_EQ(log.opened(), SurveyLogOpened::created);
     id = log.log_id();
-    EXPECT_TRUE(std::regex_match(id, std::regex("^[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}$")))
+    EXPECT_TRUE(
+        std::regex_match(id, std::regex("^[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}$")))
         << id;
     EXPECT_EQ(log.size(), 0u) << "no records yet";
     EXPECT_EQ(log.next_id(), 1u);
@@ -51,8 +52,8 @@ TEST(SurveyLogIdentity, ANewLogBeginsWithAHeaderAndAUuidV4) {
   ASSERT_TRUE(h.header) << h.error << ": " << bytes;
   EXPECT_EQ(h.header->log_id, id);
   EXPECT_EQ(bytes, survey_log_header_line(*h.header)) << "the header line and nothing else";
-  EXPECT_EQ(bytes.rfind("{\"format\":\"mwdd-survey-log\",\"version\":2,\"log_id\":\"" + id + "\",\"created_utc\":\"", 0),
-            0u);
+  EXPECT_EQ(
+      bytes.rfind("{\"format\":\"mwdd-survey-log\",\"version\":2,\"log_id\":\"" + id + "\",\"created_utc\":\"", 0), 0u);
   EXPECT_EQ(dir.names(), names({"surveys.jsonl"})) << "nothing left beside it";
   // Another log elsewhere has another id.
   ScratchDir other;

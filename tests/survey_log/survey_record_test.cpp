@@ -151,11 +151,32 @@ TEST(SurveyRecord, IsJsonWithTheDocumentedNamesAndTheCrcLast) {
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(line);
   std::vector<std::string> keys;
   for (const auto& [key, value] : j.items()) keys.push_back(key);
-  const std::vector<std::string> want = {
-      "format", "version", "id", "utc", "utc_ns", "trigger", "md_m", "frames", "g", "h", "inclination_deg",
-      "azimuth_defined", "azimuth_raw_deg", "azimuth_vector_deg", "azimuth_compensated_deg", "azimuth_true_deg",
-      "azimuth_grid_deg", "toolface_deg", "toolface_kind", "total_gravity_g", "total_field_nt", "dip_deg", "qc",
-      "model", "fit_id", "crc32"};
+  const std::vector<std::string> want = {"format",
+                                         "version",
+                                         "id",
+                                         "utc",
+                                         "utc_ns",
+                                         "trigger",
+                                         "md_m",
+                                         "frames",
+                                         "g",
+                                         "h",
+                                         "inclination_deg",
+                                         "azimuth_defined",
+                                         "azimuth_raw_deg",
+                                         "azimuth_vector_deg",
+                                         "azimuth_compensated_deg",
+                                         "azimuth_true_deg",
+                                         "azimuth_grid_deg",
+                                         "toolface_deg",
+                                         "toolface_kind",
+                                         "total_gravity_g",
+                                         "total_field_nt",
+                                         "dip_deg",
+                                         "qc",
+                                         "model",
+                                         "fit_id",
+                                         "crc32"};
   EXPECT_EQ(keys, want);
   EXPECT_EQ(j["format"], "mwdd-survey");
   EXPECT_EQ(j["version"], 1);

@@ -48,7 +48,7 @@ TEST(UtcTime, ReadsBackWhatItWritesToTheNanosecond) {
   }
   EXPECT_EQ(parse_utc_time("2026-07-02T05:46:40.123456789Z"), 1'782'971'200'123'456'789);
   EXPECT_EQ(parse_utc_time("2026-07-02T05:46:40.1234567899Z"), 1'782'971'200'123'456'789);  // tenth digit dropped
-  EXPECT_EQ(parse_utc_time("1677-09-21T00:12:43.145224192Z"), kMin);  // the ends of the range
+  EXPECT_EQ(parse_utc_time("1677-09-21T00:12:43.145224192Z"), kMin);                        // the ends of the range
   EXPECT_FALSE(parse_utc_time("1677-09-21T00:12:43.145224191Z"));
   EXPECT_EQ(parse_utc_time("2262-04-11T23:47:16.854775807Z"), kMax);
   EXPECT_FALSE(parse_utc_time("2262-04-11T23:47:16.854775808Z"));
@@ -60,11 +60,11 @@ TEST(UtcTime, ReadsTheRfc3339FormsInUtcOnly) {
   EXPECT_EQ(parse_utc_time("1970-01-01T00:00:00+00:00"), 0);
   EXPECT_EQ(parse_utc_time("2000-03-01T00:00:00.5Z"), 951'868'800'500'000'000);
   EXPECT_EQ(parse_utc_time("2016-12-31T23:59:60Z"), parse_utc_time("2017-01-01T00:00:00Z"));  // a leap second
-  for (const char* bad : {"", "1970-01-01", "1970-01-01T00:00:00", "1970-01-01 00:00:00Z", "1970-01-01T00:00:00.Z",
-                          "1970-01-01T00:00:00+01:00", "1970-01-01T00:00:00ZZ", "1970-1-01T00:00:00Z",
-                          "2023-02-29T00:00:00Z", "2026-13-01T00:00:00Z", "2026-01-01T24:00:00Z",
-                          "2026-01-01T00:60:00Z", "2026-01-01T00:00:61Z", "+970-01-01T00:00:00Z",
-                          "1970-01-01T00:00:0xZ"})
+  for (const char* bad :
+       {"", "1970-01-01", "1970-01-01T00:00:00", "1970-01-01 00:00:00Z", "1970-01-01T00:00:00.Z",
+        "1970-01-01T00:00:00+01:00", "1970-01-01T00:00:00ZZ", "1970-1-01T00:00:00Z", "2023-02-29T00:00:00Z",
+        "2026-13-01T00:00:00Z", "2026-01-01T24:00:00Z", "2026-01-01T00:60:00Z", "2026-01-01T00:00:61Z",
+        "+970-01-01T00:00:00Z", "1970-01-01T00:00:0xZ"})
     EXPECT_FALSE(parse_utc_time(bad)) << bad;
 }
 

@@ -51,11 +51,11 @@ TEST(AckWindow, IdsMustRiseAndAResetForgetsWhatWasInFlight) {
   EXPECT_FALSE(w.published(1, 5));  // at the cursor
   ASSERT_TRUE(w.published(1, 6));
   EXPECT_FALSE(w.published(2, 6));  // not above the last
-  w.reset(5);                        // connection lost: 6 goes again
+  w.reset(5);                       // connection lost: 6 goes again
   EXPECT_EQ(w.in_flight(), 0u);
-  EXPECT_FALSE(w.acknowledged(1));   // a PUBACK of the old connection moves nothing
+  EXPECT_FALSE(w.acknowledged(1));  // a PUBACK of the old connection moves nothing
   EXPECT_EQ(w.cursor(), 5u);
-  ASSERT_TRUE(w.published(1, 6));    // the same message id again, after the reset
+  ASSERT_TRUE(w.published(1, 6));  // the same message id again, after the reset
   EXPECT_TRUE(w.acknowledged(1));
   EXPECT_EQ(w.cursor(), 6u);
 }

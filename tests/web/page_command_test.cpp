@@ -50,12 +50,11 @@ TEST(WebPageCommand, RefusedWithoutCommandsOrToken) {
 }
 
 TEST(WebPageCommand, AnythingElseIsInvalid) {
-  for (const char* bad : {"", "garbage", "[1,2]", "{\"cmd\":5}", "{\"cmd\":\"status\"}", "{\"cmd\":\"watch\"}",
-                          R"({"cmd":"survey","md_m":"deep"})", R"({"cmd":"survey","md_m":-1})",
-                          R"({"cmd":"survey","md_m":1e300})", R"({"cmd":"survey","force":1})",
-                          R"({"cmd":"survey","id":1.5})", R"({"cmd":"survey","id":"x"})",
-                          R"({"cmd":"survey","extra":1})", R"({"cmd":"survey","token":5})", "{\"cmd\":\"survey\"",
-                          "\xff\xfe{}"}) {
+  for (const char* bad :
+       {"", "garbage", "[1,2]", "{\"cmd\":5}", "{\"cmd\":\"status\"}", "{\"cmd\":\"watch\"}",
+        R"({"cmd":"survey","md_m":"deep"})", R"({"cmd":"survey","md_m":-1})", R"({"cmd":"survey","md_m":1e300})",
+        R"({"cmd":"survey","force":1})", R"({"cmd":"survey","id":1.5})", R"({"cmd":"survey","id":"x"})",
+        R"({"cmd":"survey","extra":1})", R"({"cmd":"survey","token":5})", "{\"cmd\":\"survey\"", "\xff\xfe{}"}) {
     const PageCommand c = parse_page_command(bad, true, kToken);
     EXPECT_EQ(c.outcome, Outcome::invalid) << bad;
     EXPECT_FALSE(c.error.empty()) << bad;

@@ -39,8 +39,8 @@ class ArgCursor {
     int n = 0;
     const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
     if (v.empty() || ec != std::errc{} || p != v.data() + v.size() || n < lo || n > hi)
-      throw UsageError(std::string(option) + " must be a whole number from " + std::to_string(lo) +
-                       " to " + std::to_string(hi) + ", got '" + std::string(v) + "'");
+      throw UsageError(std::string(option) + " must be a whole number from " + std::to_string(lo) + " to " +
+                       std::to_string(hi) + ", got '" + std::string(v) + "'");
     return n;
   }
 

@@ -3,16 +3,16 @@
 #include <signal.h>
 
 #include <csignal>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "tools/mwd-sim/sim_options.hpp"
 #include "tools/cli/cli_args.hpp"
+#include "tools/mwd-sim/sim_options.hpp"
 
 namespace mwd::sim {
 std::atomic<bool> g_stop{false};
@@ -85,25 +85,46 @@ int main(int argc, char** argv) {
     mwd::tools::ArgCursor a(argc - 2, argv + 2);
     while (!a.done()) {
       const std::string_view o = a.next();
-      if (o == "--scenario") a.value(o);
-      else if (o == "--inclination") { station.inclination_deg = a.number(o); single_station = true; }
-      else if (o == "--azimuth") { station.azimuth_deg = a.number(o); single_station = true; }
-      else if (o == "--rpm") opt.model.rpm = a.number(o);
-      else if (o == "--step-deg") opt.model.step_deg = a.number(o);
-      else if (o == "--step-dwell") opt.model.step_dwell_s = a.number(o);
-      else if (o == "--field-nt") opt.model.field.total = a.number(o);
-      else if (o == "--dip") opt.model.field.dip_deg = a.number(o);
-      else if (o == "--bias") opt.model.interference.bias = parse_vector(o, a.value(o));
-      else if (o == "--noise-g") opt.model.gravity_noise_g = a.number(o);
-      else if (o == "--noise-nt") opt.model.field_noise_nt = a.number(o);
-      else if (o == "--counts-per-g") opt.model.counts_per_g = a.number(o);
-      else if (o == "--counts-per-nt") opt.model.counts_per_nt = a.number(o);
-      else if (o == "--seed") opt.model.seed = static_cast<std::uint32_t>(a.integer(o, 0, 2147483647));
-      else if (o == "--duration") opt.duration_s = a.number(o);
-      else if (o == "--station-seconds") station_seconds = a.number(o);
-      else if (o == "--still-seconds") still_seconds = a.number(o);
-      else if (o == "--truth-log") opt.truth_log = a.value(o);
-      else link_args.emplace_back(o);  // the link runner parses the rest
+      if (o == "--scenario")
+        a.value(o);
+      else if (o == "--inclination") {
+        station.inclination_deg = a.number(o);
+        single_station = true;
+      } else if (o == "--azimuth") {
+        station.azimuth_deg = a.number(o);
+        single_station = true;
+      } else if (o == "--rpm")
+        opt.model.rpm = a.number(o);
+      else if (o == "--step-deg")
+        opt.model.step_deg = a.number(o);
+      else if (o == "--step-dwell")
+        opt.model.step_dwell_s = a.number(o);
+      else if (o == "--field-nt")
+        opt.model.field.total = a.number(o);
+      else if (o == "--dip")
+        opt.model.field.dip_deg = a.number(o);
+      else if (o == "--bias")
+        opt.model.interference.bias = parse_vector(o, a.value(o));
+      else if (o == "--noise-g")
+        opt.model.gravity_noise_g = a.number(o);
+      else if (o == "--noise-nt")
+        opt.model.field_noise_nt = a.number(o);
+      else if (o == "--counts-per-g")
+        opt.model.counts_per_g = a.number(o);
+      else if (o == "--counts-per-nt")
+        opt.model.counts_per_nt = a.number(o);
+      else if (o == "--seed")
+        opt.model.seed = static_cast<std::uint32_t>(a.integer(o, 0, 2147483647));
+      else if (o == "--duration")
+        opt.duration_s = a.number(o);
+      else if (o == "--station-seconds")
+        station_seconds = a.number(o);
+      else if (o == "--still-seconds")
+        still_seconds = a.number(o);
+      else if (o == "--truth-log")
+        opt.truth_log = a.value(o);
+      else
+        link_args.emplace_back(o);  // the link runner parses the rest
     }
     if (single_station) {
       station.duration_s = 0.0;
@@ -122,13 +143,13 @@ int main(int argc, char** argv) {
         s.still_s = *still_seconds;
         if (s.duration_s > 0.0) {
           any_ends = true;
-          if (s.still_s > s.duration_s)
-            throw UsageError("--still-seconds must not exceed the time at each station");
+          if (s.still_s > s.duration_s) throw UsageError("--still-seconds must not exceed the time at each station");
         }
       }
       if (*still_seconds > 0.0 && !any_ends)
-        throw UsageError("--still-seconds: no station has an end to be still at "
-                         "(use --station-seconds, or the multi-station or well scenario)");
+        throw UsageError(
+            "--still-seconds: no station has an end to be still at "
+            "(use --station-seconds, or the multi-station or well scenario)");
     }
     opt.model.validate();
     if (opt.duration_s < 0.0) throw UsageError("--duration must be >= 0");

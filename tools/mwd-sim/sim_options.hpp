@@ -12,8 +12,8 @@ namespace mwd::sim {
 
 struct SimOptions {
   ToolModelConfig model;
-  double duration_s = 0.0;   // 0: run until SIGINT/SIGTERM
-  std::string truth_log;     // CSV of every sample sent, with its truth ("" = none)
+  double duration_s = 0.0;  // 0: run until SIGINT/SIGTERM
+  std::string truth_log;    // CSV of every sample sent, with its truth ("" = none)
 };
 
 // Set by SIGINT/SIGTERM; runners poll it and return 0 when set.

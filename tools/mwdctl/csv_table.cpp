@@ -64,8 +64,8 @@ CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
       continue;
     }
     if (fields.size() != t.header_.size())
-      throw CsvError(t.source_ + ":" + std::to_string(line_no) + ": expected " +
-                     std::to_string(t.header_.size()) + " fields, found " + std::to_string(fields.size()));
+      throw CsvError(t.source_ + ":" + std::to_string(line_no) + ": expected " + std::to_string(t.header_.size()) +
+                     " fields, found " + std::to_string(fields.size()));
     t.cells_.push_back(std::move(fields));
     t.lines_.push_back(line_no);
   }
@@ -97,8 +97,8 @@ double CsvTable::number(std::size_t row, std::string_view column) const {
   if (!s.empty() && *first == '+') ++first;
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (s.empty() || ec != std::errc{} || ptr != last || !std::isfinite(v))
-    throw CsvError(source_ + ":" + std::to_string(lines_[row]) + ": column '" + std::string(column) +
-                   "': '" + s + "' is not a finite number");
+    throw CsvError(source_ + ":" + std::to_string(lines_[row]) + ": column '" + std::string(column) + "': '" + s +
+                   "' is not a finite number");
   return v;
 }
 

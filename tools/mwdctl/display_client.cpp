@@ -56,7 +56,8 @@ std::optional<nlohmann::json> DisplayClient::next(std::chrono::milliseconds time
       if (!j.is_discarded() && j.is_object()) return j;
       continue;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return std::nullopt;
     pollfd pfd{fd_, POLLIN, 0};
     const int r = ::poll(&pfd, 1, static_cast<int>(left.count()));

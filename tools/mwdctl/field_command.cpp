@@ -17,8 +17,6 @@ namespace mwd::tools {
 
 namespace {
 
-
-
 // A WMM.COF is about 20 kB.
 constexpr std::size_t kMaxCoefficientFileBytes = 1 << 20;
 
@@ -36,26 +34,22 @@ std::string zone_label(const geo::UtmZone& zone) {
 
 }  // namespace
 
-
-
-
 FieldReport compute_field_report(const FieldOptions& opt, double decimal_year) {
   FieldReport report;
   report.model = opt.model_path.empty() ? parse_wmm_coefficients(geo::wmm2025_cof_text())
                                         : parse_wmm_coefficients(read_file(opt.model_path));
-  report.field = evaluate_geomagnetic_field(report.model, {opt.latitude_deg, opt.longitude_deg, opt.height_km},
-                                            decimal_year);
+  report.field =
+      evaluate_geomagnetic_field(report.model, {opt.latitude_deg, opt.longitude_deg, opt.height_km}, decimal_year);
   if (opt.utm_zone)
-    report.grid_convergence_deg =
-        geo::utm_grid_convergence_deg(opt.latitude_deg, opt.longitude_deg, *opt.utm_zone);
+    report.grid_convergence_deg = geo::utm_grid_convergence_deg(opt.latitude_deg, opt.longitude_deg, *opt.utm_zone);
   return report;
 }
 
 void print_field_text(std::ostream& out, const FieldReport& r, const FieldOptions& opt) {
   const GeomagneticField& f = r.field;
   char line[160];
-  std::snprintf(line, sizeof line, "%s at lat %.6f, lon %.6f, height %.3f km, date %.4f\n",
-                r.model.name.c_str(), opt.latitude_deg, opt.longitude_deg, opt.height_km, f.decimal_year);
+  std::snprintf(line, sizeof line, "%s at lat %.6f, lon %.6f, height %.3f km, date %.4f\n", r.model.name.c_str(),
+                opt.latitude_deg, opt.longitude_deg, opt.height_km, f.decimal_year);
   out << line;
   auto row = [&](const char* label, double value, const char* unit) {
     std::snprintf(line, sizeof line, "  %-18s %12.*f %s\n", label, unit[0] == 'n' ? 1 : 3, value, unit);
@@ -114,24 +108,31 @@ int field_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     std::optional<std::string> zone_text;
     while (!args.done()) {
       const std::string_view a = args.next();
-      if (a == "--lat") lat = args.number(a);
-      else if (a == "--lon") lon = args.number(a);
-      else if (a == "--height-km") opt.height_km = args.number(a);
-      else if (a == "--date") opt.decimal_year = parse_field_date(args.value(a));
-      else if (a == "--utm-zone") zone_text = std::string(args.value(a));
-      else if (a == "--model") opt.model_path = std::string(args.value(a));
-      else if (a == "--json") opt.json = true;
+      if (a == "--lat")
+        lat = args.number(a);
+      else if (a == "--lon")
+        lon = args.number(a);
+      else if (a == "--height-km")
+        opt.height_km = args.number(a);
+      else if (a == "--date")
+        opt.decimal_year = parse_field_date(args.value(a));
+      else if (a == "--utm-zone")
+        zone_text = std::string(args.value(a));
+      else if (a == "--model")
+        opt.model_path = std::string(args.value(a));
+      else if (a == "--json")
+        opt.json = true;
       else if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;
-      } else throw UsageError("unknown argument '" + std::string(a) + "'");
+      } else
+        throw UsageError("unknown argument '" + std::string(a) + "'");
     }
     if (!lat) throw UsageError("--lat is required");
     if (!lon) throw UsageError("--lon is required");
     if (*lat < -90.0 || *lat > 90.0) throw UsageError("--lat must be within -90..90 degrees");
     if (*lon < -180.0 || *lon > 360.0) throw UsageError("--lon must be within -180..360 degrees");
-    if (opt.height_km < -10.0 || opt.height_km > 1000.0)
-      throw UsageError("--height-km must be within -10..1000 km");
+    if (opt.height_km < -10.0 || opt.height_km > 1000.0) throw UsageError("--height-km must be within -10..1000 km");
     opt.latitude_deg = *lat;
     opt.longitude_deg = *lon;
     if (zone_text) opt.utm_zone = parse_utm_zone(*zone_text, *lat);
@@ -146,8 +147,10 @@ int field_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   try {
     const FieldReport report = compute_field_report(opt, decimal_year);
     if (opt.json && !report.field.date_in_validity) err << "mwdctl field: warning: " << report.field.warning << '\n';
-    if (opt.json) print_field_json(out, report, opt);
-    else print_field_text(out, report, opt);
+    if (opt.json)
+      print_field_json(out, report, opt);
+    else
+      print_field_text(out, report, opt);
     return 0;
   } catch (const std::exception& e) {
     err << "mwdctl field: " << e.what() << '\n';

@@ -19,15 +19,15 @@ struct FieldOptions {
   double latitude_deg = 0.0;
   double longitude_deg = 0.0;
   double height_km = 0.0;
-  std::optional<double> decimal_year;   // empty: today, from the system clock
+  std::optional<double> decimal_year;  // empty: today, from the system clock
   std::optional<geo::UtmZone> utm_zone;
-  std::string model_path;               // empty: the copy embedded at build time
+  std::string model_path;  // empty: the copy embedded at build time
   bool json = false;
 };
 
 // Site text (dates, UTM zones) is parsed by geo/site_input.hpp, shared with mwdd.
-using geo::FieldDateError;
 using geo::current_decimal_year;
+using geo::FieldDateError;
 using geo::parse_field_date;
 using geo::parse_utm_zone;
 

@@ -40,8 +40,8 @@ std::string describe_refusal(const FitGroup& g, int order) {
                 "fit refused: %s (order %d needs %d coefficients; %d distinct angles%s, rank %d, "
                 "condition %.3g over %zu rows)",
                 to_string(g.fit.status), order, trig_coefficient_count(order), g.fit.distinct_angles,
-                g.fit.distinct_angles >= trig_coefficient_count(order) ? " or more" : "", g.fit.rank,
-                g.fit.condition, g.fit.samples);
+                g.fit.distinct_angles >= trig_coefficient_count(order) ? " or more" : "", g.fit.rank, g.fit.condition,
+                g.fit.samples);
   return buf;
 }
 
@@ -58,8 +58,8 @@ std::vector<FitGroup> run_fit(const CsvTable& table, const FitOptions& opt) {
   if (need_raw)
     for (const char* c : {"gx", "gy", "gz", "hx", "hy", "hz"})
       if (!table.has_column(c))
-        throw CsvError(table.source() + ": missing column '" + c + "' (needed for --angle " +
-                       name(opt.angle) + " --azimuth " + name(opt.azimuth) + ")");
+        throw CsvError(table.source() + ": missing column '" + c + "' (needed for --angle " + name(opt.angle) +
+                       " --azimuth " + name(opt.azimuth) + ")");
   if (opt.angle == AngleSource::limb && !table.has_column("limb_deg"))
     throw CsvError(table.source() + ": missing column 'limb_deg' (needed for --angle limb)");
   if (opt.azimuth == AzimuthSource::column && !table.has_column("alpha_raw_deg"))
@@ -94,11 +94,10 @@ std::vector<FitGroup> run_fit(const CsvTable& table, const FitOptions& opt) {
       const Eigen::Vector3d gv(table.number(r, "gx"), table.number(r, "gy"), table.number(r, "gz"));
       const Eigen::Vector3d hv(table.number(r, "hx"), table.number(r, "hy"), table.number(r, "hz"));
       s = compute_survey(gv, hv);
-      if (!s.ok())
-        throw CsvError(table.source() + ":" + std::to_string(row.line) + ": " + to_string(s.status));
+      if (!s.ok()) throw CsvError(table.source() + ":" + std::to_string(row.line) + ": " + to_string(s.status));
     }
-    row.alpha_raw_deg = opt.azimuth == AzimuthSource::column ? wrap_360(table.number(r, "alpha_raw_deg"))
-                                                             : s.azimuth_deg;
+    row.alpha_raw_deg =
+        opt.azimuth == AzimuthSource::column ? wrap_360(table.number(r, "alpha_raw_deg")) : s.azimuth_deg;
     switch (opt.angle) {
       case AngleSource::toolface: row.angle_deg = s.toolface_deg; break;
       case AngleSource::limb: row.angle_deg = table.number(r, "limb_deg"); break;
@@ -129,9 +128,8 @@ std::vector<FitGroup> run_fit(const CsvTable& table, const FitOptions& opt) {
       deltas.push_back(row.delta_deg);
     }
     // One reference for the whole group is the usual case: report it as given.
-    const bool uniform = std::all_of(g.rows.begin(), g.rows.end(), [&](const FitRow& r) {
-      return r.reference_deg == g.rows.front().reference_deg;
-    });
+    const bool uniform = std::all_of(g.rows.begin(), g.rows.end(),
+                                     [&](const FitRow& r) { return r.reference_deg == g.rows.front().reference_deg; });
     g.reference_azimuth_deg = uniform ? g.rows.front().reference_deg : ref.mean_deg();
     g.fit = fit_trig_polynomial(angles, deltas, opt.order, opt.limits);
     if (!g.fit.ok()) throw FitError(group_label(g) + ": " + describe_refusal(g, opt.order));
@@ -159,13 +157,13 @@ void print_fit_text(std::ostream& out, const std::vector<FitGroup>& groups, cons
   char buf[256];
   for (const FitGroup& g : groups) {
     std::snprintf(buf, sizeof buf, "%s: order %d, angle %s, azimuth %s, reference %.3f deg (%s)\n",
-                  group_label(g).c_str(), opt.order, name(opt.angle), name(opt.azimuth),
-                  g.reference_azimuth_deg, g.reference_source.c_str());
+                  group_label(g).c_str(), opt.order, name(opt.angle), name(opt.azimuth), g.reference_azimuth_deg,
+                  g.reference_source.c_str());
     out << buf;
     out << "   angle     alpha'     delta  delta(phi)    alpha''    delta'\n";
     for (const FitRow& r : g.rows) {
-      std::snprintf(buf, sizeof buf, "%8.2f %10.3f %9.3f %11.4f %10.4f %9.4f\n", r.angle_deg,
-                    r.alpha_raw_deg, r.delta_deg, r.delta_fit_deg, r.alpha_corr_deg, r.delta_after_deg);
+      std::snprintf(buf, sizeof buf, "%8.2f %10.3f %9.3f %11.4f %10.4f %9.4f\n", r.angle_deg, r.alpha_raw_deg,
+                    r.delta_deg, r.delta_fit_deg, r.alpha_corr_deg, r.delta_after_deg);
       out << buf;
     }
     out << "coefficients (deg):";
@@ -177,8 +175,8 @@ void print_fit_text(std::ostream& out, const std::vector<FitGroup>& groups, cons
     std::snprintf(buf, sizeof buf,
                   "\nrank %d, condition %.3f\nerror before: max %.3f rms %.3f deg; after: max %.3f rms "
                   "%.3f deg\n\n",
-                  g.fit.rank, g.fit.condition, g.before.max_abs_deg, g.before.rms_deg,
-                  g.after.max_abs_deg, g.after.rms_deg);
+                  g.fit.rank, g.fit.condition, g.before.max_abs_deg, g.before.rms_deg, g.after.max_abs_deg,
+                  g.after.rms_deg);
     out << buf;
   }
 }
@@ -225,26 +223,39 @@ int fit_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     ArgCursor args(argc, argv);
     while (!args.done()) {
       const std::string_view a = args.next();
-      if (a == "--reference-azimuth") opt.reference_azimuth_deg = args.number(a);
-      else if (a == "--order") opt.order = args.integer(a, kMinTrigOrder, kMaxTrigOrder);
+      if (a == "--reference-azimuth")
+        opt.reference_azimuth_deg = args.number(a);
+      else if (a == "--order")
+        opt.order = args.integer(a, kMinTrigOrder, kMaxTrigOrder);
       else if (a == "--angle") {
         const std::string_view v = args.value(a);
-        if (v == "toolface") opt.angle = AngleSource::toolface;
-        else if (v == "limb") opt.angle = AngleSource::limb;
-        else if (v == "azimuth") opt.angle = AngleSource::azimuth;
-        else throw UsageError("--angle must be toolface, limb or azimuth, got '" + std::string(v) + "'");
+        if (v == "toolface")
+          opt.angle = AngleSource::toolface;
+        else if (v == "limb")
+          opt.angle = AngleSource::limb;
+        else if (v == "azimuth")
+          opt.angle = AngleSource::azimuth;
+        else
+          throw UsageError("--angle must be toolface, limb or azimuth, got '" + std::string(v) + "'");
       } else if (a == "--azimuth") {
         const std::string_view v = args.value(a);
-        if (v == "computed") opt.azimuth = AzimuthSource::computed;
-        else if (v == "column") opt.azimuth = AzimuthSource::column;
-        else throw UsageError("--azimuth must be computed or column, got '" + std::string(v) + "'");
-      } else if (a == "--json") opt.json = true;
+        if (v == "computed")
+          opt.azimuth = AzimuthSource::computed;
+        else if (v == "column")
+          opt.azimuth = AzimuthSource::column;
+        else
+          throw UsageError("--azimuth must be computed or column, got '" + std::string(v) + "'");
+      } else if (a == "--json")
+        opt.json = true;
       else if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;
-      } else if (!a.empty() && a.front() == '-') throw UsageError("unknown option '" + std::string(a) + "'");
-      else if (opt.path.empty()) opt.path = a;
-      else throw UsageError("more than one input file given");
+      } else if (!a.empty() && a.front() == '-')
+        throw UsageError("unknown option '" + std::string(a) + "'");
+      else if (opt.path.empty())
+        opt.path = a;
+      else
+        throw UsageError("more than one input file given");
     }
     if (opt.path.empty()) throw UsageError("no input file given");
   } catch (const UsageError& e) {
@@ -254,8 +265,10 @@ int fit_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   try {
     const CsvTable table = CsvTable::read_file(opt.path);
     const auto groups = run_fit(table, opt);
-    if (opt.json) print_fit_json(out, groups, opt);
-    else print_fit_text(out, groups, opt);
+    if (opt.json)
+      print_fit_json(out, groups, opt);
+    else
+      print_fit_text(out, groups, opt);
     return 0;
   } catch (const CsvError& e) {
     err << "mwdctl fit: " << e.what() << '\n';

@@ -17,10 +17,10 @@ namespace mwd::tools {
 struct PaperTable1Row {
   std::size_t line = 0;  // in the file, for messages
   int experiment = 0;
-  double limb_deg = 0.0;        // rotation (toolface) angle of the rotary table
-  Eigen::Vector3d g, h;         // raw counts
-  double alpha_deg = 0.0;       // true (set) azimuth
-  double alpha_raw_deg = 0.0;   // azimuth as printed in the paper
+  double limb_deg = 0.0;       // rotation (toolface) angle of the rotary table
+  Eigen::Vector3d g, h;        // raw counts
+  double alpha_deg = 0.0;      // true (set) azimuth
+  double alpha_raw_deg = 0.0;  // azimuth as printed in the paper
 };
 
 // Throws CsvError naming the file, line and column: unreadable, a column

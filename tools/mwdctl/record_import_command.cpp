@@ -33,7 +33,6 @@
 #include "record/recording_header.hpp"
 #include "text/errno_text.hpp"
 #include "text/utc_time.hpp"
-#include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 
 #ifndef MWD_RELEASE
@@ -179,7 +178,8 @@ double decimal_year_of(std::int64_t utc_ns) {
   const auto tp = std::chrono::sys_time<std::chrono::nanoseconds>(std::chrono::nanoseconds(utc_ns));
   const auto day = std::chrono::floor<std::chrono::days>(tp);
   const std::chrono::year_month_day ymd{day};
-  const auto start = std::chrono::sys_days(std::chrono::year_month_day{ymd.year(), std::chrono::January, std::chrono::day{1}});
+  const auto start =
+      std::chrono::sys_days(std::chrono::year_month_day{ymd.year(), std::chrono::January, std::chrono::day{1}});
   const auto next = std::chrono::sys_days(
       std::chrono::year_month_day{ymd.year() + std::chrono::years{1}, std::chrono::January, std::chrono::day{1}});
   const double frac =
@@ -200,8 +200,10 @@ class Reporter {
   Reporter(std::ostream& err, std::string what) : err_(err), what_(std::move(what)) {}
   void report(const std::string& where, const std::string& reason) {
     ++count_;
-    if (count_ <= kMaxReports) err_ << kPrefix << where << ": " << reason << '\n';
-    else if (count_ == kMaxReports + 1) err_ << kPrefix << "further " << what_ << " are counted, not shown\n";
+    if (count_ <= kMaxReports)
+      err_ << kPrefix << where << ": " << reason << '\n';
+    else if (count_ == kMaxReports + 1)
+      err_ << kPrefix << "further " << what_ << " are counted, not shown\n";
   }
   std::uint64_t count() const noexcept { return count_; }
 
@@ -416,9 +418,8 @@ struct CandumpStats {
   std::uint64_t unpaired = 0;
 };
 
-void import_candump(const Options& o, const drivers::can::CanLinkConfig& can, std::istream& in,
-                    RecordingSink& sink, std::ostream& err, Reporter& unparsed, Reporter& bad_frames,
-                    CandumpStats& st) {
+void import_candump(const Options& o, const drivers::can::CanLinkConfig& can, std::istream& in, RecordingSink& sink,
+                    std::ostream& err, Reporter& unparsed, Reporter& bad_frames, CandumpStats& st) {
   namespace c = drivers::can;
   const c::CanCodec codec(can);
   c::SamplePairer pairer(static_cast<std::int64_t>(can.pair_timeout_ms) * 1'000'000);
@@ -445,8 +446,8 @@ void import_candump(const Options& o, const drivers::can::CanLinkConfig& can, st
       first_interface = std::string(p.interface);
     } else if (!o.interface && !warned_interfaces && p.interface != *first_interface) {
       warned_interfaces = true;
-      err << kPrefix << where << ": the log has frames of " << *first_interface << " and " << p.interface
-          << "; all are imported as one tool (choose one with --interface)\n";
+      err << kPrefix << where << ": the log has frames of " << *first_interface << " and "
+          << p.interface << "; all are imported as one tool (choose one with --interface)\n";
     }
     if (p.error_frame) {
       ++st.error_frames;
@@ -458,8 +459,8 @@ void import_candump(const Options& o, const drivers::can::CanLinkConfig& can, st
       continue;
     }
     if (m.status != c::DecodeStatus::ok) {
-      bad_frames.report(where, "bad frame " + hex_id(p.frame.id) + " (" + std::to_string(p.frame.len) +
-                                   " bytes" + (p.frame.fd ? ", FD" : "") + "): " + c::to_string(m.status));
+      bad_frames.report(where, "bad frame " + hex_id(p.frame.id) + " (" + std::to_string(p.frame.len) + " bytes" +
+                                   (p.frame.fd ? ", FD" : "") + "): " + c::to_string(m.status));
       continue;
     }
     const c::ReceiveTime at{p.time_ns, p.time_ns};
@@ -535,8 +536,10 @@ CsvLayout csv_layout(const Options& o, const std::vector<std::string_view>& head
     const std::string name = m ? *m : kAxisKeys[k];
     const auto i = find(name);
     if (!i)
-      throw ImportError(where + ": no column '" + name + "'" + (m ? " (--columns " + std::string(kAxisKeys[k]) + "=" + name + ")" : "") +
-                        "; the header has: " + all + (m ? "" : " (map other names with --columns " + std::string(kAxisKeys[k]) + "=NAME)"));
+      throw ImportError(where + ": no column '" + name + "'" +
+                        (m ? " (--columns " + std::string(kAxisKeys[k]) + "=" + name + ")" : "") +
+                        "; the header has: " + all +
+                        (m ? "" : " (map other names with --columns " + std::string(kAxisKeys[k]) + "=NAME)"));
     l.axis[k] = *i;
     l.axis_name[k] = std::string(header[*i]);
   }
@@ -544,8 +547,9 @@ CsvLayout csv_layout(const Options& o, const std::vector<std::string_view>& head
   if (mt || mu) {
     const std::string name = mt ? *mt : *mu;
     const auto i = find(name);
-    if (!i) throw ImportError(where + ": no column '" + name + "' (--columns " + (mt ? "t_s" : "utc") + "=" + name +
-                              "); the header has: " + all);
+    if (!i)
+      throw ImportError(where + ": no column '" + name + "' (--columns " + (mt ? "t_s" : "utc") + "=" + name +
+                        "); the header has: " + all);
     (mt ? l.t_s : l.utc) = *i;
     l.time_name = std::string(header[*i]);
   } else {
@@ -588,9 +592,11 @@ void import_csv(const Options& o, std::int64_t start_ns, std::istream& in, Recor
       if (!timed && !o.rate_hz)
         throw ImportError(o.input + ": no time column (t_s, time_s or utc): give the sample rate with --rate-hz R");
       if (timed && o.rate_hz)
-        throw ImportError(o.input + ": column '" + layout->time_name + "' gives the times; --rate-hz is for a CSV without a time column");
+        throw ImportError(o.input + ": column '" + layout->time_name +
+                          "' gives the times; --rate-hz is for a CSV without a time column");
       if (layout->utc && o.start)
-        throw ImportError(o.input + ": column '" + layout->time_name + "' gives UTC times; --start is for t_s or --rate-hz");
+        throw ImportError(o.input + ": column '" + layout->time_name +
+                          "' gives UTC times; --start is for t_s or --rate-hz");
       for (std::size_t k = 0; k < 6; ++k)
         layout_text += std::string(k ? "," : "") + kAxisKeys[k] + "=" + layout->axis_name[k];
       continue;
@@ -598,7 +604,8 @@ void import_csv(const Options& o, std::int64_t start_ns, std::istream& in, Recor
     const std::uint64_t row = st.rows++;
     const std::string where = o.input + ":" + std::to_string(st.lines);
     if (fields.size() != layout->fields) {
-      bad_rows.report(where, "expected " + std::to_string(layout->fields) + " fields, found " + std::to_string(fields.size()));
+      bad_rows.report(where,
+                      "expected " + std::to_string(layout->fields) + " fields, found " + std::to_string(fields.size()));
       continue;
     }
     drivers::RawFrame f;
@@ -629,7 +636,8 @@ void import_csv(const Options& o, std::int64_t start_ns, std::istream& in, Recor
       const std::string_view text = fields[*layout->t_s];
       const std::optional<double> v = parse_number(text);
       if (!v || std::abs(*v) > 4e9) {
-        bad_rows.report(where, "column '" + layout->time_name + "': '" + std::string(text) + "' is not a time in seconds");
+        bad_rows.report(where,
+                        "column '" + layout->time_name + "': '" + std::string(text) + "' is not a time in seconds");
         continue;
       }
       t_ns = start_ns + static_cast<std::int64_t>(std::llround(*v * 1e9));
@@ -685,15 +693,24 @@ Options parse_options(int argc, char** argv, std::ostream& out, bool& help) {
       help = true;
       return o;
     }
-    if (a == "--candump") input(InputKind::candump, a);
-    else if (a == "--csv") input(InputKind::csv, a);
-    else if (a == "--output" || a == "-o") o.output = std::string(args.value(a));
-    else if (a == "--config") o.config = std::string(args.value(a));
-    else if (a == "--interface") o.interface = std::string(args.value(a));
-    else if (a == "--rate-hz") o.rate_hz = positive(a);
-    else if (a == "--start") o.start = std::string(args.value(a));
-    else if (a == "--scale-g") o.scale_g = positive(a);
-    else if (a == "--scale-h") o.scale_h = positive(a);
+    if (a == "--candump")
+      input(InputKind::candump, a);
+    else if (a == "--csv")
+      input(InputKind::csv, a);
+    else if (a == "--output" || a == "-o")
+      o.output = std::string(args.value(a));
+    else if (a == "--config")
+      o.config = std::string(args.value(a));
+    else if (a == "--interface")
+      o.interface = std::string(args.value(a));
+    else if (a == "--rate-hz")
+      o.rate_hz = positive(a);
+    else if (a == "--start")
+      o.start = std::string(args.value(a));
+    else if (a == "--scale-g")
+      o.scale_g = positive(a);
+    else if (a == "--scale-h")
+      o.scale_h = positive(a);
     else if (a == "--columns") {
       const std::string_view list = args.value(a);
       std::size_t at = 0;
@@ -720,16 +737,19 @@ Options parse_options(int argc, char** argv, std::ostream& out, bool& help) {
         u = u || k == "utc";
       }
       if (t && u) throw UsageError("--columns: give t_s or utc, not both");
-    } else throw UsageError("unknown option '" + std::string(a) + "'");
+    } else
+      throw UsageError("unknown option '" + std::string(a) + "'");
   }
   if (!o.kind) throw UsageError("give the input: --candump LOG or --csv FILE");
   if (o.output.empty()) throw UsageError("give the recording to write: --output OUT.mwdrec");
   if (*o.kind == InputKind::candump) {
-    for (const auto& [given, name] : {std::pair{o.rate_hz.has_value(), "--rate-hz"}, std::pair{o.start.has_value(), "--start"},
-                                      std::pair{o.scale_g.has_value(), "--scale-g"}, std::pair{o.scale_h.has_value(), "--scale-h"},
-                                      std::pair{!o.columns.empty(), "--columns"}})
+    for (const auto& [given, name] :
+         {std::pair{o.rate_hz.has_value(), "--rate-hz"}, std::pair{o.start.has_value(), "--start"},
+          std::pair{o.scale_g.has_value(), "--scale-g"}, std::pair{o.scale_h.has_value(), "--scale-h"},
+          std::pair{!o.columns.empty(), "--columns"}})
       if (given)
-        throw UsageError(std::string(name) + " is for --csv; a candump log's times and scales come from the log and [can]");
+        throw UsageError(std::string(name) +
+                         " is for --csv; a candump log's times and scales come from the log and [can]");
   } else if (o.interface) {
     throw UsageError("--interface is for --candump");
   }
@@ -738,9 +758,11 @@ Options parse_options(int argc, char** argv, std::ostream& out, bool& help) {
 
 std::string describe_can(const drivers::can::CanLinkConfig& can) {
   std::string s = "node " + std::to_string(can.node_id) + ": ";
-  if (can.fd) s += "CAN FD samples on " + hex_id(can.tpdo1());
-  else s += "TPDO1 " + hex_id(can.tpdo1()) + ", TPDO2 " + hex_id(can.tpdo2()) + ", pair timeout " +
-            std::to_string(can.pair_timeout_ms) + " ms";
+  if (can.fd)
+    s += "CAN FD samples on " + hex_id(can.tpdo1());
+  else
+    s += "TPDO1 " + hex_id(can.tpdo1()) + ", TPDO2 " + hex_id(can.tpdo2()) + ", pair timeout " +
+         std::to_string(can.pair_timeout_ms) + " ms";
   if (can.g_scale != 1.0 || can.h_scale != 1.0)
     s += ", g_scale " + number_text(can.g_scale) + ", h_scale " + number_text(can.h_scale);
   return s;
@@ -763,7 +785,7 @@ int run_import(const Options& o, std::ostream& err) {
   std::ifstream in(o.input, std::ios::binary);
   if (!in) throw ImportError(o.input + ": cannot open: " + text::errno_text(errno));
 
-  struct stat st_out{};
+  struct stat st_out {};
   if (::lstat(o.output.c_str(), &st_out) == 0)
     throw ImportError(o.output + ": exists; record-import does not overwrite a file (remove it or choose another)");
   // The file itself is created with the first block; a directory it cannot
@@ -808,12 +830,14 @@ int run_import(const Options& o, std::ostream& err) {
       if (o.rate_hz)
         times = "data row i at " + text::utc_time_text(start_ns, text::UtcForm::iso_micro) + " + i / " +
                 number_text(*o.rate_hz) + " Hz";
-      else times = "from the CSV's time column";
+      else
+        times = "from the CSV's time column";
       link = "csv " + o.input;
       note = "mwdctl record-import of the " + kind_text + " " + o.input + " (columns " + layout_text + "; g " +
              (o.scale_g ? "in g x " + number_text(*o.scale_g) + " counts/g" : std::string("in counts")) + ", h " +
              (o.scale_h ? "in nT x " + number_text(*o.scale_h) + " counts/nT" : std::string("in counts")) +
-             "). Times: " + times + ", used as UTC and as the monotonic time (a CSV has no monotonic clock). "
+             "). Times: " + times +
+             ", used as UTC and as the monotonic time (a CSV has no monotonic clock). "
              "created_utc_ns is the first frame's time.";
     }
     h.link = link;
@@ -828,10 +852,11 @@ int run_import(const Options& o, std::ostream& err) {
     CandumpStats st;
     import_candump(o, config.can, in, sink, err, unparsed, bad, st);
     const bool written = sink.finish();
-    summary = o.input + ": " + plural(st.lines, "line", "lines") + ", " + plural(sink.frames(), "frame", "frames") +
-              (written ? " written to " + o.output + " (" + plural(sink.blocks(), "block", "blocks") + ")" : " written") +
-              ", " + plural(unparsed.count(), "unparsed line", "unparsed lines") + ", " +
-              plural(st.unpaired, "unpaired half", "unpaired halves");
+    summary =
+        o.input + ": " + plural(st.lines, "line", "lines") + ", " + plural(sink.frames(), "frame", "frames") +
+        (written ? " written to " + o.output + " (" + plural(sink.blocks(), "block", "blocks") + ")" : " written") +
+        ", " + plural(unparsed.count(), "unparsed line", "unparsed lines") + ", " +
+        plural(st.unpaired, "unpaired half", "unpaired halves");
     if (bad.count()) summary += ", " + plural(bad.count(), "bad frame", "bad frames");
     if (st.other_frames) summary += ", " + plural(st.other_frames, "other frame", "other frames") + " skipped";
     if (st.error_frames) summary += ", " + plural(st.error_frames, "error frame", "error frames") + " skipped";
@@ -840,10 +865,11 @@ int run_import(const Options& o, std::ostream& err) {
     CsvStats st;
     import_csv(o, start_ns, in, sink, bad_rows, st, layout_text);
     const bool written = sink.finish();
-    summary = o.input + ": " + plural(st.lines, "line", "lines") + ", " + plural(st.rows, "data row", "data rows") +
-              ", " + plural(sink.frames(), "frame", "frames") +
-              (written ? " written to " + o.output + " (" + plural(sink.blocks(), "block", "blocks") + ")" : " written") +
-              ", " + plural(bad_rows.count(), "bad row", "bad rows") + " skipped";
+    summary =
+        o.input + ": " + plural(st.lines, "line", "lines") + ", " + plural(st.rows, "data row", "data rows") + ", " +
+        plural(sink.frames(), "frame", "frames") +
+        (written ? " written to " + o.output + " (" + plural(sink.blocks(), "block", "blocks") + ")" : " written") +
+        ", " + plural(bad_rows.count(), "bad row", "bad rows") + " skipped";
   }
   err << kPrefix << summary << '\n';
   if (sink.frames() == 0) {

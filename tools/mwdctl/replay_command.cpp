@@ -2,22 +2,22 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
-#include <tuple>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <toml++/toml.h>
 
-#include "daemon/config_diff.hpp"
 #include "daemon/base/config_reader.hpp"
+#include "daemon/config_diff.hpp"
 #include "daemon/daemon_config.hpp"
 #include "daemon/fit_state.hpp"
 #include "daemon/plc/register_map.hpp"
@@ -123,9 +123,12 @@ double decimal_year_of(std::int64_t utc_ns) {
   const auto tp = std::chrono::sys_time<std::chrono::nanoseconds>(std::chrono::nanoseconds(utc_ns));
   const auto day = std::chrono::floor<std::chrono::days>(tp);
   const std::chrono::year_month_day ymd{day};
-  const auto start = std::chrono::sys_days(std::chrono::year_month_day{ymd.year(), std::chrono::January, std::chrono::day{1}});
-  const auto next = std::chrono::sys_days(std::chrono::year_month_day{ymd.year() + std::chrono::years{1}, std::chrono::January, std::chrono::day{1}});
-  const double frac = std::chrono::duration<double>(tp - start).count() / std::chrono::duration<double>(next - start).count();
+  const auto start =
+      std::chrono::sys_days(std::chrono::year_month_day{ymd.year(), std::chrono::January, std::chrono::day{1}});
+  const auto next = std::chrono::sys_days(
+      std::chrono::year_month_day{ymd.year() + std::chrono::years{1}, std::chrono::January, std::chrono::day{1}});
+  const double frac =
+      std::chrono::duration<double>(tp - start).count() / std::chrono::duration<double>(next - start).count();
   return static_cast<int>(ymd.year()) + frac;
 }
 
@@ -153,7 +156,8 @@ class RunReplay {
         return false;
       });
       err << "mwdctl replay: " << file << ": replayed with " << describe_config() << "; "
-          << (changes_.empty() ? "it changes no processing setting of the recording" : "it differs from the recording in:")
+          << (changes_.empty() ? "it changes no processing setting of the recording"
+                               : "it differs from the recording in:")
           << '\n';
       for (const auto& d : changes_) err << "  " << d.key << ": recorded " << d.recorded << ", now " << d.now << '\n';
     } else {
@@ -163,8 +167,11 @@ class RunReplay {
     start.next_survey_id = h.next_survey_id;
     if (!h.fit_state.empty()) {
       daemon::FitStateLoad loaded = daemon::parse_fit_state(h.fit_state);
-      if (loaded.state) start.fit = std::move(loaded.state);
-      else err << "mwdctl replay: " << file << ": the recorded start fit is unusable (" << loaded.error << "); starting without it\n";
+      if (loaded.state)
+        start.fit = std::move(loaded.state);
+      else
+        err << "mwdctl replay: " << file << ": the recorded start fit is unusable (" << loaded.error
+            << "); starting without it\n";
     }
     if (!h.start_exact)
       err << "mwdctl replay: " << file << ": file " << h.file_index << " of run " << h.run
@@ -212,8 +219,9 @@ class RunReplay {
       daemon::plc::RegisterImage img{};
       const daemon::plc::PlcCounters counters{};
       const daemon::Snapshot snap = runner_->last_snapshot();
-      daemon::plc::build_register_image({snap, runner_->status("").link_state == drivers::LinkState::up, snap.mono_ns, counters},
-                                        config_.plc.map, img);
+      daemon::plc::build_register_image(
+          {snap, runner_->status("").link_state == drivers::LinkState::up, snap.mono_ns, counters}, config_.plc.map,
+          img);
       std::string l;
       text::JsonWriter w(l);
       w.begin().field("class", "PLC").array("registers");
@@ -266,11 +274,11 @@ class RunReplay {
     std::size_t worst_raw = 0, worst_corr = 0;
     for (std::size_t i = 0; i < s.stations.size(); ++i) {
       const daemon::ReplayStation& st = s.stations[i];
-      std::snprintf(buf, sizeof buf,
-                    "    station %zu: from %s, inc %.2f, %llu sweeps, azimuth spread raw %.2f deg, corrected %.2f deg (%s)\n",
-                    i + 1, text::utc_time_text(st.first_utc_ns, text::UtcForm::iso_micro).c_str(), st.inclination_deg,
-                    static_cast<unsigned long long>(st.sweeps), st.raw_spread_deg, st.corrected_spread_deg,
-                    to_string(st.model));
+      std::snprintf(
+          buf, sizeof buf,
+          "    station %zu: from %s, inc %.2f, %llu sweeps, azimuth spread raw %.2f deg, corrected %.2f deg (%s)\n",
+          i + 1, text::utc_time_text(st.first_utc_ns, text::UtcForm::iso_micro).c_str(), st.inclination_deg,
+          static_cast<unsigned long long>(st.sweeps), st.raw_spread_deg, st.corrected_spread_deg, to_string(st.model));
       o << buf;
       if (st.raw_spread_deg > s.stations[worst_raw].raw_spread_deg) worst_raw = i;
       if (std::isnan(s.stations[worst_corr].corrected_spread_deg) ||
@@ -278,7 +286,8 @@ class RunReplay {
         worst_corr = i;
     }
     if (!s.stations.empty()) {
-      std::snprintf(buf, sizeof buf, "  worst azimuth spread: raw %.2f deg (station %zu), corrected %.2f deg (station %zu)\n",
+      std::snprintf(buf, sizeof buf,
+                    "  worst azimuth spread: raw %.2f deg (station %zu), corrected %.2f deg (station %zu)\n",
                     s.stations[worst_raw].raw_spread_deg, worst_raw + 1, s.stations[worst_corr].corrected_spread_deg,
                     worst_corr + 1);
       o << buf;
@@ -313,19 +322,27 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
         out << kUsage;
         return 0;
       }
-      if (a == "--config") opt.config = std::string(args.value(a));
-      else if (a == "--from") opt.from = std::string(args.value(a));
-      else if (a == "--to") opt.to = std::string(args.value(a));
+      if (a == "--config")
+        opt.config = std::string(args.value(a));
+      else if (a == "--from")
+        opt.from = std::string(args.value(a));
+      else if (a == "--to")
+        opt.to = std::string(args.value(a));
       else if (a == "--output") {
         // One, or several comma-separated: one pass prints each in turn.
         std::stringstream list{std::string(args.value(a))};
         std::string v;
         opt.outputs.clear();
         while (std::getline(list, v, ',')) {
-          if (v == "lines") opt.outputs.insert(OutputKind::lines);
-          else if (v == "surveys") opt.outputs.insert(OutputKind::surveys);
-          else if (v == "summary") opt.outputs.insert(OutputKind::summary);
-          else throw UsageError("--output must be lines, surveys or summary (or several, comma-separated), got '" + v + "'");
+          if (v == "lines")
+            opt.outputs.insert(OutputKind::lines);
+          else if (v == "surveys")
+            opt.outputs.insert(OutputKind::surveys);
+          else if (v == "summary")
+            opt.outputs.insert(OutputKind::summary);
+          else
+            throw UsageError("--output must be lines, surveys or summary (or several, comma-separated), got '" + v +
+                             "'");
         }
         if (opt.outputs.empty()) throw UsageError("--output needs lines, surveys or summary");
       } else if (a == "--classes") {
@@ -336,17 +353,20 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
           if (!known.count(c)) throw UsageError("--classes: unknown class '" + c + "'");
           opt.classes.insert(c);
         }
-      } else if (a == "--survey-every") opt.survey_every = static_cast<std::uint64_t>(args.integer(a, 1, 1000000));
-      else if (a == "--plc-registers") opt.plc_registers = true;
+      } else if (a == "--survey-every")
+        opt.survey_every = static_cast<std::uint64_t>(args.integer(a, 1, 1000000));
+      else if (a == "--plc-registers")
+        opt.plc_registers = true;
       else if (a == "--set") {
         const std::string v(args.value(a));
         const auto eq = v.find('='), dot = v.find('.');
         if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
           throw UsageError("--set needs TABLE.KEY=VALUE, got '" + v + "'");
         opt.sets.emplace_back(v.substr(0, eq), v.substr(eq + 1));
-      }
-      else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + std::string(a) + "'");
-      else opt.recordings.emplace_back(a);
+      } else if (!a.empty() && a[0] == '-')
+        throw UsageError("unknown option '" + std::string(a) + "'");
+      else
+        opt.recordings.emplace_back(a);
     }
     if (opt.recordings.empty()) throw UsageError("give at least one recording");
   } catch (const UsageError& e) {

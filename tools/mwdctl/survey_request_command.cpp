@@ -33,15 +33,21 @@ int survey_request_main(int argc, char** argv, std::ostream& out, std::ostream& 
     ArgCursor a(argc, argv);
     while (!a.done()) {
       const std::string_view o = a.next();
-      if (o == "--md") md = a.number(o);
-      else if (o == "--force") force = true;
-      else if (o == "--socket") socket = a.value(o);
-      else if (o == "--json") as_json = true;
-      else if (o == "--timeout") timeout_s = a.number(o);
+      if (o == "--md")
+        md = a.number(o);
+      else if (o == "--force")
+        force = true;
+      else if (o == "--socket")
+        socket = a.value(o);
+      else if (o == "--json")
+        as_json = true;
+      else if (o == "--timeout")
+        timeout_s = a.number(o);
       else if (o == "-h" || o == "--help") {
         out << kUsage;
         return 0;
-      } else throw UsageError("unknown option '" + std::string(o) + "'");
+      } else
+        throw UsageError("unknown option '" + std::string(o) + "'");
     }
     if (!std::isnan(md) && !(md >= 0.0 && md <= 50000.0)) throw UsageError("--md must be between 0 and 50000 m");
     if (!(timeout_s > 0.0 && timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
@@ -77,8 +83,10 @@ int survey_request_main(int argc, char** argv, std::ostream& out, std::ostream& 
         out << msg->dump() << '\n';
       } else {
         const auto parsed = survey_log::parse_survey_line(s.dump());
-        if (parsed.survey) print_surveys_table(out, {*parsed.survey});
-        else out << s.dump() << '\n';
+        if (parsed.survey)
+          print_surveys_table(out, {*parsed.survey});
+        else
+          out << s.dump() << '\n';
       }
       if (!msg->value("logged", false)) {
         err << "mwdctl survey: the survey was NOT logged: " << msg->value("error", "") << '\n';

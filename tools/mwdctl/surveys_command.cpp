@@ -173,11 +173,10 @@ void print_surveys_table(std::ostream& out, const std::vector<StationSurvey>& su
     std::snprintf(line, sizeof line,
                   "%6llu  %-19s  %8s  %6s  %7s  %7s  %8s  %8s  %8s%s  %6s  %7s  %7s  %6s  %-20s  %s\n",
                   static_cast<unsigned long long>(s.id), utc.c_str(), cell(s.md_m, 2).c_str(),
-                  cell(s.inclination_deg, 2).c_str(), azi(s.azimuth_raw_deg).c_str(),
-                  azi(s.azimuth_vector_deg).c_str(), azi(s.azimuth_compensated_deg).c_str(),
-                  azi(s.azimuth_true_deg).c_str(), azi(s.azimuth_grid_deg).c_str(), well.c_str(), tf.c_str(),
-                  cell(s.total_gravity, 4).c_str(), cell(s.total_field, 0).c_str(), cell(s.dip_deg, 2).c_str(),
-                  survey_qc_text(s).c_str(), model.c_str());
+                  cell(s.inclination_deg, 2).c_str(), azi(s.azimuth_raw_deg).c_str(), azi(s.azimuth_vector_deg).c_str(),
+                  azi(s.azimuth_compensated_deg).c_str(), azi(s.azimuth_true_deg).c_str(),
+                  azi(s.azimuth_grid_deg).c_str(), well.c_str(), tf.c_str(), cell(s.total_gravity, 4).c_str(),
+                  cell(s.total_field, 0).c_str(), cell(s.dip_deg, 2).c_str(), survey_qc_text(s).c_str(), model.c_str());
     out << line;
   }
 }
@@ -189,14 +188,19 @@ int surveys_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     std::optional<std::string> dir, file;
     while (!args.done()) {
       const std::string_view a = args.next();
-      if (a == "--state-dir") dir = std::string(args.value(a));
-      else if (a == "--file") file = std::string(args.value(a));
-      else if (a == "--csv") opt.csv = true;
-      else if (parse_wellpath_option(a, args, opt.wellpath)) continue;
+      if (a == "--state-dir")
+        dir = std::string(args.value(a));
+      else if (a == "--file")
+        file = std::string(args.value(a));
+      else if (a == "--csv")
+        opt.csv = true;
+      else if (parse_wellpath_option(a, args, opt.wellpath))
+        continue;
       else if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;
-      } else throw UsageError("unknown argument '" + std::string(a) + "'");
+      } else
+        throw UsageError("unknown argument '" + std::string(a) + "'");
     }
     if (dir && file) throw UsageError("give either --state-dir or --file, not both");
     if (file && file->empty()) throw UsageError("--file needs a path");
@@ -241,13 +245,17 @@ int surveys_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   if (log.report.torn_tail_bytes > 0)
     err << "mwdctl surveys: warning: the last record is torn (" << log.report.torn_tail_bytes
         << " bytes, an interrupted write); left as it is, mwdd moves it aside when it next opens the log\n";
-  if (status == ReadStatus::missing) err << "mwdctl surveys: no surveys (" << opt.path << " does not exist)\n";
-  else if (log.surveys.empty()) err << "mwdctl surveys: no surveys in " << opt.path << '\n';
+  if (status == ReadStatus::missing)
+    err << "mwdctl surveys: no surveys (" << opt.path << " does not exist)\n";
+  else if (log.surveys.empty())
+    err << "mwdctl surveys: no surveys in " << opt.path << '\n';
 
   if (!opt.csv && status == ReadStatus::ok)
     err << "mwdctl surveys: " << opt.path << ": " << log_id_text(log.report) << '\n';
-  if (opt.csv) survey_log::write_surveys_csv(out, log.surveys, wellpath);
-  else if (!log.surveys.empty()) print_surveys_table(out, log.surveys, &wellpath);
+  if (opt.csv)
+    survey_log::write_surveys_csv(out, log.surveys, wellpath);
+  else if (!log.surveys.empty())
+    print_surveys_table(out, log.surveys, &wellpath);
   return 0;
 }
 

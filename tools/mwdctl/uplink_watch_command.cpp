@@ -314,9 +314,9 @@ FoldResult Table::fold_unchecked(std::string_view topic, std::string_view payloa
 // INC 6, AZI 6, QC 4, AGE 4, LIVE QC 8, AGE 4, FIT 11, AGE 4: 117 with spaces.
 std::vector<std::string> table_lines(const Table& t, double now) {
   std::vector<std::string> l;
-  l.push_back(left("RIG/WELL", 20) + " " + left("UPLINK", 7) + " " + left("LINK", 12) + " " + right("BKLOG", 5) +
-              " " + right("SURVEY", 6) + " " + right("MD m", 7) + " " + right("INC", 6) + " " + right("AZI T", 6) +
-              " " + left("QC", 4) + " " + right("AGE", 4) + " " + left("LIVE QC", 8) + " " + right("AGE", 4) + " " +
+  l.push_back(left("RIG/WELL", 20) + " " + left("UPLINK", 7) + " " + left("LINK", 12) + " " + right("BKLOG", 5) + " " +
+              right("SURVEY", 6) + " " + right("MD m", 7) + " " + right("INC", 6) + " " + right("AZI T", 6) + " " +
+              left("QC", 4) + " " + right("AGE", 4) + " " + left("LIVE QC", 8) + " " + right("AGE", 4) + " " +
               left("FIT", 11) + " " + right("AGE", 4));
   for (const auto& [key, row] : t.rows()) l.push_back(row_line(row, now));
   return l;
@@ -326,8 +326,10 @@ std::string row_line(const RigRow& r, double now) {
   std::string uplink = !r.online ? "?" : *r.online ? "online" : "OFFLINE";
   std::string link = "-", backlog = "-";
   if (r.link) {
-    if (r.link->mwdd != "connected") link = "NO MWDD";
-    else link = r.link->tool.empty() ? "no status" : r.link->tool;
+    if (r.link->mwdd != "connected")
+      link = "NO MWDD";
+    else
+      link = r.link->tool.empty() ? "no status" : r.link->tool;
     if (r.link->backlog) backlog = std::to_string(*r.link->backlog);
     // An uplink that is offline publishes nothing more: its link is only the last known.
     if (r.online && !*r.online) link = "(" + link + ")";
@@ -345,15 +347,17 @@ std::string row_line(const RigRow& r, double now) {
   const std::string live = r.qc ? live_qc_text(*r.qc) : "-";
   const std::string qage = r.qc ? age_text(now - r.qc->at) : "-";
   const std::string fage = r.fit ? age_text(now - r.fit->at) : r.live_seen ? age_text(now - r.live_at) : "-";
-  return left(r.rig + "/" + r.well, 20) + " " + left(uplink, 7) + " " + left(link, 12) + " " + right(backlog, 5) +
-         " " + right(id, 6) + " " + right(md, 7) + " " + right(inc, 6) + " " + right(azi, 6) + " " + left(qc, 4) + " " +
+  return left(r.rig + "/" + r.well, 20) + " " + left(uplink, 7) + " " + left(link, 12) + " " + right(backlog, 5) + " " +
+         right(id, 6) + " " + right(md, 7) + " " + right(inc, 6) + " " + right(azi, 6) + " " + left(qc, 4) + " " +
          right(sage, 4) + " " + left(live, 8) + " " + right(qage, 4) + " " + left(fit_text(r), 11) + " " +
          right(fage, 4);
 }
 
 ojson row_json(const RigRow& r, double now) {
-  ojson o = {{"rig", r.rig}, {"well", r.well}, {"online", opt_json(r.online)},
-            {"online_age_s", r.online ? age_json(r.online_at, now) : ojson(nullptr)}};
+  ojson o = {{"rig", r.rig},
+             {"well", r.well},
+             {"online", opt_json(r.online)},
+             {"online_age_s", r.online ? age_json(r.online_at, now) : ojson(nullptr)}};
   if (r.link)
     o["link"] = {{"mwdd", r.link->mwdd},
                  {"tool", r.link->tool.empty() ? ojson(nullptr) : ojson(r.link->tool)},
@@ -361,7 +365,8 @@ ojson row_json(const RigRow& r, double now) {
                  {"acked_id", opt_json(r.link->acked_id)},
                  {"backlog", opt_json(r.link->backlog)},
                  {"age_s", age_json(r.link->at, now)}};
-  else o["link"] = nullptr;
+  else
+    o["link"] = nullptr;
   if (r.survey)
     o["survey"] = {{"log_id", r.survey->log_id},
                    {"id", r.survey->id},
@@ -371,21 +376,21 @@ ojson row_json(const RigRow& r, double now) {
                    {"azimuth_true_deg", opt_json(r.survey->azimuth_true_deg)},
                    {"qc_pass", opt_json(r.survey->qc_pass)},
                    {"age_s", age_json(r.survey->at, now)}};
-  else o["survey"] = nullptr;
+  else
+    o["survey"] = nullptr;
   if (r.qc) {
     ojson live = nullptr;
     if (r.qc->live_known)
-      live = {{"pass", opt_json(r.qc->live_pass)},
-              {"gravity", r.qc->gravity},
-              {"field", r.qc->field},
-              {"dip", r.qc->dip}};
+      live = {
+          {"pass", opt_json(r.qc->live_pass)}, {"gravity", r.qc->gravity}, {"field", r.qc->field}, {"dip", r.qc->dip}};
     ojson station = nullptr;
     if (r.qc->station_id) station = {{"id", *r.qc->station_id}, {"pass", opt_json(r.qc->station_pass)}};
     o["qc"] = {{"live", live}, {"station", station}, {"age_s", age_json(r.qc->at, now)}};
   } else {
     o["qc"] = nullptr;
   }
-  ojson fit = {{"in_force", opt_json(r.fit_in_force())}, {"accepted", nullptr}, {"reason", nullptr}, {"age_s", nullptr}};
+  ojson fit = {
+      {"in_force", opt_json(r.fit_in_force())}, {"accepted", nullptr}, {"reason", nullptr}, {"age_s", nullptr}};
   if (r.fit) {
     fit["accepted"] = r.fit->accepted;
     if (!r.fit->accepted) fit["reason"] = r.fit->reason;
@@ -397,7 +402,8 @@ ojson row_json(const RigRow& r, double now) {
                    {"accepted", r.vector->accepted},
                    {"in_force", opt_json(r.vector->in_force_id)},
                    {"age_s", age_json(r.vector->at, now)}};
-  else o["vector"] = nullptr;
+  else
+    o["vector"] = nullptr;
   o["messages"] = r.messages;
   o["malformed"] = r.malformed;
   return o;
@@ -509,7 +515,8 @@ class Subscription {
   void step(double wait) {
     const double now = monotonic_s();
     if (!mosq_) {
-      if (now >= next_attempt_) attempt(now);
+      if (now >= next_attempt_)
+        attempt(now);
       else {
         ::usleep(static_cast<useconds_t>(std::min(wait, next_attempt_ - now) * 1e6));
         return;
@@ -518,8 +525,10 @@ class Subscription {
     }
     pollfd p{mosquitto_socket(mosq_), static_cast<short>(POLLIN | (mosquitto_want_write(mosq_) ? POLLOUT : 0)), 0};
     int rc = 0;
-    if (p.fd >= 0) rc = ::poll(&p, 1, static_cast<int>(wait * 1000));
-    else ::usleep(static_cast<useconds_t>(wait * 1e6));
+    if (p.fd >= 0)
+      rc = ::poll(&p, 1, static_cast<int>(wait * 1000));
+    else
+      ::usleep(static_cast<useconds_t>(wait * 1e6));
     service(rc > 0 && (p.revents & (POLLIN | POLLHUP | POLLERR)), rc > 0 && (p.revents & POLLOUT));
   }
 
@@ -583,10 +592,14 @@ class Subscription {
   static void on_disconnect(mosquitto*, void* self, int rc, const mosquitto_property*) {
     auto* s = static_cast<Subscription*>(self);
     if (s->lost_) return;
-    if (rc == 0) s->lose("disconnected");
-    else if (rc == MOSQ_ERR_KEEPALIVE) s->lose("the broker stopped answering (keep-alive timed out)");
-    else if (rc > 0 && rc < 128) s->lose(std::string("connection lost: ") + mosquitto_strerror(rc));
-    else s->lose(std::string("the broker closed the session: ") + mosquitto_reason_string(rc));
+    if (rc == 0)
+      s->lose("disconnected");
+    else if (rc == MOSQ_ERR_KEEPALIVE)
+      s->lose("the broker stopped answering (keep-alive timed out)");
+    else if (rc > 0 && rc < 128)
+      s->lose(std::string("connection lost: ") + mosquitto_strerror(rc));
+    else
+      s->lose(std::string("the broker closed the session: ") + mosquitto_reason_string(rc));
   }
 
   static void on_log(mosquitto*, void* self, int level, const char* text) {
@@ -655,9 +668,12 @@ class Subscription {
     if (!lost_ && rc != MOSQ_ERR_SUCCESS) {
       if (rc == MOSQ_ERR_TLS || rc == MOSQ_ERR_TLS_HANDSHAKE)
         lose("TLS failed: " + (library_error_.empty() ? std::string(mosquitto_strerror(rc)) : library_error_));
-      else if (rc == MOSQ_ERR_ERRNO) lose(text::errno_text(errno));
-      else if (rc == MOSQ_ERR_CONN_LOST) lose(handshake ? "the broker closed the connection" : "connection lost");
-      else lose(mosquitto_strerror(rc));
+      else if (rc == MOSQ_ERR_ERRNO)
+        lose(text::errno_text(errno));
+      else if (rc == MOSQ_ERR_CONN_LOST)
+        lose(handshake ? "the broker closed the connection" : "connection lost");
+      else
+        lose(mosquitto_strerror(rc));
     }
     if (!lost_ && handshake && mosquitto_socket(mosq_) < 0)
       lose(library_error_.empty() ? "the broker closed the connection" : library_error_);
@@ -759,20 +775,28 @@ int uplink_watch_main(int argc, char** argv, std::ostream& out, std::ostream& er
     ArgCursor a(argc, argv);
     while (!a.done()) {
       const std::string_view opt = a.next();
-      if (opt == "--broker") broker_text = a.value(opt);
-      else if (opt == "--tls-ca") o.ca_file = a.value(opt);
-      else if (opt == "--cert") o.cert = a.value(opt);
-      else if (opt == "--key") o.key = a.value(opt);
-      else if (opt == "--username") o.username = a.value(opt);
-      else if (opt == "--password-file") password_file = a.value(opt);
+      if (opt == "--broker")
+        broker_text = a.value(opt);
+      else if (opt == "--tls-ca")
+        o.ca_file = a.value(opt);
+      else if (opt == "--cert")
+        o.cert = a.value(opt);
+      else if (opt == "--key")
+        o.key = a.value(opt);
+      else if (opt == "--username")
+        o.username = a.value(opt);
+      else if (opt == "--password-file")
+        password_file = a.value(opt);
       else if (opt == "--once") {
         o.once_s = a.number(opt);
         if (o.once_s <= 0 || o.once_s > 3600) throw UsageError("--once must be more than 0 and at most 3600 seconds");
-      } else if (opt == "--json") o.json_out = true;
+      } else if (opt == "--json")
+        o.json_out = true;
       else if (opt == "-h" || opt == "--help") {
         out << kUsage;
         return 0;
-      } else throw UsageError("unknown option '" + std::string(opt) + "'");
+      } else
+        throw UsageError("unknown option '" + std::string(opt) + "'");
     }
     if (broker_text.empty()) throw UsageError("--broker HOST[:PORT] is required");
     o.tls = !o.ca_file.empty();
@@ -840,8 +864,10 @@ int uplink_watch_main(int argc, char** argv, std::ostream& out, std::ostream& er
   double next_draw = 0.0;
   const auto draw = [&] {
     const double now = utc_now_s();
-    if (tty) out << "\033[H\033[2J";
-    else out << "---\n";
+    if (tty)
+      out << "\033[H\033[2J";
+    else
+      out << "---\n";
     out << "mwdctl uplink-watch  " << utc_text(now) << "  broker " << sub.address() << ": " << broker_state_text(sub)
         << '\n'
         << summary_text(table) << '\n'

@@ -28,8 +28,8 @@ struct SurveyInfo {
   std::uint64_t id = 0;
   std::optional<double> md_m, inclination_deg, azimuth_true_deg;
   std::optional<bool> qc_pass;
-  std::string utc;   // when the survey was taken (the record's "utc")
-  double at = 0.0;   // that time, or when the message came if "utc" is not a time
+  std::string utc;  // when the survey was taken (the record's "utc")
+  double at = 0.0;  // that time, or when the message came if "utc" is not a time
 };
 
 struct LinkInfo {
@@ -41,8 +41,8 @@ struct LinkInfo {
 };
 
 struct QcInfo {
-  bool live_known = false;         // "live" was an object (null: no valid frame yet)
-  std::optional<bool> live_pass;   // null in the payload: not decided
+  bool live_known = false;                           // "live" was an object (null: no valid frame yet)
+  std::optional<bool> live_pass;                     // null in the payload: not decided
   bool gravity = false, field = false, dip = false;  // true: that live check FAILED
   std::optional<std::uint64_t> station_id;
   std::optional<bool> station_pass;

@@ -44,13 +44,12 @@ std::string format(const char* fmt, double v) {
 
 }  // namespace
 
-EarthField wmm_reference(const SiteForReference& site, std::vector<std::string>& warnings,
-                         std::string& source) {
+EarthField wmm_reference(const SiteForReference& site, std::vector<std::string>& warnings, std::string& source) {
   const double year = site.decimal_year ? *site.decimal_year : current_decimal_year();
   try {
     const GeomagneticModel model = parse_wmm_coefficients(geo::wmm2025_cof_text());
-    const GeomagneticField f = evaluate_geomagnetic_field(
-        model, {site.latitude_deg, site.longitude_deg, site.height_km}, year);
+    const GeomagneticField f =
+        evaluate_geomagnetic_field(model, {site.latitude_deg, site.longitude_deg, site.height_km}, year);
     if (!f.warning.empty()) warnings.push_back(f.warning);
     source = model.name + " at lat " + format("%.6f", site.latitude_deg) + ", lon " +
              format("%.6f", site.longitude_deg) + ", date " + format("%.4f", f.decimal_year);
@@ -89,8 +88,7 @@ VectorReport run_vector(const CsvTable& table, const VectorOptions& opt) {
     VectorFrame f{{table.number(r, "gx"), table.number(r, "gy"), table.number(r, "gz")},
                   {table.number(r, "hx"), table.number(r, "hy"), table.number(r, "hz")}};
     const Survey s = compute_survey(f.g, f.h);
-    if (!s.ok())
-      throw CsvError(table.source() + ":" + std::to_string(table.line_of(r)) + ": " + to_string(s.status));
+    if (!s.ok()) throw CsvError(table.source() + ":" + std::to_string(table.line_of(r)) + ": " + to_string(s.status));
     sweeps[station].frames.push_back(f);
     frames.push_back(f);
     report.rows.push_back({table.line_of(r), station, s.azimuth_deg, 0.0});
@@ -108,8 +106,7 @@ VectorReport run_vector(const CsvTable& table, const VectorOptions& opt) {
   if (!report.fit.ok()) throw VectorError("vector fit refused: " + std::string(to_string(report.fit.status)));
   add_reasons(report.warnings, report.fit.reason);
   for (std::size_t i = 0; i < report.rows.size(); ++i)
-    report.rows[i].azimuth_corrected_deg =
-        vector_corrected_azimuth_deg(frames[i].g, frames[i].h, report.fit.bias);
+    report.rows[i].azimuth_corrected_deg = vector_corrected_azimuth_deg(frames[i].g, frames[i].h, report.fit.bias);
   return report;
 }
 
@@ -140,8 +137,8 @@ std::string station_name(const VectorReport& r, std::size_t i) {
 void print_vector_text(std::ostream& out, const VectorReport& r) {
   char buf[256];
   const VectorFit& f = r.fit;
-  std::snprintf(buf, sizeof buf, "reference field %.3f, dip %.4f deg (%s)\n", r.reference.total,
-                r.reference.dip_deg, r.reference_source.c_str());
+  std::snprintf(buf, sizeof buf, "reference field %.3f, dip %.4f deg (%s)\n", r.reference.total, r.reference.dip_deg,
+                r.reference_source.c_str());
   out << buf;
   std::snprintf(buf, sizeof buf,
                 "bias (%.3f, %.3f, %.3f) sigma (%.4g, %.4g, %.4g); residual rms %.4g per axis, %d iterations\n",
@@ -172,8 +169,8 @@ void print_vector_json(std::ostream& out, const VectorReport& r) {
   doc["bias"] = {f.bias.x(), f.bias.y(), f.bias.z()};
   doc["bias_sigma"] = {finite_or_null(f.bias_sigma.x()), finite_or_null(f.bias_sigma.y()),
                        finite_or_null(f.bias_sigma.z())};
-  doc["reference_field"] = {{"total", r.reference.total}, {"dip_deg", r.reference.dip_deg},
-                            {"source", r.reference_source}};
+  doc["reference_field"] = {
+      {"total", r.reference.total}, {"dip_deg", r.reference.dip_deg}, {"source", r.reference_source}};
   doc["stations"] = ordered_json::array();
   for (std::size_t s = 0; s < f.stations.size(); ++s)
     doc["stations"].push_back({{"station", station_value(r.station_labels[s])},
@@ -218,24 +215,33 @@ int vector_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
         if (!(total > 0.0) || !(std::abs(dip) < 90.0))
           throw UsageError("--reference-field: total must be positive and dip within (-90, 90), got '" + v + "'");
         opt.reference_field = EarthField{total, dip};
-      } else if (a == "--lat") lat = args.number(a);
-      else if (a == "--lon") lon = args.number(a);
-      else if (a == "--height-km") height_km = args.number(a);
-      else if (a == "--date") year = parse_field_date(args.value(a));
-      else if (a == "--max-bias-sigma") opt.limits.max_bias_sigma_nt = args.number(a);
-      else if (a == "--max-azimuth-sigma") opt.limits.max_azimuth_sigma_deg = args.number(a);
-      else if (a == "--json") opt.json = true;
+      } else if (a == "--lat")
+        lat = args.number(a);
+      else if (a == "--lon")
+        lon = args.number(a);
+      else if (a == "--height-km")
+        height_km = args.number(a);
+      else if (a == "--date")
+        year = parse_field_date(args.value(a));
+      else if (a == "--max-bias-sigma")
+        opt.limits.max_bias_sigma_nt = args.number(a);
+      else if (a == "--max-azimuth-sigma")
+        opt.limits.max_azimuth_sigma_deg = args.number(a);
+      else if (a == "--json")
+        opt.json = true;
       else if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;
-      } else if (!a.empty() && a.front() == '-') throw UsageError("unknown option '" + std::string(a) + "'");
-      else if (opt.path.empty()) opt.path = a;
-      else throw UsageError("more than one input file given");
+      } else if (!a.empty() && a.front() == '-')
+        throw UsageError("unknown option '" + std::string(a) + "'");
+      else if (opt.path.empty())
+        opt.path = a;
+      else
+        throw UsageError("more than one input file given");
     }
     if (opt.path.empty()) throw UsageError("no input file given");
     const bool any_site = lat || lon || height_km || year;
-    if (opt.reference_field && any_site)
-      throw UsageError("give either --reference-field or --lat/--lon, not both");
+    if (opt.reference_field && any_site) throw UsageError("give either --reference-field or --lat/--lon, not both");
     if (any_site && !(lat && lon)) throw UsageError("--lat and --lon go together");
     if (!opt.reference_field && !any_site)
       throw UsageError("no reference field: give --reference-field TOTAL,DIP_DEG or --lat and --lon");
@@ -250,8 +256,10 @@ int vector_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   try {
     const CsvTable table = CsvTable::read_file(opt.path);
     const VectorReport report = run_vector(table, opt);
-    if (opt.json) print_vector_json(out, report);
-    else print_vector_text(out, report);
+    if (opt.json)
+      print_vector_json(out, report);
+    else
+      print_vector_text(out, report);
     if (report.fit.weak) {
       err << "mwdctl vector: the solution is weak, do not use the bias: " << report.fit.reason << '\n';
       return 5;

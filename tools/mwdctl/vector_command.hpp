@@ -40,7 +40,7 @@ struct VectorRow {
 
 struct VectorReport {
   EarthField reference;
-  std::string reference_source;       // "option" or "WMM2025 ..."
+  std::string reference_source;             // "option" or "WMM2025 ..."
   std::vector<std::string> station_labels;  // empty label: the file has no station column
   VectorFit fit;
   std::vector<VectorRow> rows;
@@ -55,8 +55,7 @@ class VectorError : public std::runtime_error {
 
 // The reference at a site from the WMM2025 copy embedded at build time.
 // Throws VectorError (with the model's reason) when it cannot be evaluated.
-EarthField wmm_reference(const SiteForReference& site, std::vector<std::string>& warnings,
-                         std::string& source);
+EarthField wmm_reference(const SiteForReference& site, std::vector<std::string>& warnings, std::string& source);
 
 // Throws CsvError or VectorError.
 VectorReport run_vector(const CsvTable& table, const VectorOptions& options);

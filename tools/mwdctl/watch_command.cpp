@@ -58,8 +58,7 @@ std::string vector_event_text(const json& v) {
   const json solve = v.value("solve", json::object());
   const std::string bias = "(" + fmt("%.0f", num(solve, "bias_x")) + ", " + fmt("%.0f", num(solve, "bias_y")) + ", " +
                            fmt("%.0f", num(solve, "bias_z")) + ") nT";
-  if (!flag(v, "accepted"))
-    return "*** vector model NOT used: " + str(v, "reason") + " ***";
+  if (!flag(v, "accepted")) return "*** vector model NOT used: " + str(v, "reason") + " ***";
   return "*** VECTOR model: bias " + bias + " +-(" + fmt("%.0f", num(solve, "sigma_x")) + ", " +
          fmt("%.0f", num(solve, "sigma_y")) + ", " + fmt("%.0f", num(solve, "sigma_z")) + "), " +
          std::to_string(solve.value("stations", 0ULL)) + " station(s), this station's azimuth " +
@@ -72,9 +71,9 @@ std::string station_event_text(const json& st) {
   if (!flag(st, "logged")) return "*** SURVEY NOT LOGGED: " + str(st, "error") + " ***";
   std::string depth = s.contains("md_m") && s["md_m"].is_number() ? ", MD " + fmt("%.2f m", num(s, "md_m")) : "";
   const json qc = s.value("qc", json::object());
-  return "*** SURVEY #" + id + " logged (" + str(s, "trigger") + depth + "): Inc " + fmt("%.2f", num(s, "inclination_deg")) +
-         "  Azi " + fmt("%.2f", num(s, "azimuth_true_deg")) + " true (" + str(s, "model") + ")  QC " +
-         (flag(qc, "pass") ? "ok" : "FAILED") + " ***";
+  return "*** SURVEY #" + id + " logged (" + str(s, "trigger") + depth + "): Inc " +
+         fmt("%.2f", num(s, "inclination_deg")) + "  Azi " + fmt("%.2f", num(s, "azimuth_true_deg")) + " true (" +
+         str(s, "model") + ")  QC " + (flag(qc, "pass") ? "ok" : "FAILED") + " ***";
 }
 
 std::string progress_bar(int filled, int sectors) {
@@ -132,7 +131,8 @@ struct View {
 
   std::vector<std::string> lines() const {
     std::vector<std::string> l;
-    l.push_back("mwdd " + release + " - " + (status.is_null() ? std::string("waiting for status") : status_text(status)));
+    l.push_back("mwdd " + release + " - " +
+                (status.is_null() ? std::string("waiting for status") : status_text(status)));
     if (!survey.is_null() && flag(survey, "valid")) {
       const json raw = survey.value("azi_raw", json::object());
       const json cmp = survey.value("azi", json::object());
@@ -150,8 +150,8 @@ struct View {
       if (vector_shown)
         l.push_back("Vector-corrected azimuth " + fmt("%7.2f", num(*vec, "mag")) + " (true " +
                     fmt("%.2f", num(*vec, "true")) + ")   B " + fmt("%.6g", num(survey, "b_vec")) + "   Dip " +
-                    fmt("%.2f", num(survey, "dip_vec")) + "   " + qc_text(survey) + "   correction: " +
-                    str(survey, "model"));
+                    fmt("%.2f", num(survey, "dip_vec")) + "   " + qc_text(survey) +
+                    "   correction: " + str(survey, "model"));
       l.push_back("G " + fmt("%.5f", num(survey, "g")) + "   B raw " + fmt("%.1f", num(survey, "b")) + "   Dip raw " +
                   fmt("%.2f", num(survey, "dip")) + (vector_shown ? "" : "   " + qc_text(survey)) + "   seq " +
                   std::to_string(survey.value("seq", 0ULL)));
@@ -163,7 +163,7 @@ struct View {
       l.push_back("");
     }
     l.push_back("Sweep " + (sweep.is_null() ? std::string("(no progress yet)")
-                                             : progress_bar(sweep.value("filled", 0), sweep.value("sectors", 12))));
+                                            : progress_bar(sweep.value("filled", 0), sweep.value("sectors", 12))));
     l.push_back(correction_line());
     return l;
   }
@@ -198,18 +198,17 @@ std::string fit_event_text(const json& f) {
   // In vector mode the polynomial is fitted on top of the vector-corrected azimuth: its "before" is what
   // the vector model left, not the raw error.
   const std::string of = str(r, "mode") == "vector" ? " left by the vector model" : "";
-  return "*** REFIT #" + std::to_string(f.value("fit_id", 0ULL)) + ": error" + of + " max " + fmt("%.2f", num(before, "max")) +
-         " -> " + fmt("%.2f", num(after, "max")) + " deg (rms " + fmt("%.3f", num(after, "rms")) +
-         "), reference " + str(r, "mode") + " " + fmt("%.2f", num(r, "azimuth")) + " deg, station I " +
-         fmt("%.1f", num(f.value("station", json::object()), "inc")) + " A " +
+  return "*** REFIT #" + std::to_string(f.value("fit_id", 0ULL)) + ": error" + of + " max " +
+         fmt("%.2f", num(before, "max")) + " -> " + fmt("%.2f", num(after, "max")) + " deg (rms " +
+         fmt("%.3f", num(after, "rms")) + "), reference " + str(r, "mode") + " " + fmt("%.2f", num(r, "azimuth")) +
+         " deg, station I " + fmt("%.1f", num(f.value("station", json::object()), "inc")) + " A " +
          fmt("%.1f", num(f.value("station", json::object()), "azi")) + " ***";
 }
 
 }  // namespace
 
 int watch_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  static constexpr const char* kUsage =
-      "usage: mwdctl watch [--socket PATH] [--rate HZ] [--duration S] [--plain]\n";
+  static constexpr const char* kUsage = "usage: mwdctl watch [--socket PATH] [--rate HZ] [--duration S] [--plain]\n";
   std::string socket = kDefaultDisplaySocket;
   double rate = 5.0, duration = 0.0;
   bool plain = false;
@@ -217,14 +216,19 @@ int watch_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     ArgCursor a(argc, argv);
     while (!a.done()) {
       const std::string_view o = a.next();
-      if (o == "--socket") socket = a.value(o);
-      else if (o == "--rate") rate = a.number(o);
-      else if (o == "--duration") duration = a.number(o);
-      else if (o == "--plain") plain = true;
+      if (o == "--socket")
+        socket = a.value(o);
+      else if (o == "--rate")
+        rate = a.number(o);
+      else if (o == "--duration")
+        duration = a.number(o);
+      else if (o == "--plain")
+        plain = true;
       else if (o == "-h" || o == "--help") {
         out << kUsage;
         return 0;
-      } else throw UsageError("unknown option '" + std::string(o) + "'");
+      } else
+        throw UsageError("unknown option '" + std::string(o) + "'");
     }
     if (rate <= 0 || rate > 1000) throw UsageError("--rate must be in (0, 1000]");
   } catch (const UsageError& e) {
@@ -249,19 +253,25 @@ int watch_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
       const auto msg = c.next(std::chrono::milliseconds(200));
       if (!msg) continue;
       const std::string cls = str(*msg, "class");
-      if (cls == "VERSION") v.release = str(*msg, "release");
-      else if (cls == "SURVEY") v.survey = *msg;
+      if (cls == "VERSION")
+        v.release = str(*msg, "release");
+      else if (cls == "SURVEY")
+        v.survey = *msg;
       else if (cls == "SWEEP") {
         v.sweep = *msg;
         const std::string ev = str(*msg, "event");
         if (ev.rfind("restarted", 0) == 0) v.event(out, "sweep " + ev);
-      } else if (cls == "STATUS") v.status = *msg;
+      } else if (cls == "STATUS")
+        v.status = *msg;
       else if (cls == "FIT") {
         if (flag(*msg, "accepted")) v.fit = *msg;
         v.event(out, fit_event_text(*msg));
-      } else if (cls == "VECTOR") v.event(out, vector_event_text(*msg));
-      else if (cls == "STATION") v.event(out, station_event_text(*msg));
-      else if (cls == "ERROR") v.event(out, "mwdd error: " + str(*msg, "message") + " " + str(*msg, "detail"));
+      } else if (cls == "VECTOR")
+        v.event(out, vector_event_text(*msg));
+      else if (cls == "STATION")
+        v.event(out, station_event_text(*msg));
+      else if (cls == "ERROR")
+        v.event(out, "mwdd error: " + str(*msg, "message") + " " + str(*msg, "detail"));
       if (std::chrono::steady_clock::now() - last_draw >= draw_gap) {
         v.draw(out);
         last_draw = std::chrono::steady_clock::now();
@@ -283,12 +293,15 @@ int status_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     ArgCursor a(argc, argv);
     while (!a.done()) {
       const std::string_view o = a.next();
-      if (o == "--socket") socket = a.value(o);
-      else if (o == "--json") as_json = true;
+      if (o == "--socket")
+        socket = a.value(o);
+      else if (o == "--json")
+        as_json = true;
       else if (o == "-h" || o == "--help") {
         out << kUsage;
         return 0;
-      } else throw UsageError("unknown option '" + std::string(o) + "'");
+      } else
+        throw UsageError("unknown option '" + std::string(o) + "'");
     }
   } catch (const UsageError& e) {
     err << "mwdctl status: " << e.what() << '\n' << kUsage;

@@ -27,8 +27,7 @@ double list_number(std::string_view option, std::string_view field, std::string_
   if (!text.empty() && *first == '+') ++first;
   const auto [p, ec] = std::from_chars(first, text.data() + text.size(), d);
   if (text.empty() || ec != std::errc{} || p != text.data() + text.size() || !std::isfinite(d))
-    throw UsageError(std::string(option) + ": " + std::string(field) + " '" + std::string(text) +
-                     "' is not a number");
+    throw UsageError(std::string(option) + ": " + std::string(field) + " '" + std::string(text) + "' is not a number");
   if (d < lo || d > hi) {
     std::ostringstream m;
     m << option << ": " << field << " must be between " << lo << " and " << hi << ", got " << d;

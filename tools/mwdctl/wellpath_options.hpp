@@ -14,11 +14,11 @@ namespace mwd::tools {
 
 // The command-line options, each unset until given.
 struct WellpathOptions {
-  std::optional<std::string> file;                     // --wellpath FILE
-  std::optional<TieIn> tie_in;                         // --tie-in MD,TVD,NORTH,EAST[,INC,AZI]
-  std::optional<double> vs_azimuth_deg;                // --vs-azimuth DEG
-  std::optional<survey_log::LengthUnit> units;         // --units m|ft
-  std::optional<survey_log::NorthReference> north;     // --north true|grid
+  std::optional<std::string> file;                  // --wellpath FILE
+  std::optional<TieIn> tie_in;                      // --tie-in MD,TVD,NORTH,EAST[,INC,AZI]
+  std::optional<double> vs_azimuth_deg;             // --vs-azimuth DEG
+  std::optional<survey_log::LengthUnit> units;      // --units m|ft
+  std::optional<survey_log::NorthReference> north;  // --north true|grid
 };
 
 // Takes `option` (just read from args) and its value when it is one of the

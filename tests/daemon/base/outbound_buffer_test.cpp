@@ -147,14 +147,9 @@ TEST(OutboundBuffer, InterleavedQueueingAndPartialSendsKeepTheStreamIntact) {
   for (std::size_t i = 0; i < 20000; ++i) {
     const std::string chunk = pattern(1 + (i * 131) % 700, i);
     switch (out.enqueue(chunk)) {
-      case EnqueueStatus::queued:
-        sent += chunk;
-        break;
-      case EnqueueStatus::over_limit:
-        ++refused;
-        break;
-      case EnqueueStatus::no_memory:
-        FAIL() << "no memory";
+      case EnqueueStatus::queued: sent += chunk; break;
+      case EnqueueStatus::over_limit: ++refused; break;
+      case EnqueueStatus::no_memory: FAIL() << "no memory";
     }
     ASSERT_LE(out.pending_bytes(), out.limit());
     ASSERT_NE(out.send_queued(p.writer).status, SendStatus::peer_gone);

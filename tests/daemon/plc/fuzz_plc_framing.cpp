@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto adu = tcp.frame();
       if (adu.size() < 8 || adu.size() > kMaxTcpAdu) __builtin_trap();
       bool exc = false;
-      const std::size_t n = answer_request(MbapFramer::pdu(adu), [](RegisterImage&) {}, out, exc);
+      const std::size_t n = answer_request(
+          MbapFramer::pdu(adu), [](RegisterImage&) {}, out, exc);
       if (exc ? n != 2 : (n < 4 || n != 2u + out[1] || out[0] != adu[7])) __builtin_trap();
       tcp.next();
     }
@@ -44,7 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const auto f = rtu.frame();
         if (f.size() < 4 || f.size() > kMaxRtuAdu || mwd::crc16(f) != 0) __builtin_trap();
         bool exc = false;
-        answer_request(f.subspan(1, f.size() - 3), [&](RegisterImage& img) { img = image; }, out, exc);
+        answer_request(
+            f.subspan(1, f.size() - 3), [&](RegisterImage& img) { img = image; }, out, exc);
       }
     }
     if (piece.back() & 0x40 && rtu.buffered() && rtu.at_silence() == RtuEvent::frame) {  // the line falls quiet

@@ -10,8 +10,8 @@ namespace {
 ReadRequest check(std::vector<std::uint8_t> pdu) { return check_request(pdu); }
 
 std::vector<std::uint8_t> read_pdu(std::uint8_t fc, std::uint16_t addr, std::uint16_t qty) {
-  return {fc, static_cast<std::uint8_t>(addr >> 8), static_cast<std::uint8_t>(addr), static_cast<std::uint8_t>(qty >> 8),
-          static_cast<std::uint8_t>(qty)};
+  return {fc, static_cast<std::uint8_t>(addr >> 8), static_cast<std::uint8_t>(addr),
+          static_cast<std::uint8_t>(qty >> 8), static_cast<std::uint8_t>(qty)};
 }
 
 TEST(PlcModbusRequest, ReadsOfTheMapAreValid) {
@@ -42,7 +42,8 @@ TEST(PlcModbusRequest, OutsideTheMapIsIllegalAddress) {
   EXPECT_EQ(check(read_pdu(0x03, reg::count, 1)).exception, ModbusException::illegal_data_address);
   EXPECT_EQ(check(read_pdu(0x03, reg::count - 1, 2)).exception, ModbusException::illegal_data_address);
   EXPECT_EQ(check(read_pdu(0x04, 0xFFFF, 125)).exception, ModbusException::illegal_data_address);
-  EXPECT_EQ(check(read_pdu(0x03, reg::count - 124, 125)).exception, ModbusException::illegal_data_address);  // one past the end
+  EXPECT_EQ(check(read_pdu(0x03, reg::count - 124, 125)).exception,
+            ModbusException::illegal_data_address);  // one past the end
 }
 
 TEST(PlcModbusRequest, EncodesRepliesAndExceptions) {
@@ -53,24 +54,34 @@ TEST(PlcModbusRequest, EncodesRepliesAndExceptions) {
   bool exc = true;
   int builds = 0;
   const auto pdu = read_pdu(0x04, 10, 2);
-  std::size_t n = answer_request(pdu, [&](RegisterImage& r) { r = img; ++builds; }, out, exc);
+  std::size_t n = answer_request(
+      pdu,
+      [&](RegisterImage& r) {
+        r = img;
+        ++builds;
+      },
+      out, exc);
   EXPECT_FALSE(exc);
   EXPECT_EQ(builds, 1);
   ASSERT_EQ(n, 6u);
   EXPECT_EQ(std::vector<std::uint8_t>(out, out + n), (std::vector<std::uint8_t>{0x04, 0x04, 0x23, 0x28, 0xBE, 0xEF}));
 
   const std::vector<std::uint8_t> write{0x06, 0x00, 0x01, 0x00, 0x03};
-  n = answer_request(write, [&](RegisterImage&) { ++builds; }, out, exc);
+  n = answer_request(
+      write, [&](RegisterImage&) { ++builds; }, out, exc);
   EXPECT_TRUE(exc);
   EXPECT_EQ(builds, 1);  // no image for a refused request
   EXPECT_EQ(std::vector<std::uint8_t>(out, out + n), (std::vector<std::uint8_t>{0x86, 0x01}));
 
-  n = answer_request(read_pdu(0x03, 200, 1), [&](RegisterImage&) {}, out, exc);
+  n = answer_request(
+      read_pdu(0x03, 200, 1), [&](RegisterImage&) {}, out, exc);
   EXPECT_EQ(std::vector<std::uint8_t>(out, out + n), (std::vector<std::uint8_t>{0x83, 0x02}));
-  n = answer_request(read_pdu(0x03, 0, 0), [&](RegisterImage&) {}, out, exc);
+  n = answer_request(
+      read_pdu(0x03, 0, 0), [&](RegisterImage&) {}, out, exc);
   EXPECT_EQ(std::vector<std::uint8_t>(out, out + n), (std::vector<std::uint8_t>{0x83, 0x03}));
 
-  n = answer_request(read_pdu(0x03, 0, 125), [&](RegisterImage&) {}, out, exc);
+  n = answer_request(
+      read_pdu(0x03, 0, 125), [&](RegisterImage&) {}, out, exc);
   EXPECT_EQ(n, 252u);
   EXPECT_EQ(out[1], 250);
 }

@@ -98,10 +98,8 @@ TEST(PeerPolicy, AFastPollerCannotEvictASlowPlcOnItsOwnAddress) {
   // connections each and polled just now: the PLC is idle longest, but its
   // address holds the fewest connections.
   const ConnectionView c[] = {
-      {addr("127.0.0.1"), 1 * s, 100 * s - 150'000'000},
-      {addr("127.0.0.2"), 2 * s, 100 * s - 10'000'000},
-      {addr("127.0.0.2"), 2 * s, 100 * s - 20'000'000},
-      {addr("127.0.0.3"), 2 * s, 100 * s - 30'000'000},
+      {addr("127.0.0.1"), 1 * s, 100 * s - 150'000'000}, {addr("127.0.0.2"), 2 * s, 100 * s - 10'000'000},
+      {addr("127.0.0.2"), 2 * s, 100 * s - 20'000'000},  {addr("127.0.0.3"), 2 * s, 100 * s - 30'000'000},
       {addr("127.0.0.3"), 2 * s, 100 * s - 40'000'000},
   };
   Eviction e = choose_eviction(c, addr("127.0.0.4"));

@@ -24,8 +24,8 @@
 #include "daemon/base/config_reader.hpp"
 #include "daemon/base/event_loop.hpp"
 #include "daemon/base/log.hpp"
-#include "daemon/plc/plc_server.hpp"
 #include "daemon/base/snapshot.hpp"
+#include "daemon/plc/plc_server.hpp"
 
 namespace {
 
@@ -77,10 +77,14 @@ int main(int argc, char** argv) {
   long first_after_ms = 0, stop_after_ms = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) config_path = argv[++i];
-    else if (a == "--first-frame-after-ms" && i + 1 < argc) first_after_ms = std::stol(argv[++i]);
-    else if (a == "--stop-frames-after-ms" && i + 1 < argc) stop_after_ms = std::stol(argv[++i]);
-    else return usage();
+    if (a == "--config" && i + 1 < argc)
+      config_path = argv[++i];
+    else if (a == "--first-frame-after-ms" && i + 1 < argc)
+      first_after_ms = std::stol(argv[++i]);
+    else if (a == "--stop-frames-after-ms" && i + 1 < argc)
+      stop_after_ms = std::stol(argv[++i]);
+    else
+      return usage();
   }
   if (config_path.empty()) return usage();
 

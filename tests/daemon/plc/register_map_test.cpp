@@ -13,7 +13,7 @@ constexpr std::int64_t kNow = 100'000'000'000;
 Snapshot survey_frame() {
   Snapshot s;
   s.seq = 70000;
-  s.frames = 70000;  // heartbeat wraps: 70000 mod 65536 = 4464
+  s.frames = 70000;                // heartbeat wraps: 70000 mod 65536 = 4464
   s.mono_ns = kNow - 250'000'000;  // 250 ms old
   s.valid = true;
   s.azimuth_defined = true;
@@ -53,8 +53,8 @@ float float_at(const RegisterImage& r, std::uint16_t at, WordOrder o) {
 
 TEST(PlcRegisterMap, ScalesAFrame) {
   const RegisterImage r = build(survey_frame(), true);
-  EXPECT_EQ(r[reg::status], status_bit::data_valid | status_bit::fit_valid | status_bit::link_up |
-                                status_bit::frame_received);
+  EXPECT_EQ(r[reg::status],
+            status_bit::data_valid | status_bit::fit_valid | status_bit::link_up | status_bit::frame_received);
   EXPECT_EQ(r[reg::heartbeat], 4464);
   EXPECT_EQ(r[reg::data_age_ms], 250);
   EXPECT_EQ(r[reg::map_version], kMapVersion);
@@ -77,7 +77,7 @@ TEST(PlcRegisterMap, ScalesAFrame) {
   EXPECT_EQ(static_cast<std::int16_t>(r[reg::dip]), -6235);
   EXPECT_EQ(r[reg::fit_residual_rms], 46);
   EXPECT_EQ(static_cast<std::int16_t>(r[reg::correction]), 3001);  // 30.004 - 359.996 wrapped = +30.008
-  EXPECT_EQ(r[8], 0);  // reserved registers read 0
+  EXPECT_EQ(r[8], 0);                                              // reserved registers read 0
   EXPECT_EQ(r[99], 0);
 }
 
@@ -151,8 +151,8 @@ TEST(PlcRegisterMap, RejectedFrameAndStaleFit) {
   s.valid = false;
   s.fit_stale = true;
   const RegisterImage r = build(s, true);
-  EXPECT_EQ(r[reg::status], status_bit::fit_stale | status_bit::link_up | status_bit::frame_received |
-                                status_bit::frame_rejected);
+  EXPECT_EQ(r[reg::status],
+            status_bit::fit_stale | status_bit::link_up | status_bit::frame_received | status_bit::frame_rejected);
   EXPECT_EQ(r[reg::inclination], kSentinelU16);
   EXPECT_EQ(r[reg::toolface_kind], kSentinelU16);
 }

@@ -37,9 +37,10 @@ void print_counters(const char* tag, double t, const SocketCanLink& link) {
 }
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: can_link_probe --interface IF [--node N] [--seconds S] [--rate HZ] [--pair-timeout-ms MS]\n"
-               "                      [--hb-timeout-ms MS] [--no-nmt] [--fd] [--bus-errors] [--quiet] [--status-ms MS]\n");
+  std::fprintf(
+      stderr,
+      "usage: can_link_probe --interface IF [--node N] [--seconds S] [--rate HZ] [--pair-timeout-ms MS]\n"
+      "                      [--hb-timeout-ms MS] [--no-nmt] [--fd] [--bus-errors] [--quiet] [--status-ms MS]\n");
   return 2;
 }
 
@@ -57,18 +58,30 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
         return argv[++i];
       };
-      if (a == "--interface") config.interface = value();
-      else if (a == "--node") config.node_id = std::stoi(value());
-      else if (a == "--seconds") seconds = std::stod(value());
-      else if (a == "--rate") config.poll_rate_hz = std::stod(value());
-      else if (a == "--pair-timeout-ms") config.pair_timeout_ms = std::stoi(value());
-      else if (a == "--hb-timeout-ms") config.heartbeat_timeout_ms = std::stoi(value());
-      else if (a == "--no-nmt") config.send_nmt_start = false;
-      else if (a == "--fd") config.fd = true;
-      else if (a == "--bus-errors") config.bus_error_frames = true;
-      else if (a == "--quiet") quiet = true;
-      else if (a == "--status-ms") status_ms = std::stoi(value());
-      else return usage();
+      if (a == "--interface")
+        config.interface = value();
+      else if (a == "--node")
+        config.node_id = std::stoi(value());
+      else if (a == "--seconds")
+        seconds = std::stod(value());
+      else if (a == "--rate")
+        config.poll_rate_hz = std::stod(value());
+      else if (a == "--pair-timeout-ms")
+        config.pair_timeout_ms = std::stoi(value());
+      else if (a == "--hb-timeout-ms")
+        config.heartbeat_timeout_ms = std::stoi(value());
+      else if (a == "--no-nmt")
+        config.send_nmt_start = false;
+      else if (a == "--fd")
+        config.fd = true;
+      else if (a == "--bus-errors")
+        config.bus_error_frames = true;
+      else if (a == "--quiet")
+        quiet = true;
+      else if (a == "--status-ms")
+        status_ms = std::stoi(value());
+      else
+        return usage();
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "can_link_probe: %s\n", e.what());
@@ -87,8 +100,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string error;
-  if (link->open(error)) std::printf("open ok %s\n", link->describe().c_str());
-  else std::printf("open failed: %s\n", error.c_str());
+  if (link->open(error))
+    std::printf("open ok %s\n", link->describe().c_str());
+  else
+    std::printf("open failed: %s\n", error.c_str());
 
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();

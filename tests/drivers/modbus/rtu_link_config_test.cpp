@@ -46,7 +46,8 @@ TEST(RtuLinkConfig, EachBadSettingIsRefusedNamingItsKey) {
   EXPECT_EQ(refusal([](auto& c) { c.register_address = 65530; }).rfind("rtu.register_address:", 0), 0u);
   EXPECT_EQ(refusal([](auto& c) { c.response_timeout_ms = 0; }).rfind("rtu.response_timeout_ms:", 0), 0u);
   EXPECT_EQ(refusal([](auto& c) { c.byte_timeout_ms = 0; }).rfind("rtu.byte_timeout_ms:", 0), 0u);
-  EXPECT_EQ(refusal([](auto& c) { c.reconnect_max_ms = c.reconnect_min_ms - 1; }).rfind("rtu.reconnect_max_ms:", 0), 0u);
+  EXPECT_EQ(refusal([](auto& c) { c.reconnect_max_ms = c.reconnect_min_ms - 1; }).rfind("rtu.reconnect_max_ms:", 0),
+            0u);
   EXPECT_EQ(refusal([](auto& c) { c.poll_rate_hz = -1.0; }).rfind("rtu.poll_rate_hz:", 0), 0u);
 }
 
@@ -58,11 +59,22 @@ TEST(RtuLinkConfig, ARateTheLineCannotCarryIsRefusedWithItsMaximum) {
   EXPECT_NE(e.find("19200 8E1"), std::string::npos) << e;
   EXPECT_NE(e.find("at most 48.5 Hz"), std::string::npos) << e;
   // 115200: 159.5; 160 is too fast, 159 is fine.
-  EXPECT_EQ(refusal([](auto& c) { c.serial.baud = 115200; c.poll_rate_hz = 159.0; }), "");
-  const std::string e2 = refusal([](auto& c) { c.serial.baud = 115200; c.poll_rate_hz = 160.0; });
+  EXPECT_EQ(refusal([](auto& c) {
+              c.serial.baud = 115200;
+              c.poll_rate_hz = 159.0;
+            }),
+            "");
+  const std::string e2 = refusal([](auto& c) {
+    c.serial.baud = 115200;
+    c.poll_rate_hz = 160.0;
+  });
   EXPECT_NE(e2.find("at most 159.5 Hz"), std::string::npos) << e2;
   // Free-running (0) is always allowed: the line paces itself.
-  EXPECT_EQ(refusal([](auto& c) { c.serial.baud = 1200; c.poll_rate_hz = 0.0; }), "");
+  EXPECT_EQ(refusal([](auto& c) {
+              c.serial.baud = 1200;
+              c.poll_rate_hz = 0.0;
+            }),
+            "");
 }
 
 }  // namespace

@@ -54,28 +54,50 @@ int main(int argc, char** argv) {
     mwd::tools::ArgCursor a(argc - 1, argv + 1);
     while (!a.done()) {
       const std::string_view o = a.next();
-      if (o == "--device") cfg.device = a.value(o);
-      else if (o == "--baud") cfg.serial.baud = a.integer(o, 1, 100000000);
-      else if (o == "--parity") cfg.serial.parity = a.value(o).front();
-      else if (o == "--stop-bits") cfg.serial.stop_bits = a.integer(o, 1, 2);
-      else if (o == "--slave") cfg.slave_id = a.integer(o, 0, 255);
-      else if (o == "--fc") cfg.function = static_cast<rtu::ReadFunction>(a.integer(o, 0, 255));
-      else if (o == "--address") cfg.register_address = a.integer(o, 0, 65535);
-      else if (o == "--count") cfg.register_count = a.integer(o, 0, 125);
-      else if (o == "--rate") cfg.poll_rate_hz = a.number(o);
-      else if (o == "--seconds") seconds = a.number(o);
-      else if (o == "--until-frames") until_frames = a.integer(o, 1, 100000000);
-      else if (o == "--max-wait-ms") max_wait_ms = a.integer(o, 0, 60000);
-      else if (o == "--response-timeout-ms") cfg.response_timeout_ms = a.integer(o, 0, 100000);
-      else if (o == "--byte-timeout-ms") cfg.byte_timeout_ms = a.integer(o, 0, 100000);
-      else if (o == "--offline-after") cfg.offline_after_timeouts = a.integer(o, 0, 100000);
-      else if (o == "--reconnect-min-ms") cfg.reconnect_min_ms = a.integer(o, 0, 1000000);
-      else if (o == "--reconnect-max-ms") cfg.reconnect_max_ms = a.integer(o, 0, 1000000);
-      else if (o == "--rs485") cfg.rs485 = true;
-      else if (o == "--no-pipeline") cfg.pipeline = false;
-      else if (o == "--frames") frames_path = a.value(o);
-      else if (o == "--trace") trace = true;
-      else throw mwd::tools::UsageError("unknown option '" + std::string(o) + "'");
+      if (o == "--device")
+        cfg.device = a.value(o);
+      else if (o == "--baud")
+        cfg.serial.baud = a.integer(o, 1, 100000000);
+      else if (o == "--parity")
+        cfg.serial.parity = a.value(o).front();
+      else if (o == "--stop-bits")
+        cfg.serial.stop_bits = a.integer(o, 1, 2);
+      else if (o == "--slave")
+        cfg.slave_id = a.integer(o, 0, 255);
+      else if (o == "--fc")
+        cfg.function = static_cast<rtu::ReadFunction>(a.integer(o, 0, 255));
+      else if (o == "--address")
+        cfg.register_address = a.integer(o, 0, 65535);
+      else if (o == "--count")
+        cfg.register_count = a.integer(o, 0, 125);
+      else if (o == "--rate")
+        cfg.poll_rate_hz = a.number(o);
+      else if (o == "--seconds")
+        seconds = a.number(o);
+      else if (o == "--until-frames")
+        until_frames = a.integer(o, 1, 100000000);
+      else if (o == "--max-wait-ms")
+        max_wait_ms = a.integer(o, 0, 60000);
+      else if (o == "--response-timeout-ms")
+        cfg.response_timeout_ms = a.integer(o, 0, 100000);
+      else if (o == "--byte-timeout-ms")
+        cfg.byte_timeout_ms = a.integer(o, 0, 100000);
+      else if (o == "--offline-after")
+        cfg.offline_after_timeouts = a.integer(o, 0, 100000);
+      else if (o == "--reconnect-min-ms")
+        cfg.reconnect_min_ms = a.integer(o, 0, 1000000);
+      else if (o == "--reconnect-max-ms")
+        cfg.reconnect_max_ms = a.integer(o, 0, 1000000);
+      else if (o == "--rs485")
+        cfg.rs485 = true;
+      else if (o == "--no-pipeline")
+        cfg.pipeline = false;
+      else if (o == "--frames")
+        frames_path = a.value(o);
+      else if (o == "--trace")
+        trace = true;
+      else
+        throw mwd::tools::UsageError("unknown option '" + std::string(o) + "'");
     }
     link = rtu::make_rtu_link(cfg);
   } catch (const std::exception& e) {
@@ -128,11 +150,12 @@ int main(int argc, char** argv) {
   std::printf("describe=%s\n", link->describe().c_str());
   std::printf("state=%s\n", to_string(link->state()));
   std::printf("last_error=%s\n", link->last_error().c_str());
-  std::printf("frames=%llu\npolls=%llu\ntimeouts=%llu\ncrc_errors=%llu\nexceptions=%llu\nbad_frames=%llu\nreconnects=%llu\n",
-              static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.polls),
-              static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.crc_errors),
-              static_cast<unsigned long long>(c.exceptions), static_cast<unsigned long long>(c.bad_frames),
-              static_cast<unsigned long long>(c.reconnects));
+  std::printf(
+      "frames=%llu\npolls=%llu\ntimeouts=%llu\ncrc_errors=%llu\nexceptions=%llu\nbad_frames=%llu\nreconnects=%llu\n",
+      static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.polls),
+      static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.crc_errors),
+      static_cast<unsigned long long>(c.exceptions), static_cast<unsigned long long>(c.bad_frames),
+      static_cast<unsigned long long>(c.reconnects));
   double median_delivery_ms = -1.0;
   if (!delivery_ms.empty()) {
     std::nth_element(delivery_ms.begin(), delivery_ms.begin() + static_cast<std::ptrdiff_t>(delivery_ms.size() / 2),

@@ -42,7 +42,7 @@ TEST(RtuTiming, At115200Baud8E1EightRegistersAllowAbout160Hz) {
 
 TEST(RtuTiming, FewerBitsAndFewerRegistersAreFaster) {
   EXPECT_NEAR(max_poll_rate_hz({115200, 'N', 8, 1}, 8), 1.0 / (29.0 * 10.0 / 115200.0 + 3.5e-3), 1e-9);  // 166.2
-  EXPECT_NEAR(max_poll_rate_hz({9600, 'E', 8, 1}, 6), 9600.0 / (32.0 * 11.0), 1e-9);                 // 27.27
+  EXPECT_NEAR(max_poll_rate_hz({9600, 'E', 8, 1}, 6), 9600.0 / (32.0 * 11.0), 1e-9);                     // 27.27
 }
 
 }  // namespace

@@ -16,8 +16,8 @@ using nlohmann::json;
 // 2026-07-02T14:03:21Z
 const double kT0 = *parse_utc("2026-07-02T14:03:21Z");
 
-std::string survey_payload(const std::string& rig, const std::string& well, const std::string& log_id,
-                           std::uint64_t id, const char* utc = "2026-07-02T14:03:21.123Z", bool pass = true) {
+std::string survey_payload(const std::string& rig, const std::string& well, const std::string& log_id, std::uint64_t id,
+                           const char* utc = "2026-07-02T14:03:21.123Z", bool pass = true) {
   return json{{"rig", rig},
               {"well", well},
               {"log_id", log_id},
@@ -76,10 +76,11 @@ TEST(UplinkWatchFold, OneRowPerRigAndWellWithEveryTopic) {
                    R"("live":{"pass":false,"gravity":false,"field":true,"dip":true},"station":{"id":3,"pass":true}})",
                    true, now),
             FoldResult::folded);
-  EXPECT_EQ(t.fold("mwd/v1/rig-a/w1/fit",
-                   R"({"rig":"rig-a","well":"w1","class":"FIT","time":"2026-07-02T13:03:21Z","accepted":true,"fit_id":2})",
-                   true, now),
-            FoldResult::folded);
+  EXPECT_EQ(
+      t.fold("mwd/v1/rig-a/w1/fit",
+             R"({"rig":"rig-a","well":"w1","class":"FIT","time":"2026-07-02T13:03:21Z","accepted":true,"fit_id":2})",
+             true, now),
+      FoldResult::folded);
   EXPECT_EQ(t.fold("mwd/v1/rig-b/w9/online", "false", false, now), FoldResult::folded);
   ASSERT_EQ(t.rows().size(), 2u);
   EXPECT_EQ(t.messages(), 6u);
@@ -134,11 +135,11 @@ TEST(UplinkWatchFold, LatestSurveyIsTheHighestIdOfItsLogAndTheNewestOfAnotherLog
 
 TEST(UplinkWatchFold, ARefusedRefitKeepsTheFitInForce) {
   Table t;
-  t.fold("mwd/v1/r/w/fit", R"({"rig":"r","well":"w","class":"FIT","time":"2026-07-02T14:03:21Z","accepted":true,"fit_id":4})",
-         true, kT0);
   t.fold("mwd/v1/r/w/fit",
-         R"({"rig":"r","well":"w","class":"FIT","time":"2026-07-02T14:03:51Z","accepted":false,"reason":"rank"})", false,
-         kT0 + 30);
+         R"({"rig":"r","well":"w","class":"FIT","time":"2026-07-02T14:03:21Z","accepted":true,"fit_id":4})", true, kT0);
+  t.fold("mwd/v1/r/w/fit",
+         R"({"rig":"r","well":"w","class":"FIT","time":"2026-07-02T14:03:51Z","accepted":false,"reason":"rank"})",
+         false, kT0 + 30);
   const RigRow& r = t.rows().begin()->second;
   EXPECT_FALSE(r.fit->accepted);
   EXPECT_EQ(*r.fit_in_force(), 4u);
@@ -151,11 +152,11 @@ TEST(UplinkWatchFold, ARefusedRefitKeepsTheFitInForce) {
 
 TEST(UplinkWatchFold, WithoutAFitLineTheLiveFramesNameTheFit) {
   Table t;
-  t.fold("mwd/v1/r/w/live/latest", R"({"rig":"r","well":"w","class":"SURVEY","time":"2026-07-02T14:03:21Z","fit_id":7})",
-         true, kT0);
+  t.fold("mwd/v1/r/w/live/latest",
+         R"({"rig":"r","well":"w","class":"SURVEY","time":"2026-07-02T14:03:21Z","fit_id":7})", true, kT0);
   EXPECT_EQ(*t.rows().begin()->second.fit_in_force(), 7u);
-  t.fold("mwd/v1/r/w/live/latest", R"({"rig":"r","well":"w","class":"SURVEY","time":"2026-07-02T14:03:22Z","fit_id":null})",
-         true, kT0);
+  t.fold("mwd/v1/r/w/live/latest",
+         R"({"rig":"r","well":"w","class":"SURVEY","time":"2026-07-02T14:03:22Z","fit_id":null})", true, kT0);
   EXPECT_FALSE(t.rows().begin()->second.fit_in_force());
   t.fold("mwd/v1/r/w/link", R"({"rig":"r","well":"w","class":"LINK","mwdd":"connected","tool":null})", true, kT0);
   EXPECT_NE(row_line(t.rows().begin()->second, kT0).find(" no status "), std::string::npos);
@@ -200,10 +201,11 @@ TEST(UplinkWatchFold, MalformedPayloadsAreCountedNeverThrown) {
 TEST(UplinkWatchFormat, RowsFitAndMarkWhatIsNotKnown) {
   Table t;
   const std::string rig(64, 'R'), well(64, 'w');
-  t.fold("mwd/v1/" + rig + "/" + well + "/link",
-         R"({"rig":")" + rig + R"(","well":")" + well +
-             R"(","class":"LINK","time":"2026-07-02T14:03:21Z","mwdd":"disconnected","tool":null,"log_id":"","acked_id":0,"backlog":12345})",
-         true, kT0);
+  t.fold(
+      "mwd/v1/" + rig + "/" + well + "/link",
+      R"({"rig":")" + rig + R"(","well":")" + well +
+          R"(","class":"LINK","time":"2026-07-02T14:03:21Z","mwdd":"disconnected","tool":null,"log_id":"","acked_id":0,"backlog":12345})",
+      true, kT0);
   const std::string line = row_line(t.rows().begin()->second, kT0);
   EXPECT_EQ(line.size(), 117u);
   EXPECT_EQ(line.substr(0, 21), std::string(19, 'R') + "~ ");

@@ -13,9 +13,9 @@
 
 #include "drivers/can/can_codec.hpp"
 #include "drivers/can/can_socket.hpp"
+#include "drivers/clock.hpp"
 #include "tools/mwd-sim/can/can_tool_options.hpp"
 #include "tools/mwd-sim/sim_options.hpp"
-#include "drivers/clock.hpp"
 
 namespace mwd::sim {
 namespace {
@@ -35,7 +35,8 @@ class SimulatedCanNode {
     if (!sim.truth_log.empty()) {
       truth_ = std::make_unique<std::ofstream>(sim.truth_log);
       if (!*truth_) throw std::runtime_error("cannot write the truth log " + sim.truth_log);
-      *truth_ << "t_s,counter,gx,gy,gz,hx,hy,hz,inclination_deg,azimuth_deg,toolface_deg,station,saturated,tpdo2_sent\n";
+      *truth_
+          << "t_s,counter,gx,gy,gz,hx,hy,hz,inclination_deg,azimuth_deg,toolface_deg,station,saturated,tpdo2_sent\n";
     }
   }
 
@@ -57,7 +58,8 @@ class SimulatedCanNode {
       const int wait = static_cast<int>((wake - now + kMs - 1) / kMs);
       ReceivedFrame rx;
       const IoStatus s = socket_.receive(rx, wait > 0 ? wait : 0);
-      if (s == IoStatus::ok) handle(rx.frame);
+      if (s == IoStatus::ok)
+        handle(rx.frame);
       else if (s == IoStatus::down) {
         if (!reopen()) break;
       } else if (s == IoStatus::error) {
@@ -109,8 +111,10 @@ class SimulatedCanNode {
 
   void send(const CanFrame& f) {
     const IoStatus s = socket_.send(f, kTxRetryBudgetMs, tx_);
-    if (s == IoStatus::down) reopen();
-    else if (s != IoStatus::ok) log("send: " + socket_.last_error());
+    if (s == IoStatus::down)
+      reopen();
+    else if (s != IoStatus::ok)
+      log("send: " + socket_.last_error());
   }
 
   void set_state(NmtState s) {

@@ -35,20 +35,34 @@ CanToolOptions parse_can_tool_options(const std::vector<std::string>& args) {
       return args[++i];
     };
     auto id = [&]() { return static_cast<std::uint32_t>(parse_integer(a, value(), 0, 0x7FF)); };
-    if (a == "--interface") o.link.interface = value();
-    else if (a == "--node") o.link.node_id = static_cast<int>(parse_integer(a, value(), 1, 127));
-    else if (a == "--heartbeat-ms") o.heartbeat_ms = static_cast<int>(parse_integer(a, value(), 0, 600000));
-    else if (a == "--fd") o.link.fd = true;
-    else if (a == "--operational") o.start_operational = true;
-    else if (a == "--sync-id") o.link.sync_id = id();
-    else if (a == "--nmt-id") o.link.nmt_id = id();
-    else if (a == "--tpdo1-id") o.link.tpdo1_id = id();
-    else if (a == "--tpdo2-id") o.link.tpdo2_id = id();
-    else if (a == "--heartbeat-id") o.link.heartbeat_id = id();
-    else if (a == "--no-tpdo2") o.send_tpdo2 = false;
-    else if (a == "--drop-tpdo2-every") o.drop_tpdo2_every = static_cast<int>(parse_integer(a, value(), 1, 1000000));
-    else if (a == "--verbose") o.verbose = true;
-    else throw std::invalid_argument("unknown option '" + a + "'\n" + kCanToolUsage);
+    if (a == "--interface")
+      o.link.interface = value();
+    else if (a == "--node")
+      o.link.node_id = static_cast<int>(parse_integer(a, value(), 1, 127));
+    else if (a == "--heartbeat-ms")
+      o.heartbeat_ms = static_cast<int>(parse_integer(a, value(), 0, 600000));
+    else if (a == "--fd")
+      o.link.fd = true;
+    else if (a == "--operational")
+      o.start_operational = true;
+    else if (a == "--sync-id")
+      o.link.sync_id = id();
+    else if (a == "--nmt-id")
+      o.link.nmt_id = id();
+    else if (a == "--tpdo1-id")
+      o.link.tpdo1_id = id();
+    else if (a == "--tpdo2-id")
+      o.link.tpdo2_id = id();
+    else if (a == "--heartbeat-id")
+      o.link.heartbeat_id = id();
+    else if (a == "--no-tpdo2")
+      o.send_tpdo2 = false;
+    else if (a == "--drop-tpdo2-every")
+      o.drop_tpdo2_every = static_cast<int>(parse_integer(a, value(), 1, 1000000));
+    else if (a == "--verbose")
+      o.verbose = true;
+    else
+      throw std::invalid_argument("unknown option '" + a + "'\n" + kCanToolUsage);
   }
   if (o.link.interface.empty()) throw std::invalid_argument(std::string("--interface is required\n") + kCanToolUsage);
   o.link.validate();

@@ -34,22 +34,34 @@ RtuSimOptions parse_rtu_sim_options(const std::vector<std::string>& args) {
     mwd::tools::ArgCursor a(static_cast<int>(argv.size()), argv.data());
     while (!a.done()) {
       const std::string_view opt = a.next();
-      if (opt == "--pty") o.pty_link = a.value(opt);
-      else if (opt == "--device") o.device = a.value(opt);
-      else if (opt == "--baud") o.baud = a.integer(opt, 1200, 4000000);
+      if (opt == "--pty")
+        o.pty_link = a.value(opt);
+      else if (opt == "--device")
+        o.device = a.value(opt);
+      else if (opt == "--baud")
+        o.baud = a.integer(opt, 1200, 4000000);
       else if (opt == "--parity") {
         const std::string_view p = a.value(opt);
         if (p != "N" && p != "E" && p != "O") throw mwd::tools::UsageError("--parity must be N, E or O");
         o.parity = p[0];
-      } else if (opt == "--stop-bits") o.stop_bits = a.integer(opt, 1, 2);
-      else if (opt == "--slave") o.slave_id = a.integer(opt, 1, 247);
-      else if (opt == "--address") o.register_address = a.integer(opt, 0, 65536 - 8);
-      else if (opt == "--corrupt-crc-every") o.faults.corrupt_crc_every = a.integer(opt, 0, 1000000);
-      else if (opt == "--noise-every") o.faults.noise_every = a.integer(opt, 0, 1000000);
-      else if (opt == "--noise-bytes") o.faults.noise_bytes = a.integer(opt, 1, 64);
-      else if (opt == "--exception-every") o.faults.exception_every = a.integer(opt, 0, 1000000);
-      else if (opt == "--exception-code") o.faults.exception_code = a.integer(opt, 1, 11);
-      else if (opt == "--silence") o.faults.silences.push_back(parse_silence(a, opt));
+      } else if (opt == "--stop-bits")
+        o.stop_bits = a.integer(opt, 1, 2);
+      else if (opt == "--slave")
+        o.slave_id = a.integer(opt, 1, 247);
+      else if (opt == "--address")
+        o.register_address = a.integer(opt, 0, 65536 - 8);
+      else if (opt == "--corrupt-crc-every")
+        o.faults.corrupt_crc_every = a.integer(opt, 0, 1000000);
+      else if (opt == "--noise-every")
+        o.faults.noise_every = a.integer(opt, 0, 1000000);
+      else if (opt == "--noise-bytes")
+        o.faults.noise_bytes = a.integer(opt, 1, 64);
+      else if (opt == "--exception-every")
+        o.faults.exception_every = a.integer(opt, 0, 1000000);
+      else if (opt == "--exception-code")
+        o.faults.exception_code = a.integer(opt, 1, 11);
+      else if (opt == "--silence")
+        o.faults.silences.push_back(parse_silence(a, opt));
       else if (opt == "--reopen") {
         const double t = a.number(opt);
         if (t < 0.0) throw mwd::tools::UsageError("--reopen must be >= 0");

@@ -16,8 +16,8 @@ struct RtuFaults {
   int corrupt_crc_every = 0;  // every Nth data reply goes out with a wrong CRC (0 = never)
   int noise_every = 0;        // every Nth data reply is preceded by random bytes (0 = never)
   int noise_bytes = 3;
-  int exception_every = 0;    // every Nth request is answered with an exception (0 = never)
-  int exception_code = 6;     // 6 = slave device busy
+  int exception_every = 0;              // every Nth request is answered with an exception (0 = never)
+  int exception_code = 6;               // 6 = slave device busy
   std::vector<SilenceWindow> silences;  // the tool stops answering for a while
   std::vector<double> reopen_at_s;      // close the port, then open it again (a new pty)
   double reopen_gap_s = 0.5;            // how long the port stays closed

@@ -19,10 +19,15 @@ namespace rtu = mwd::drivers::rtu;
 
 RtuSlave::RtuSlave(const RtuSimOptions& options, ToolModel& model, TruthLog* truth_log,
                    std::chrono::steady_clock::time_point start)
-    : options_(options), start_(start), model_(model), truth_log_(truth_log), noise_rng_(model.config().seed ^ 0x5a5a5a5au) {
+    : options_(options),
+      start_(start),
+      model_(model),
+      truth_log_(truth_log),
+      noise_rng_(model.config().seed ^ 0x5a5a5a5au) {
   const std::string path = options.device.empty() ? std::string("/dev/null") : options.device;
   ctx_ = modbus_new_rtu(path.c_str(), options.baud, options.parity, 8, options.stop_bits);
-  if (ctx_ == nullptr) throw std::invalid_argument(std::string("libmodbus refuses the line settings: ") + modbus_strerror(errno));
+  if (ctx_ == nullptr)
+    throw std::invalid_argument(std::string("libmodbus refuses the line settings: ") + modbus_strerror(errno));
   modbus_set_slave(ctx_, options.slave_id);
   modbus_set_error_recovery(ctx_, MODBUS_ERROR_RECOVERY_NONE);
   modbus_set_byte_timeout(ctx_, 0, 50000);
@@ -159,7 +164,8 @@ void RtuSlave::serve_read(const std::uint8_t* req, int req_len, double t_s) {
 void RtuSlave::write_corrupted_reply(const std::uint8_t* req, int first, int count) {
   std::vector<std::uint8_t> rsp{req[0], req[1], static_cast<std::uint8_t>(2 * count)};
   for (int i = first; i < first + count; ++i) {
-    const std::uint16_t v = req[1] == MODBUS_FC_READ_INPUT_REGISTERS ? map_->tab_input_registers[i] : map_->tab_registers[i];
+    const std::uint16_t v =
+        req[1] == MODBUS_FC_READ_INPUT_REGISTERS ? map_->tab_input_registers[i] : map_->tab_registers[i];
     rsp.push_back(static_cast<std::uint8_t>(v >> 8));
     rsp.push_back(static_cast<std::uint8_t>(v & 0xFF));
   }

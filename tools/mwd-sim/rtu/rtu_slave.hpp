@@ -11,21 +11,21 @@
 
 #include <modbus/modbus.h>
 
+#include "sim/tool_model.hpp"
 #include "tools/mwd-sim/rtu/rtu_sim_options.hpp"
 #include "tools/mwd-sim/rtu/truth_log.hpp"
-#include "sim/tool_model.hpp"
 
 namespace mwd::sim {
 
 struct SlaveCounters {
-  std::uint64_t requests = 0;        // well-formed requests addressed to us
-  std::uint64_t data_replies = 0;    // samples served (including corrupted ones)
-  std::uint64_t exceptions_sent = 0; // injected exception replies
-  std::uint64_t crc_corrupted = 0;   // replies sent with a wrong CRC
-  std::uint64_t noise_bursts = 0;    // bursts of random bytes before a reply
-  std::uint64_t silenced = 0;        // requests left unanswered on purpose
-  std::uint64_t bad_requests = 0;    // CRC errors, truncated requests
-  std::uint64_t not_for_us = 0;      // requests to another slave id
+  std::uint64_t requests = 0;         // well-formed requests addressed to us
+  std::uint64_t data_replies = 0;     // samples served (including corrupted ones)
+  std::uint64_t exceptions_sent = 0;  // injected exception replies
+  std::uint64_t crc_corrupted = 0;    // replies sent with a wrong CRC
+  std::uint64_t noise_bursts = 0;     // bursts of random bytes before a reply
+  std::uint64_t silenced = 0;         // requests left unanswered on purpose
+  std::uint64_t bad_requests = 0;     // CRC errors, truncated requests
+  std::uint64_t not_for_us = 0;       // requests to another slave id
 };
 
 class RtuSlave {
