@@ -19,6 +19,7 @@ add_library(mwd_core STATIC
   sweep_frames.cpp
   vector_tracker.cpp
   survey_qc.cpp
+  tool_calibration.cpp
   crc32.cpp
   crc16.cpp
   minimum_curvature.cpp
