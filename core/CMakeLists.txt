@@ -20,6 +20,7 @@ add_library(mwd_core STATIC
   vector_tracker.cpp
   survey_qc.cpp
   tool_calibration.cpp
+  stand_fit.cpp
   crc32.cpp
   crc16.cpp
   minimum_curvature.cpp
