@@ -11,3 +11,8 @@ target_link_libraries(mwd_daemon_base PUBLIC mwd::text tomlplusplus::tomlplusplu
 add_library(mwd_wellpath_config STATIC wellpath_config.cpp)
 mwd_export_headers(mwd_wellpath_config)
 target_link_libraries(mwd_wellpath_config PUBLIC mwd_daemon_base mwd_survey_log)
+
+# The calibration file of a tool's sensors (mwdd's [calibration] file, mwdctl calibrate-tool).
+add_library(mwd_calibration_file STATIC calibration_file.cpp)
+mwd_export_headers(mwd_calibration_file)
+target_link_libraries(mwd_calibration_file PUBLIC mwd_daemon_base mwd::core)
