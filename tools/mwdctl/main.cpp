@@ -2,6 +2,7 @@
 #include <cstring>
 #include <iostream>
 
+#include "tools/mwdctl/calibrate_tool_command.hpp"
 #include "tools/mwdctl/field_command.hpp"
 #include "tools/mwdctl/fit_command.hpp"
 #include "tools/mwdctl/record_import_command.hpp"
@@ -25,7 +26,9 @@ constexpr const char* kUsage =
     "  survey         take a station survey now, optionally with its depth (mwdctl survey --help)\n"
     "  replay FILE... run a recording through mwdd's processing again (mwdctl replay --help)\n"
     "  record-import  a recording from a candump -L log or a CSV of raw samples (mwdctl record-import --help)\n"
-    "  uplink-watch   every rig on an MQTT broker fed by mwd-uplink, one row each (mwdctl uplink-watch --help)\n";
+    "  uplink-watch   every rig on an MQTT broker fed by mwd-uplink, one row each (mwdctl uplink-watch --help)\n"
+    "  calibrate-tool STAND.csv  a tool's sensor calibration from a stand run; apply CAL RAW.csv checks one\n"
+    "                 (mwdctl calibrate-tool --help)\n";
 }
 
 int main(int argc, char** argv) {
@@ -47,6 +50,7 @@ int main(int argc, char** argv) {
   if (command == "replay") return mwd::tools::replay_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "record-import") return mwd::tools::record_import_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "uplink-watch") return mwd::tools::uplink_watch_main(argc - 2, argv + 2, std::cout, std::cerr);
+  if (command == "calibrate-tool") return mwd::tools::calibrate_tool_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "status") return mwd::tools::status_main(argc - 2, argv + 2, std::cout, std::cerr);
   std::cerr << "mwdctl: unknown command '" << command << "'\n" << kUsage;
   return 2;

@@ -1,6 +1,6 @@
 # mwdctl: its pieces (CSV tables, the field command), and its commands run
 # as a user runs them.
-add_executable(mwdctl_tests csv_table_test.cpp paper_table1_test.cpp field_command_test.cpp)
+add_executable(mwdctl_tests csv_table_test.cpp paper_table1_test.cpp field_command_test.cpp calibrate_tool_test.cpp)
 target_link_libraries(mwdctl_tests PRIVATE mwdctl_lib GTest::gtest_main)
 target_compile_definitions(mwdctl_tests PRIVATE MWD_DATA_DIR="${MWD_DATA_DIR}")
 gtest_discover_tests(mwdctl_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,224 @@
+// `mwdctl calibrate-tool` run as a user runs it, on stand CSVs made from a
+// synthetic tool with known truth: the file it writes gives the truth back,
+// `apply` surveys raw readings with it, and bad input is refused naming the row.
+#include "tools/mwdctl/calibrate_tool_command.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/angles.hpp"
+#include "core/sensor_model.hpp"
+#include "daemon/base/calibration_file.hpp"
+
+namespace mwd::tools {
+namespace {
+
+constexpr double kT0 = 25.0;
+const EarthField kField{48500.0, 62.0};
+
+Eigen::Matrix3d small_rotation(double x_deg, double y_deg, double z_deg) {
+  return (Eigen::AngleAxisd(deg_to_rad(z_deg), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(deg_to_rad(y_deg), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(deg_to_rad(x_deg), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+struct Truth {
+  TriadCalibration acc, mag;
+};
+
+Truth truth() {
+  Truth t;
+  t.acc.order = t.mag.order = 1;
+  t.acc.matrix[0] = small_rotation(0.3, -0.4, 0.2) * Eigen::Vector3d(1.007, 0.994, 1.003).asDiagonal() / 16000.0;
+  t.acc.matrix[1] = t.acc.matrix[0] * -6e-5;
+  t.acc.bias[0] = Eigen::Vector3d(64.0, -48.0, 30.0);
+  t.acc.bias[1] = Eigen::Vector3d(0.2, -0.1, 0.15);
+  t.mag.matrix[0] = small_rotation(-0.2, 0.45, -0.3) * Eigen::Vector3d(0.992, 1.008, 1.001).asDiagonal() * 2.0;  // 2 nT per count
+  t.mag.matrix[1] = t.mag.matrix[0] * 5e-5;
+  t.mag.bias[0] = Eigen::Vector3d(120.0, -90.0, 60.0);  // 240, 180, 120 nT
+  t.mag.bias[1] = Eigen::Vector3d(0.2, 0.12, -0.15);
+  return t;
+}
+
+Eigen::Vector3d reading(const TriadCalibration& t, const Eigen::Vector3d& v, double temp) {
+  return t.matrix_at(temp - kT0).inverse() * v + t.bias_at(temp - kT0);
+}
+
+class CalibrateTool : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/mwdctl-cal-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  // A stand run: per temperature, `per_temp` positions spread over the sphere.
+  std::string stand_csv(const std::vector<double>& temps, int per_temp, double g_noise, double h_noise,
+                        int saturated_position = 0) {
+    const Truth t = truth();
+    std::mt19937 rng(5);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    std::ostringstream csv;
+    csv << "position,inc_deg,azi_deg,tf_deg,temp_c,gx,gy,gz,hx,hy,hz\n";
+    int n = 0;
+    for (const double temp : temps) {
+      for (int i = 0; i < per_temp; ++i) {
+        const Attitude a{5.0 + 170.0 * (i % 6) / 5.0, std::fmod(i * 47.0 + 11.0, 360.0),
+                         std::fmod(i * 83.0 + 7.0, 360.0)};
+        const SensorReadings v = ideal_readings(a, kField);
+        const Eigen::Vector3d g =
+            reading(t.acc, v.g + g_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)), temp);
+        const Eigen::Vector3d h =
+            reading(t.mag, v.h + h_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)), temp);
+        const double gx = n + 1 == saturated_position ? 32767.0 : g.x();
+        char line[400];
+        std::snprintf(line, sizeof line, "%d,%.3f,%.3f,%.3f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", ++n,
+                      a.inclination_deg, a.azimuth_deg, a.toolface_deg, temp, gx, g.y(), g.z(), h.x(), h.y(), h.z());
+        csv << line;
+      }
+    }
+    return csv.str();
+  }
+
+  int run(std::vector<std::string> args) {
+    out_.str("");
+    err_.str("");
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    return calibrate_tool_main(static_cast<int>(argv.size()), argv.data(), out_, err_);
+  }
+
+  std::string dir_;
+  std::ostringstream out_, err_;
+};
+
+TEST_F(CalibrateTool, AStandRunGivesAFileThatHoldsTheTruth) {
+  const std::string stand = write("stand.csv", stand_csv({25.0, 87.5, 150.0}, 24, 0.0005, 20.0));
+  const std::string cal_path = dir_ + "/tool.cal";
+  ASSERT_EQ(
+      run({stand, "--reference-field", "48500,62", "--serial", "MWD-9", "-o", cal_path, "--valid-until", "2027-06-30"}),
+      0)
+      << err_.str() << out_.str();
+  EXPECT_NE(out_.str().find("72 positions at 3 temperatures (25.0, 87.5, 150.0 degC), order 1"), std::string::npos)
+      << out_.str();
+  EXPECT_NE(out_.str().find("accelerometer.b0.x,"), std::string::npos);
+  const ToolCalibration cal = daemon::read_calibration_file(cal_path);
+  EXPECT_EQ(cal.serial, "MWD-9");
+  EXPECT_EQ(cal.valid_until, "2027-06-30");
+  EXPECT_EQ(cal.temp_min_c, 23.0);
+  EXPECT_EQ(cal.temp_max_c, 152.0);
+  EXPECT_EQ(cal.accelerometer.order, 1);
+  // The truth, at the file's reference temperature, within a few of the fit's sigmas.
+  const Truth t = truth();
+  const double dt = cal.reference_temp_c - kT0;
+  const Eigen::Vector3d bias_err_g = t.acc.matrix_at(dt) * (cal.accelerometer.bias_at(0.0) - t.acc.bias_at(dt));
+  EXPECT_LT(bias_err_g.norm(), 0.0005) << "accelerometer bias, g";
+  const Eigen::Vector3d bias_err_nt = t.mag.matrix_at(dt) * (cal.magnetometer.bias_at(0.0) - t.mag.bias_at(dt));
+  EXPECT_LT(bias_err_nt.norm(), 30.0) << "magnetometer bias, nT";
+  EXPECT_LT((cal.accelerometer.matrix_at(0.0) - t.acc.matrix_at(dt)).norm() / t.acc.matrix[0].norm(), 0.001);
+  EXPECT_NEAR(cal.residual_field_nt, 20.0, 8.0) << "the field residual is that of the noise";
+}
+
+TEST_F(CalibrateTool, ApplySurveysRawReadingsAsTheTruthAndFlagsATemperatureOutOfRange) {
+  const std::string stand = write("stand.csv", stand_csv({25.0, 87.5, 150.0}, 24, 0.0, 0.0));
+  const std::string cal_path = dir_ + "/tool.cal";
+  ASSERT_EQ(run({stand, "--reference-field", "48500,62", "--serial", "MWD-9", "-o", cal_path}), 0) << err_.str();
+  const Truth t = truth();
+  const Attitude a{47.0, 123.0, 210.0};
+  const SensorReadings v = ideal_readings(a, kField);
+  std::ostringstream raw;
+  raw << "temp_c,gx,gy,gz,hx,hy,hz\n";
+  for (const double temp : {60.0, 170.0}) {
+    const Eigen::Vector3d g = reading(t.acc, v.g, temp), h = reading(t.mag, v.h, temp);
+    raw << temp << ',' << g.x() << ',' << g.y() << ',' << g.z() << ',' << h.x() << ',' << h.y() << ',' << h.z() << '\n';
+  }
+  ASSERT_EQ(run({"apply", cal_path, write("raw.csv", raw.str())}), 0) << err_.str();
+  std::istringstream lines(out_.str());
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(lines, line))
+    if (!line.empty() && line[0] != '#') rows.push_back(line);
+  ASSERT_EQ(rows.size(), 3u) << out_.str();
+  EXPECT_EQ(rows[0], "gx,gy,gz,hx,hy,hz,inclination_deg,azimuth_deg,toolface_deg,flags");
+  double gx, gy, gz, hx, hy, hz, inc, azi, tf;
+  char flags[64];
+  ASSERT_EQ(std::sscanf(rows[1].c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%63s", &gx, &gy, &gz, &hx, &hy, &hz, &inc,
+                        &azi, &tf, flags),
+            10);
+  EXPECT_NEAR(inc, a.inclination_deg, 0.002);
+  EXPECT_NEAR(angle_diff(azi, a.azimuth_deg), 0.0, 0.005);
+  EXPECT_NEAR(angle_diff(tf, a.toolface_deg), 0.0, 0.005);
+  EXPECT_NEAR(gx, v.g.x(), 1e-5);
+  EXPECT_NEAR(hz, v.h.z(), 1.0);
+  EXPECT_STREQ(flags, "ok");
+  EXPECT_NE(rows[2].find(",temperature_out_of_range"), std::string::npos) << rows[2];
+  EXPECT_NE(err_.str().find("1 rows outside the calibration's temperature range"), std::string::npos) << err_.str();
+}
+
+TEST_F(CalibrateTool, BadInputIsRefusedNamingTheRow) {
+  const std::string good = stand_csv({25.0, 87.5}, 12, 0.0, 0.0);
+  const std::string cal = dir_ + "/tool.cal";
+  const std::vector<std::string> common = {"--reference-field", "48500,62", "--serial", "S", "-o", cal};
+  auto with = [&](std::string file) {
+    std::vector<std::string> a = {std::move(file)};
+    a.insert(a.end(), common.begin(), common.end());
+    return a;
+  };
+  // A missing column.
+  std::string no_hz = good;
+  no_hz.replace(no_hz.find(",hz\n"), 4, ",hq\n");
+  EXPECT_EQ(run(with(write("a.csv", no_hz))), 3);
+  EXPECT_NE(err_.str().find("no column 'hz'"), std::string::npos) << err_.str();
+  // Too few positions at one temperature.
+  std::string few = good;
+  for (int i = 0; i < 3; ++i) few.erase(few.rfind('\n', few.size() - 2) + 1);
+  EXPECT_EQ(run(with(write("b.csv", few))), 4);
+  EXPECT_NE(err_.str().find("only 9 positions at 87.5 degC (lines 14, "), std::string::npos) << err_.str();
+  // A saturated reading: position 5, on line 6.
+  EXPECT_EQ(run(with(write("c.csv", stand_csv({25.0, 87.5}, 12, 0.0, 0.0, 5)))), 4) << err_.str();
+  EXPECT_NE(err_.str().find("c.csv:6: gx = 32767 is at the sensor's saturation"), std::string::npos) << err_.str();
+  // An order the temperatures cannot give.
+  std::vector<std::string> order = with(write("d.csv", good));
+  order.insert(order.end(), {"--order", "2"});
+  EXPECT_EQ(run(order), 4);
+  EXPECT_NE(err_.str().find("--order 2 needs 3 distinct temperatures; the run has 2"), std::string::npos);
+  // Usage.
+  EXPECT_EQ(run({write("e.csv", good), "--serial", "S", "-o", cal}), 2);
+  EXPECT_NE(err_.str().find("--reference-field TOTAL_NT,DIP_DEG is required"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(cal)) << "no file is written for a refused run";
+}
+
+TEST_F(CalibrateTool, RepeatsAreAveragedWithANote) {
+  std::string csv = stand_csv({25.0}, 12, 0.0, 0.0);
+  const std::size_t second = csv.find('\n') + 1;
+  const std::size_t end = csv.find('\n', second) + 1;
+  csv += csv.substr(second, end - second);  // the first position again
+  ASSERT_EQ(run({write("s.csv", csv), "--reference-field", "48500,62", "--serial", "S", "-o", dir_ + "/t.cal"}), 0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("# note: lines 2, 14 are the same attitude at the same temperature: averaged"),
+            std::string::npos)
+      << out_.str();
+  EXPECT_NE(out_.str().find("12 positions at 1 temperature ("), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mwd::tools
