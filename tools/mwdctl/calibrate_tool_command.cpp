@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <ostream>
 #include <string_view>
 
@@ -195,6 +196,65 @@ StandResult run_stand_calibration(const CsvTable& table, const StandOptions& opt
   return res;
 }
 
+ToolCalibration import_forward_calibration(const std::string& text, const std::string& name, std::optional<int> order,
+                                           double& max_error) {
+  daemon::ConfigReader r = daemon::ConfigReader::from_string(text, name);
+  const auto require = [&r](std::string_view table, std::string_view key) {
+    if (!r.has(table, key)) r.fail(table, key, "missing");
+  };
+  for (const char* key : {"serial", "axes", "reference_c", "min_c", "max_c", "valid_until", "made", "source"})
+    require("tool", key);
+  ToolCalibration cal;
+  cal.serial = r.string("tool", "serial", "");
+  if (cal.serial.empty()) r.fail("tool", "serial", "must not be empty");
+  const std::string axes = r.string("tool", "axes", "");
+  if (axes != "tool" && axes != "iscwsa") r.fail("tool", "axes", "must be \"tool\" or \"iscwsa\"");
+  cal.reference_temp_c = r.number("tool", "reference_c", 25.0, -60.0, 250.0);
+  cal.temp_min_c = r.number("tool", "min_c", 25.0, -60.0, 250.0);
+  cal.temp_max_c = r.number("tool", "max_c", 25.0, -60.0, 250.0);
+  if (!(cal.temp_min_c < cal.temp_max_c))
+    r.fail("tool", "max_c", "the valid range is empty: max_c must be above min_c");
+  cal.valid_until = r.string("tool", "valid_until", "");
+  if (cal.valid_until.size() != 10 || !text::parse_utc_time(cal.valid_until + "T00:00:00Z"))
+    r.fail("tool", "valid_until", "must be a date such as 2027-06-30");
+  cal.made_utc = r.string("tool", "made", "");
+  if (!text::parse_utc_time(cal.made_utc)) r.fail("tool", "made", "must be a UTC time such as 2026-12-17T10:00:00Z");
+  const std::string source = r.string("tool", "source", "");
+  const auto triad = [&](const char* table, TriadCalibration& out) {
+    ForwardTriad f;
+    require(table, "order");
+    f.order = static_cast<int>(r.integer(table, "order", 0, 0, kMaxCalibrationOrder));
+    for (int k = 0; k <= f.order; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const std::string c = "c" + std::to_string(k);
+      require(table, c);
+      const auto cv = r.vector3(table, c, {0, 0, 0});
+      f.offset[i] = Eigen::Vector3d(cv[0], cv[1], cv[2]);
+      for (int row = 0; row < 3; ++row) {
+        const std::string key = "a" + std::to_string(k) + "_" + "xyz"[row];
+        require(table, key);
+        const auto v = r.vector3(table, key, {0, 0, 0});
+        f.matrix[i].row(row) = Eigen::Vector3d(v[0], v[1], v[2]).transpose();
+      }
+    }
+    const auto inv = invert_forward(f, axes == "iscwsa" ? ForwardAxes::iscwsa : ForwardAxes::tool, cal.reference_temp_c,
+                                    cal.temp_min_c, cal.temp_max_c, order.value_or(f.order));
+    if (!inv) throw CalibrationError(name + ": [" + table + "]: A cannot be inverted somewhere in the valid range");
+    out = inv->triad;
+    max_error = std::max(max_error, inv->max_error);
+  };
+  max_error = 0.0;
+  triad("accelerometer", cal.accelerometer);
+  triad("magnetometer", cal.magnetometer);
+  r.finish();
+  cal.made_by =
+      "mwdctl calibrate-tool import: " + (source.empty() ? name : source) + " (forward form, " + axes + " axes)";
+  cal.id = daemon::calibration_id(cal);
+  if (const auto p = cal.check())
+    throw CalibrationError(name + ": the imported calibration is not sound: " + to_string(*p));
+  return cal;
+}
+
 namespace {
 
 void print_stand_result(std::ostream& out, const StandResult& res, const StandOptions& options) {
@@ -308,6 +368,57 @@ int apply_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
 }
 
+int import_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  static constexpr const char* kUsage = "usage: mwdctl calibrate-tool import VENDOR.toml -o FILE [--order N]\n";
+  std::string path, output;
+  std::optional<int> order;
+  try {
+    ArgCursor args(argc, argv);
+    while (!args.done()) {
+      const std::string_view a = args.next();
+      if (a == "-o" || a == "--output")
+        output = std::string(args.value(a));
+      else if (a == "--order")
+        order = args.integer(a, 0, kMaxCalibrationOrder);
+      else if (a == "-h" || a == "--help") {
+        out << kUsage;
+        return 0;
+      } else if (!a.empty() && a.front() == '-')
+        throw UsageError("unknown option '" + std::string(a) + "'");
+      else if (path.empty())
+        path = a;
+      else
+        throw UsageError("more than one vendor file given");
+    }
+    if (path.empty()) throw UsageError("no vendor file given");
+    if (output.empty()) throw UsageError("-o FILE is required");
+  } catch (const UsageError& e) {
+    err << "mwdctl calibrate-tool import: " << e.what() << '\n' << kUsage;
+    return 2;
+  }
+  try {
+    std::ifstream in(path);
+    if (!in) throw daemon::ConfigError("cannot open " + path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    double max_error = 0.0;
+    const ToolCalibration cal = import_forward_calibration(text, path, order, max_error);
+    std::ofstream file(output, std::ios::trunc);
+    file << daemon::calibration_file_text(cal);
+    file.close();
+    if (!file) throw CalibrationError("cannot write " + output);
+    out << "# imported " << path << ": K = A^-1 fitted with order " << cal.accelerometer.order << "/"
+        << cal.magnetometer.order << " over " << cal.temp_min_c << ".." << cal.temp_max_c << " degC, largest |K*A - I| "
+        << fmt("%.3g", max_error) << "\n# wrote " << output << " (calibration " << cal.id << ")\n";
+    return 0;
+  } catch (const daemon::ConfigError& e) {
+    err << "mwdctl calibrate-tool import: " << e.what() << '\n';
+    return 3;
+  } catch (const CalibrationError& e) {
+    err << "mwdctl calibrate-tool import: " << e.what() << '\n';
+    return 4;
+  }
+}
+
 }  // namespace
 
 int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
@@ -317,9 +428,11 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
       "                             [--valid-until YYYY-MM-DD] [--max-gravity-residual G]\n"
       "                             [--max-field-residual NT] [--max-dip-residual DEG]\n"
       "       mwdctl calibrate-tool apply CAL RAW.csv\n"
+      "       mwdctl calibrate-tool import VENDOR.toml -o FILE [--order N]\n"
       "STAND.csv: a header and one row per position: inc_deg, azi_deg (magnetic unless --declination),\n"
       "tf_deg (gravity toolface), temp_c, and the raw counts gx, gy, gz, hx, hy, hz (docs/calibration.md)\n";
   if (argc >= 1 && std::string_view(argv[0]) == "apply") return apply_main(argc - 1, argv + 1, out, err);
+  if (argc >= 1 && std::string_view(argv[0]) == "import") return import_main(argc - 1, argv + 1, out, err);
   StandOptions opt;
   try {
     ArgCursor args(argc, argv);

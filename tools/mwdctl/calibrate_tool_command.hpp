@@ -69,6 +69,14 @@ struct StandResult {
 // The whole run: throws CsvError or CalibrationError.
 StandResult run_stand_calibration(const CsvTable& table, const StandOptions& options);
 
+// A vendor's calibration in the forward form raw = A(T)·v + c(T)
+// (docs/calibration.md, "Importing a vendor's calibration"), turned into a
+// calibration; `max_error` receives the largest ‖K·A − I‖ of the inversion
+// over the range. Throws daemon::ConfigError naming the key, or
+// CalibrationError when A cannot be inverted or the result is not sound.
+ToolCalibration import_forward_calibration(const std::string& text, const std::string& name, std::optional<int> order,
+                                           double& max_error);
+
 int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& err);
 
 }  // namespace mwd::tools

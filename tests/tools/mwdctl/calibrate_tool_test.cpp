@@ -45,7 +45,8 @@ Truth truth() {
   t.acc.matrix[1] = t.acc.matrix[0] * -6e-5;
   t.acc.bias[0] = Eigen::Vector3d(64.0, -48.0, 30.0);
   t.acc.bias[1] = Eigen::Vector3d(0.2, -0.1, 0.15);
-  t.mag.matrix[0] = small_rotation(-0.2, 0.45, -0.3) * Eigen::Vector3d(0.992, 1.008, 1.001).asDiagonal() * 2.0;  // 2 nT per count
+  t.mag.matrix[0] =
+      small_rotation(-0.2, 0.45, -0.3) * Eigen::Vector3d(0.992, 1.008, 1.001).asDiagonal() * 2.0;  // 2 nT per count
   t.mag.matrix[1] = t.mag.matrix[0] * 5e-5;
   t.mag.bias[0] = Eigen::Vector3d(120.0, -90.0, 60.0);  // 240, 180, 120 nT
   t.mag.bias[1] = Eigen::Vector3d(0.2, 0.12, -0.15);
@@ -218,6 +219,54 @@ TEST_F(CalibrateTool, RepeatsAreAveragedWithANote) {
             std::string::npos)
       << out_.str();
   EXPECT_NE(out_.str().find("12 positions at 1 temperature ("), std::string::npos);
+}
+
+// A vendor's forward form raw = A(T)·v + c(T) in the ISCWSA axes: imported,
+// the calibration gives the tool-frame vectors of readings made by that form.
+TEST_F(CalibrateTool, AVendorsForwardFormInTheIscwsaAxesImportsToTheSameVectors) {
+  // The forward form of a tool, first against tool-frame vectors.
+  Eigen::Matrix3d a0 = small_rotation(0.2, 0.3, -0.1) * Eigen::Vector3d(16100.0, 15900.0, 16050.0).asDiagonal();
+  const Eigen::Matrix3d a1 = a0 * 7e-5;
+  const Eigen::Vector3d c0(40.0, -30.0, 25.0), c1(0.3, -0.2, 0.1);
+  // ISCWSA vectors: v_tool = M v_iscwsa, so A_iscwsa = A_tool · M.
+  Eigen::Matrix3d m;
+  m << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  const Eigen::Matrix3d i0 = a0 * m, i1 = a1 * m;
+  auto row = [](const Eigen::Matrix3d& x, int r) {
+    char b[200];
+    std::snprintf(b, sizeof b, "[%.17g, %.17g, %.17g]", x(r, 0), x(r, 1), x(r, 2));
+    return std::string(b);
+  };
+  auto vec = [](const Eigen::Vector3d& x) {
+    char b[200];
+    std::snprintf(b, sizeof b, "[%.17g, %.17g, %.17g]", x(0), x(1), x(2));
+    return std::string(b);
+  };
+  std::string v =
+      "[tool]\nserial = \"V-77\"\naxes = \"iscwsa\"\nreference_c = 25.0\nmin_c = 20.0\nmax_c = 150.0\n"
+      "valid_until = \"2027-03-01\"\nmade = \"2026-11-02T08:00:00Z\"\nsource = \"vendor sheet 77\"\n";
+  for (const char* t : {"accelerometer", "magnetometer"}) {
+    v += std::string("[") + t + "]\norder = 1\nc0 = " + vec(c0) + "\nc1 = " + vec(c1) + "\n";
+    for (int r = 0; r < 3; ++r) v += std::string("a0_") + "xyz"[r] + " = " + row(i0, r) + "\n";
+    for (int r = 0; r < 3; ++r) v += std::string("a1_") + "xyz"[r] + " = " + row(i1, r) + "\n";
+  }
+  const std::string cal_path = dir_ + "/v.cal";
+  ASSERT_EQ(run({"import", write("vendor.toml", v), "-o", cal_path, "--order", "2"}), 0) << err_.str();
+  EXPECT_NE(out_.str().find("largest |K*A - I|"), std::string::npos) << out_.str();
+  const ToolCalibration cal = daemon::read_calibration_file(cal_path);
+  EXPECT_EQ(cal.serial, "V-77");
+  EXPECT_NE(cal.made_by.find("vendor sheet 77"), std::string::npos);
+  for (const double temp : {20.0, 70.0, 150.0}) {
+    const double dt = temp - 25.0;
+    const Eigen::Vector3d truth(0.31, -0.52, 0.79);
+    const Eigen::Vector3d raw = (a0 + a1 * dt) * truth + c0 + c1 * dt;
+    EXPECT_LT((cal.gravity(raw, temp) - truth).norm(), 1e-6) << temp;
+  }
+  // A vendor file with a key missing is refused naming it.
+  std::string broken = v;
+  broken.erase(broken.find("c1 = "), broken.find('\n', broken.find("c1 = ")) - broken.find("c1 = ") + 1);
+  EXPECT_EQ(run({"import", write("broken.toml", broken), "-o", dir_ + "/b.cal"}), 3);
+  EXPECT_NE(err_.str().find("accelerometer.c1: missing"), std::string::npos) << err_.str();
 }
 
 }  // namespace
