@@ -215,8 +215,11 @@ def main():
         for i, ts in enumerate(clients.times):
             rate, least, gap = rate_report(ts, t_start, t_end)
             # "About survey_rate_hz": mwdd sends mwd-web SURVEY at that rate (its watch command), so a
-            # browser that reads should get nearly all of them; never more.
-            if not (rate >= 0.8 * RATE_HZ and rate <= RATE_HZ * 1.1 + 0.2 and least >= 0.4 * RATE_HZ * 4 and gap <= 3.0):
+            # browser that reads should get nearly all of them; never more. What mwdd itself sends is the
+            # measure (measured above): on a loaded machine (the sanitizer build beside Chromium) a
+            # simulated tool polled over a pty can fall below the rate, and that is not mwd-web's doing.
+            sent = min(RATE_HZ, upstream_rate)
+            if not (rate >= 0.8 * sent and rate <= RATE_HZ * 1.1 + 0.2 and least >= 0.4 * sent * 4 and gap <= 3.0):
                 slow.append(f"client {i}: {rate:.1f}/s, least {least} in 4 s, gap {gap:.2f} s")
         rates = [rate_report(ts, t_start, t_end)[0] for ts in clients.times]
         say(f"websockets clients: SURVEY {min(rates):.1f} to {max(rates):.1f} a second over {t_end - t_start:.0f} s")
