@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "core/angles.hpp"
+#include "core/normal_gravity.hpp"
 #include "core/survey.hpp"
 #include "daemon/base/calibration_file.hpp"
 #include "daemon/base/config_reader.hpp"
@@ -424,7 +425,8 @@ int import_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
 int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
   static constexpr const char* kUsage =
       "usage: mwdctl calibrate-tool STAND.csv --reference-field TOTAL_NT,DIP_DEG --serial SERIAL -o FILE\n"
-      "                             [--declination DEG] [--gravity G] [--order N] [--reference-temp C]\n"
+      "                             [--declination DEG] [--gravity G | --latitude DEG [--height M]]\n"
+      "                             [--order N] [--reference-temp C]\n"
       "                             [--valid-until YYYY-MM-DD] [--max-gravity-residual G]\n"
       "                             [--max-field-residual NT] [--max-dip-residual DEG]\n"
       "       mwdctl calibrate-tool apply CAL RAW.csv\n"
@@ -434,6 +436,9 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
   if (argc >= 1 && std::string_view(argv[0]) == "apply") return apply_main(argc - 1, argv + 1, out, err);
   if (argc >= 1 && std::string_view(argv[0]) == "import") return import_main(argc - 1, argv + 1, out, err);
   StandOptions opt;
+  std::optional<double> latitude;
+  double height_m = 0.0;
+  bool gravity_given = false;
   try {
     ArgCursor args(argc, argv);
     while (!args.done()) {
@@ -445,10 +450,16 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
       } else if (a == "--declination")
         opt.declination_deg = args.number(a);
       else if (a == "--gravity") {
+        gravity_given = true;
         opt.reference.gravity_g = args.number(a);
         if (!(opt.reference.gravity_g > 0.9 && opt.reference.gravity_g < 1.1))
           throw UsageError("--gravity is the stand's local gravity in g, near 1");
-      } else if (a == "--order")
+      } else if (a == "--latitude") {
+        latitude = args.number(a);
+        if (std::abs(*latitude) > 90.0) throw UsageError("--latitude must be between -90 and 90 degrees");
+      } else if (a == "--height")
+        height_m = args.number(a);
+      else if (a == "--order")
         opt.order = args.integer(a, 0, kMaxCalibrationOrder);
       else if (a == "--reference-temp")
         opt.reference_temp_c = args.number(a);
@@ -473,6 +484,13 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
         opt.path = a;
       else
         throw UsageError("more than one stand file given");
+    }
+    if (latitude) {
+      if (gravity_given) throw UsageError("give --gravity or --latitude (and --height), not both");
+      // The stand's local gravity from the WGS 84 normal gravity formula.
+      opt.reference.gravity_g = normal_gravity_g(*latitude, height_m);
+    } else if (height_m != 0.0) {
+      throw UsageError("--height needs --latitude");
     }
     if (opt.path.empty()) throw UsageError("no stand file given");
     if (!opt.have_reference) throw UsageError("--reference-field TOTAL_NT,DIP_DEG is required (the stand's field)");

@@ -202,6 +202,16 @@ TEST_F(CalibrateTool, BadInputIsRefusedNamingTheRow) {
   order.insert(order.end(), {"--order", "2"});
   EXPECT_EQ(run(order), 4);
   EXPECT_NE(err_.str().find("--order 2 needs 3 distinct temperatures; the run has 2"), std::string::npos);
+  // Local gravity from the latitude and height, or given, not both.
+  std::vector<std::string> both = with(write("f.csv", good));
+  both.insert(both.end(), {"--gravity", "1.001", "--latitude", "57"});
+  EXPECT_EQ(run(both), 2);
+  EXPECT_NE(err_.str().find("give --gravity or --latitude"), std::string::npos) << err_.str();
+  std::vector<std::string> at = with(write("g.csv", good));
+  at.insert(at.end(), {"--latitude", "57", "--height", "100"});
+  EXPECT_EQ(run(at), 0) << err_.str();
+  EXPECT_NE(out_.str().find("gravity 1.001 g"), std::string::npos) << out_.str().substr(0, 300);
+  std::filesystem::remove(cal);
   // Usage.
   EXPECT_EQ(run({write("e.csv", good), "--serial", "S", "-o", cal}), 2);
   EXPECT_NE(err_.str().find("--reference-field TOTAL_NT,DIP_DEG is required"), std::string::npos);
