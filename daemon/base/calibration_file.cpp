@@ -1,12 +1,12 @@
 #include "daemon/base/calibration_file.hpp"
 
-#include <charconv>
 #include <cstdio>
 #include <string>
 
 #include "core/crc32.hpp"
 #include "daemon/base/config_reader.hpp"
 #include "daemon/base/small_file.hpp"
+#include "text/json_number.hpp"
 #include "text/utc_time.hpp"
 
 namespace mwd::daemon {
@@ -40,13 +40,11 @@ TriadCalibration read_triad(ConfigReader& r, std::string_view table) {
   return t;
 }
 
-// Shortest text that reads back to the same double, always a TOML float.
+// Shortest text that reads back to the same double, always with a decimal
+// point or an exponent, so a TOML float ("2" would be an integer).
 std::string number_text(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // "2" would be a TOML integer
-  return s;
+  char buf[text::kJsonNumberMax];
+  return std::string(buf, text::format_json_shortest(v, buf));
 }
 
 std::string vector_text(const Eigen::Vector3d& v) {

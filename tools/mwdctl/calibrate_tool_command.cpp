@@ -5,16 +5,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <ostream>
 #include <string_view>
 
 #include "core/angles.hpp"
 #include "core/normal_gravity.hpp"
 #include "core/survey.hpp"
+#include "daemon/base/atomic_file.hpp"
 #include "daemon/base/calibration_file.hpp"
 #include "daemon/base/config_reader.hpp"
+#include "daemon/base/small_file.hpp"
 #include "text/utc_time.hpp"
 #include "tools/cli/cli_args.hpp"
 
@@ -82,6 +82,14 @@ double rms(const std::vector<PositionResidual>& r, double PositionResidual::*mem
   double sum = 0.0;
   for (const PositionResidual& p : r) sum += p.*member * p.*member;
   return r.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(r.size()));
+}
+
+// The calibration file, replaced atomically: a crash mid-write leaves the old
+// file or the new one, never half a calibration.
+void write_calibration(const std::string& path, const ToolCalibration& cal) {
+  std::string error;
+  if (!daemon::write_file_atomically(path, daemon::calibration_file_text(cal), error))
+    throw CalibrationError("cannot write " + path + ": " + error);
 }
 
 void print_triad(std::ostream& out, const char* name, const TriadEstimate& e, const char* unit) {
@@ -398,15 +406,14 @@ int import_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     return 2;
   }
   try {
-    std::ifstream in(path);
-    if (!in) throw daemon::ConfigError("cannot open " + path);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    daemon::SmallFileOptions small;
+    small.max_bytes = 256 * 1024;  // a vendor's sheet is a few kilobytes
+    small.regular_only = true;
+    const daemon::SmallFile vendor = daemon::read_small_file(path, small);
+    if (!vendor.ok()) throw daemon::ConfigError(vendor.error);
     double max_error = 0.0;
-    const ToolCalibration cal = import_forward_calibration(text, path, order, max_error);
-    std::ofstream file(output, std::ios::trunc);
-    file << daemon::calibration_file_text(cal);
-    file.close();
-    if (!file) throw CalibrationError("cannot write " + output);
+    const ToolCalibration cal = import_forward_calibration(vendor.bytes, path, order, max_error);
+    write_calibration(output, cal);
     out << "# imported " << path << ": K = A^-1 fitted with order " << cal.accelerometer.order << "/"
         << cal.magnetometer.order << " over " << cal.temp_min_c << ".." << cal.temp_max_c << " degC, largest |K*A - I| "
         << fmt("%.3g", max_error) << "\n# wrote " << output << " (calibration " << cal.id << ")\n";
@@ -509,10 +516,7 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
     print_stand_result(out, res, opt);
     if (const std::string failed = acceptance_failures(res, opt); !failed.empty())
       throw CalibrationError(failed + "\nno calibration written");
-    std::ofstream file(opt.output, std::ios::trunc);
-    file << daemon::calibration_file_text(res.calibration);
-    file.close();
-    if (!file) throw CalibrationError("cannot write " + opt.output);
+    write_calibration(opt.output, res.calibration);
     out << "# wrote " << opt.output << " (calibration " << res.calibration.id << ")\n";
     return 0;
   } catch (const CsvError& e) {
