@@ -83,9 +83,11 @@ std::string triad_text(const char* table, const TriadCalibration& t, const char*
   return out;
 }
 
-bool is_date(std::string_view s) { return s.size() == 10 && text::parse_utc_time(std::string(s) + "T00:00:00Z"); }
-
 }  // namespace
+
+bool is_calibration_date(std::string_view s) {
+  return s.size() == 10 && text::parse_utc_time(std::string(s) + "T00:00:00Z");
+}
 
 ToolCalibration parse_calibration(std::string_view text, const std::string& name) {
   ConfigReader r = ConfigReader::from_string(text, name);
@@ -103,7 +105,7 @@ ToolCalibration parse_calibration(std::string_view text, const std::string& name
   if (!text::parse_utc_time(cal.made_utc))
     r.fail("calibration", "made", "must be a UTC time such as 2026-12-17T10:00:00Z");
   cal.valid_until = r.string("calibration", "valid_until", "");
-  if (!is_date(cal.valid_until)) r.fail("calibration", "valid_until", "must be a date such as 2027-06-30");
+  if (!is_calibration_date(cal.valid_until)) r.fail("calibration", "valid_until", "must be a date such as 2027-06-30");
   cal.made_by = r.string("calibration", "made_by", "");
 
   for (const char* key : {"reference_c", "min_c", "max_c"}) require(r, "temperature", key);

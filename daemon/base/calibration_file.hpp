@@ -19,6 +19,9 @@ inline constexpr int kCalibrationFormatVersion = 1;
 ToolCalibration read_calibration_file(const std::string& path);
 ToolCalibration parse_calibration(std::string_view text, const std::string& name);
 
+// Whether s is a date as valid_until is written: YYYY-MM-DD, a day that exists.
+bool is_calibration_date(std::string_view s);
+
 // The file's text for `cal` (its id as given; see calibration_id()). Numbers
 // are written so that they read back to the same doubles.
 std::string calibration_file_text(const ToolCalibration& cal);

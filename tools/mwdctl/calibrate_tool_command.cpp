@@ -224,8 +224,7 @@ ToolCalibration import_forward_calibration(const std::string& text, const std::s
   if (!(cal.temp_min_c < cal.temp_max_c))
     r.fail("tool", "max_c", "the valid range is empty: max_c must be above min_c");
   cal.valid_until = r.string("tool", "valid_until", "");
-  if (cal.valid_until.size() != 10 || !text::parse_utc_time(cal.valid_until + "T00:00:00Z"))
-    r.fail("tool", "valid_until", "must be a date such as 2027-06-30");
+  if (!daemon::is_calibration_date(cal.valid_until)) r.fail("tool", "valid_until", "must be a date such as 2027-06-30");
   cal.made_utc = r.string("tool", "made", "");
   if (!text::parse_utc_time(cal.made_utc)) r.fail("tool", "made", "must be a UTC time such as 2026-12-17T10:00:00Z");
   const std::string source = r.string("tool", "source", "");
@@ -503,8 +502,7 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
     if (!opt.have_reference) throw UsageError("--reference-field TOTAL_NT,DIP_DEG is required (the stand's field)");
     if (opt.serial.empty()) throw UsageError("--serial is required (the tool's serial number goes in the file)");
     if (opt.output.empty()) throw UsageError("-o FILE is required (where the calibration file is written)");
-    if (!opt.valid_until.empty() &&
-        (opt.valid_until.size() != 10 || !text::parse_utc_time(opt.valid_until + "T00:00:00Z")))
+    if (!opt.valid_until.empty() && !daemon::is_calibration_date(opt.valid_until))
       throw UsageError("--valid-until must be a date such as 2027-06-30");
   } catch (const UsageError& e) {
     err << "mwdctl calibrate-tool: " << e.what() << '\n' << kUsage;
