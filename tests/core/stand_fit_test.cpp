@@ -11,18 +11,12 @@
 
 #include "core/angles.hpp"
 #include "core/survey.hpp"
+#include "tests/support/small_rotation.hpp"
 
 namespace mwd {
 namespace {
 
 constexpr double kT0 = 25.0;
-
-Eigen::Matrix3d small_rotation(double x_deg, double y_deg, double z_deg) {
-  return (Eigen::AngleAxisd(deg_to_rad(z_deg), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(deg_to_rad(y_deg), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(deg_to_rad(x_deg), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 // A tool's true calibration, order 1: K(T) = K0 + K1·dt, b(T) = b0 + b1·dt.
 struct TrueTool {

@@ -15,19 +15,12 @@
 #include "core/angles.hpp"
 #include "core/sensor_model.hpp"
 #include "core/survey.hpp"
+#include "tests/support/small_rotation.hpp"
 
 namespace mwd {
 namespace {
 
 constexpr double kT0 = 25.0, kTmin = 25.0, kTmax = 150.0;
-
-// A small rotation: the sensor block's misalignment in the tool.
-Eigen::Matrix3d small_rotation(double x_deg, double y_deg, double z_deg) {
-  return (Eigen::AngleAxisd(deg_to_rad(z_deg), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(deg_to_rad(y_deg), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(deg_to_rad(x_deg), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 // An accelerometer of about 16,000 counts per g whose scale drifts linearly
 // with temperature (0.008 % per degC) and bias drifts 2 counts per degC.

@@ -20,19 +20,13 @@
 #include "core/angles.hpp"
 #include "core/sensor_model.hpp"
 #include "daemon/base/calibration_file.hpp"
+#include "tests/support/small_rotation.hpp"
 
 namespace mwd::tools {
 namespace {
 
 constexpr double kT0 = 25.0;
 const EarthField kField{48500.0, 62.0};
-
-Eigen::Matrix3d small_rotation(double x_deg, double y_deg, double z_deg) {
-  return (Eigen::AngleAxisd(deg_to_rad(z_deg), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(deg_to_rad(y_deg), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(deg_to_rad(x_deg), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 struct Truth {
   TriadCalibration acc, mag;
