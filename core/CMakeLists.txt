@@ -27,7 +27,7 @@ add_library(mwd_core STATIC
   minimum_curvature.cpp
 )
 add_library(mwd::core ALIAS mwd_core)
-mwd_export_headers(mwd_core HEADERS angles.hpp field_overrides.hpp frame.hpp)
+mwd_export_headers(mwd_core HEADERS angles.hpp calibration_qc.hpp field_overrides.hpp frame.hpp)
 target_link_libraries(mwd_core PUBLIC Eigen3::Eigen)
 # The fit and survey are the hot paths; -O3 measurably helps Eigen's QR here.
 target_compile_options(mwd_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)

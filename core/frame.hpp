@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "core/calibration_qc.hpp"
+
 namespace mwd {
 
 // The tool frame is the paper's: x points to the high side at toolface 0,
@@ -15,6 +17,7 @@ struct Frame {
   std::uint64_t seq = 0;                        // sequence number assigned by the link
   Eigen::Vector3d g = Eigen::Vector3d::Zero();  // accelerometers, calibrated units (g or counts)
   Eigen::Vector3d h = Eigen::Vector3d::Zero();  // fluxgates, calibrated units (nT or counts)
+  CalibrationQc calibration;                    // what the calibration said of this sample
 };
 
 }  // namespace mwd

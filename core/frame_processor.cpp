@@ -96,9 +96,12 @@ void FrameProcessor::request_survey(double md_m) noexcept {
 // The averaged frame goes through the same computation as every frame,
 // without touching the running state (station window, sweep): a survey is
 // an observation, not a step of the pipeline.
-void FrameProcessor::take_station_survey(const AveragedFrame& a) noexcept {
+void FrameProcessor::take_station_survey(const AveragedFrame& a, const CalibrationQc& calibration) noexcept {
   StationSurvey& st = station_;
   st = StationSurvey{};
+  if (calibration.temperature_known) st.temperature_c = calibration.temperature_c;
+  st.calibration_out_of_range = calibration.out_of_range;
+  st.calibration_expired = calibration.expired;
   st.utc_ns = a.last_utc_ns;
   st.trigger = a.trigger;
   st.md_m = a.md_m;
@@ -272,7 +275,7 @@ ProcessedFrame FrameProcessor::process(const Frame& frame) noexcept {
   if (detector_) {
     const StationEvent e = detector_->update(frame, out.survey);
     if (e != StationEvent::none) {
-      take_station_survey(detector_->last());
+      take_station_survey(detector_->last(), frame.calibration);
       out.station_survey = true;
     }
   }

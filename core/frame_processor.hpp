@@ -136,7 +136,7 @@ class FrameProcessor {
  private:
   FitEvent refit(const Frame& frame, VectorEvent vector_event) noexcept;
   FitEvent install_fit(const Frame& frame, const Sweep& sweep, std::uint64_t basis_id) noexcept;
-  void take_station_survey(const AveragedFrame& a) noexcept;
+  void take_station_survey(const AveragedFrame& a, const CalibrationQc& calibration) noexcept;
   VectorEvent solve_vector(const Frame& frame) noexcept;
   CorrectionInputs correction_inputs(bool vector_in_force, CorrectionSite site) const noexcept;
 

@@ -4,11 +4,14 @@
 // daemon appends each one to the survey log and sends it as WITS record 07.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
+#include <string_view>
 
 #include <Eigen/Core>
 
+#include "core/calibration_qc.hpp"
 #include "core/survey.hpp"
 
 namespace mwd {
@@ -69,6 +72,15 @@ struct StationSurvey {
   SurveyQc qc;
   CorrectionModel model = CorrectionModel::none;
   std::uint64_t fit_id = 0;  // polynomial in use (0: none)
+  // The calibration: the tool's temperature at the survey's last frame (NaN:
+  // the link carries none), whether it was outside the calibrated range or
+  // past the valid-until day, and the calibration's id (NUL-terminated; set
+  // by whoever applied the calibration, the daemon's frame stage).
+  double temperature_c = std::numeric_limits<double>::quiet_NaN();
+  bool calibration_out_of_range = false;
+  bool calibration_expired = false;
+  std::array<char, kMaxCalibrationIdLength + 1> calibration_id{};
+  std::string_view calibration() const noexcept { return calibration_id.data(); }
 };
 
 }  // namespace mwd

@@ -1,5 +1,8 @@
 #include "core/tool_calibration.hpp"
 
+#include "core/calibration.hpp"
+#include "core/crc32.hpp"
+
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -75,6 +78,43 @@ Eigen::Vector3d TriadCalibration::bias_at(double dt) const noexcept { return pol
 Eigen::Matrix3d TriadCalibration::matrix_at(double dt) const noexcept { return polynomial_at(matrix, order, dt); }
 Eigen::Vector3d ForwardTriad::offset_at(double dt) const noexcept { return polynomial_at(offset, order, dt); }
 Eigen::Matrix3d ForwardTriad::matrix_at(double dt) const noexcept { return polynomial_at(matrix, order, dt); }
+
+CalibrationQc ToolCalibration::qc(double temp_c, std::int64_t utc_ns) const noexcept {
+  CalibrationQc q;
+  q.temperature_known = std::isfinite(temp_c);
+  q.temperature_c = q.temperature_known ? temp_c : reference_temp_c;
+  q.out_of_range = q.temperature_known && source == Source::file && !in_range(temp_c);
+  q.expired = utc_ns >= valid_until_end_utc_ns;
+  return q;
+}
+
+ToolCalibration order_zero_calibration(const SensorCalibration& inline_keys) {
+  ToolCalibration c;
+  c.source = ToolCalibration::Source::configuration;
+  c.made_by = "mwdd.toml [calibration] offset, scale and axes";
+  // Unbounded: an order-0 calibration is the same at every temperature.
+  c.temp_min_c = -std::numeric_limits<double>::infinity();
+  c.temp_max_c = std::numeric_limits<double>::infinity();
+  Eigen::Matrix3d map = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i) map.col(i) = inline_keys.axes.apply(Eigen::Vector3d::Unit(i));
+  const auto triad = [&](const AxisCalibration& a) {
+    TriadCalibration t;
+    t.bias[0] = a.offset;
+    t.matrix[0] = map * a.scale.asDiagonal();
+    return t;
+  };
+  c.accelerometer = triad(inline_keys.accelerometer);
+  c.magnetometer = triad(inline_keys.magnetometer);
+  std::string bytes;  // the coefficients' bytes, for the id
+  for (const TriadCalibration* t : {&c.accelerometer, &c.magnetometer}) {
+    bytes.append(reinterpret_cast<const char*>(t->bias[0].data()), sizeof(double) * 3);
+    bytes.append(reinterpret_cast<const char*>(t->matrix[0].data()), sizeof(double) * 9);
+  }
+  char id[24];
+  std::snprintf(id, sizeof id, "config-%08x", static_cast<unsigned>(crc32(bytes)));
+  c.id = id;
+  return c;
+}
 
 double condition_number(const Eigen::Matrix3d& m) noexcept {
   if (!m.allFinite()) return std::numeric_limits<double>::infinity();

@@ -17,10 +17,15 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
+#include "core/calibration_qc.hpp"
+
 namespace mwd {
+
+struct SensorCalibration;  // core/calibration.hpp: the inline offset, scale and axis keys
 
 // The highest temperature order a calibration may have: a stand run at four
 // temperatures at the most determines a cubic.
@@ -72,6 +77,10 @@ const char* to_string(CalibrationProblem::Triad t) noexcept;
 
 // The calibration in force: both triads with what identifies the file.
 struct ToolCalibration {
+  // A file (docs/calibration.md) or the order-0 inline keys of mwdd.toml,
+  // which have no serial, no dates and no temperature range.
+  enum class Source : std::uint8_t { configuration, file };
+  Source source = Source::file;
   std::string id;                  // the calibration's id (the file's), shown in STATUS and every survey record
   std::string serial;              // the tool's serial number
   std::string made_utc;            // when it was made, RFC 3339
@@ -86,6 +95,9 @@ struct ToolCalibration {
   double residual_gravity_g = 0.0;
   double residual_field_nt = 0.0;
   double residual_dip_deg = 0.0;
+  // The end of the valid-until day (its next midnight, UTC, ns since the
+  // Unix epoch), set by whoever reads valid_until; none: never expires.
+  std::int64_t valid_until_end_utc_ns = std::numeric_limits<std::int64_t>::max();
 
   bool in_range(double temp_c) const noexcept { return temp_c >= temp_min_c && temp_c <= temp_max_c; }
   Eigen::Vector3d gravity(const Eigen::Vector3d& raw, double temp_c) const noexcept {
@@ -95,12 +107,24 @@ struct ToolCalibration {
     return magnetometer.apply(raw, temp_c - reference_temp_c);
   }
 
+  // One sample in the tool frame. temp_c is the tool's temperature, NaN when
+  // the link gave none (the reference temperature is then used); utc_ns the
+  // sample's time. No allocation.
+  CalibrationQc qc(double temp_c, std::int64_t utc_ns) const noexcept;
+
   // The first problem found, or none. The condition number is tested at 65
   // temperatures spread evenly over the valid range, its ends included.
   std::optional<CalibrationProblem> check() const;
   // Throws std::invalid_argument with to_string(problem).
   void validate() const;
 };
+
+// The inline keys of mwdd.toml as the order-0 calibration they are:
+// K = P · diag(scale), b = offset, with P the axis map's signed permutation,
+// so that K · (raw − b) gives exactly the bits the offset, scale and map give.
+// Its id is "config-" and the CRC-32 of its coefficients, so that a saved
+// fit made under other inline values is recognised as such.
+ToolCalibration order_zero_calibration(const SensorCalibration& inline_keys);
 
 // The largest over the smallest singular value of m (infinity when singular).
 double condition_number(const Eigen::Matrix3d& m) noexcept;

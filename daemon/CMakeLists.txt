@@ -17,6 +17,7 @@ add_library(mwdd_pipeline STATIC
   fit_state.cpp
   record_config.cpp
   recorder.cpp
+  raw_average.cpp
 )
 mwd_export_headers(mwdd_pipeline HEADERS recorder_status.hpp spsc_ring.hpp)
 target_link_libraries(mwdd_pipeline PUBLIC mwd_daemon_base mwd::core mwd_tool_link mwd_record mwd_text
@@ -37,7 +38,7 @@ add_library(mwdd_lib STATIC
 )
 mwd_export_headers(mwdd_lib)
 target_compile_definitions(mwdd_lib PUBLIC MWD_RELEASE="${PROJECT_VERSION}")
-target_link_libraries(mwdd_lib PUBLIC mwdd_pipeline mwd_daemon_base mwdd_plc mwdd_wits mwd::core mwd_tool_link mwd_sim_link mwd_can_link mwd_rtu_link
+target_link_libraries(mwdd_lib PUBLIC mwdd_pipeline mwd_daemon_base mwd_calibration_file mwdd_plc mwdd_wits mwd::core mwd_tool_link mwd_sim_link mwd_can_link mwd_rtu_link
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus PkgConfig::libsystemd Threads::Threads
                       mwd_geo mwd_wmm_embedded mwd_survey_log mwd_record mwd_replay_link mwd_text)
 

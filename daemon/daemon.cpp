@@ -91,6 +91,14 @@ class Daemon {
     }
     if (!loaded.warning.empty()) log::warning(loaded.warning);
     if (loaded.state) {
+      if (const std::string why = calibration_mismatch(*loaded.state, config_.pipeline.calibration); !why.empty()) {
+        log::warning("saved fit " + std::to_string(loaded.state->fit.id) +
+                     (loaded.state->vector ? " and vector model " + std::to_string(loaded.state->vector->id) : "") +
+                     " dropped: " + why + " (the next sweep fits again)");
+        loaded.state.reset();
+      }
+    }
+    if (loaded.state) {
       const InstallResult r = pipeline_.restore(*loaded.state);
       last_fit_text_ = serialize_fit_state(*loaded.state);  // a replay restores it the same way
       if (r == InstallResult::installed)
@@ -153,7 +161,7 @@ class Daemon {
 
  private:
   std::string greeting() {
-    char buf[OutputLine::kCapacity];
+    char buf[kStatusLineCapacity];
     std::string out(buf, format_version(buf, sizeof buf, kRelease));
     StatusReport s = status();
     out.append(buf, format_status(s, buf, sizeof buf));
@@ -179,7 +187,7 @@ class Daemon {
   std::string on_command(const DisplayCommand& c) {
     switch (c.kind) {
       case DisplayCommand::Kind::status: {
-        char buf[OutputLine::kCapacity];
+        char buf[kStatusLineCapacity];
         const StatusReport s = status();
         return std::string(buf, format_status(s, buf, sizeof buf));
       }
@@ -203,6 +211,11 @@ class Daemon {
         if (!pipeline_.request_survey(c.md_m, c.force))
           return format_error_line("survey refused: 64 survey requests are already waiting for frames");
         return reply_line("SURVEY_REQUEST", "md_m", c.md_m, "the survey follows as a STATION line once logged");
+      case DisplayCommand::Kind::average:
+        if (!pipeline_.request_average(c.seconds))
+          return format_error_line("average refused: 4 averages are already waiting for frames");
+        return reply_line("AVERAGING", "seconds", c.seconds,
+                          "the raw counts of the next frames; an AVERAGE line follows when the time is in");
       case DisplayCommand::Kind::state: return state_line();
       case DisplayCommand::Kind::surveys: return survey_records(c.since, static_cast<std::size_t>(c.limit));
     }
@@ -221,7 +234,7 @@ class Daemon {
       else
         w.raw_field(key, line.substr(0, line.size() - 1));
     };
-    char buf[OutputLine::kCapacity];
+    char buf[kStatusLineCapacity];
     const StatusReport s = status();
     const std::size_t n = format_status(s, buf, sizeof buf);
     std::string out;
@@ -360,7 +373,8 @@ class Daemon {
   void start_recorder() {
     const std::string dir =
         config_.record.directory.empty() ? config_.state_directory + "/recordings" : config_.record.directory;
-    RecordingRun run{kRelease, config_path_, config_.resolved_toml, pipeline_.link_description()};
+    RecordingRun run{kRelease, config_path_, config_.resolved_toml, pipeline_.link_description(),
+                     config_.calibration_file_text};
     recorder_ = std::make_unique<Recorder>(config_.record, dir, std::move(run));
     recorder_->set_start_state(last_fit_text_, surveys_.next_id(), true);
     pipeline_.set_recorder(recorder_.get());
@@ -368,7 +382,7 @@ class Daemon {
   }
 
   void publish_status() {
-    char buf[OutputLine::kCapacity];
+    char buf[kStatusLineCapacity];
     const StatusReport s = status();
     const std::size_t n = format_status(s, buf, sizeof buf);
     display_.broadcast(std::string_view(buf, n));

@@ -7,8 +7,10 @@
 #include <stdexcept>
 
 #include "core/angles.hpp"
+#include "daemon/base/calibration_file.hpp"
 #include "daemon/base/config_reader.hpp"
 #include "daemon/base/log_level_config.hpp"
+#include "daemon/base/small_file.hpp"
 #include "record/recording_file.hpp"
 #include "record/recording_header.hpp"
 
@@ -90,6 +92,7 @@ void read_can(ConfigReader& r, drivers::can::CanLinkConfig& c) {
       static_cast<int>(r.integer("can", "heartbeat_timeout_ms", c.heartbeat_timeout_ms, 10, 600000));
   c.send_nmt_start = r.boolean("can", "send_nmt_start", c.send_nmt_start);
   c.fd = r.boolean("can", "fd", c.fd);
+  c.temperature = r.boolean("can", "temperature", c.temperature);
   c.bus_error_frames = r.boolean("can", "bus_error_frames", c.bus_error_frames);
   c.g_scale = r.number("can", "g_scale", c.g_scale, 1e-6, 1e6);
   c.h_scale = r.number("can", "h_scale", c.h_scale, 1e-6, 1e6);
@@ -108,7 +111,7 @@ void read_rtu(ConfigReader& r, drivers::rtu::RtuLinkConfig& c) {
   const auto fc = r.integer("rtu", "function", static_cast<int>(c.function), 3, 4);
   c.function = fc == 3 ? drivers::rtu::ReadFunction::holding_registers : drivers::rtu::ReadFunction::input_registers;
   c.register_address = static_cast<int>(r.integer("rtu", "register_address", c.register_address, 0, 65535));
-  c.register_count = static_cast<int>(r.integer("rtu", "register_count", c.register_count, 6, 8));
+  c.register_count = static_cast<int>(r.integer("rtu", "register_count", c.register_count, 6, 9));
   c.poll_rate_hz = r.number("rtu", "poll_rate_hz", c.poll_rate_hz, 0.0, 10000.0);
   c.response_timeout_ms = static_cast<int>(r.integer("rtu", "response_timeout_ms", c.response_timeout_ms, 1, 10000));
   c.byte_timeout_ms = static_cast<int>(r.integer("rtu", "byte_timeout_ms", c.byte_timeout_ms, 1, 10000));
@@ -131,6 +134,18 @@ void read_sim(ConfigReader& r, drivers::SimulatedLinkConfig& c) {
   c.rate_hz = r.number("sim", "rate_hz", c.rate_hz, 0.1, 1e7);
   c.model.rpm = r.number("sim", "rpm", c.model.rpm, 0.0, 600.0);
   c.model.seed = static_cast<std::uint32_t>(r.integer("sim", "seed", c.model.seed, 0, 2147483647));
+  // The tool's temperature and its sensors' own errors (docs/calibration.md).
+  c.temperature = r.boolean("sim", "temperature", c.temperature);
+  sim::SimTemperature& t = c.model.temperature;
+  t.start_c = r.number("sim", "temperature_start_c", t.start_c, -60.0, 250.0);
+  t.ramp_c_per_min = r.number("sim", "temperature_ramp_c_per_min", t.ramp_c_per_min, -100.0, 100.0);
+  t.end_c = r.number("sim", "temperature_end_c", t.start_c, -60.0, 250.0);
+  const std::string errors = r.string("sim", "sensor_errors", "none");
+  try {
+    sim::apply_sensor_errors(errors, c.model);
+  } catch (const std::invalid_argument& e) {
+    r.fail("sim", "sensor_errors", e.what());
+  }
   validated(r, "sim", [&] { c.validate(); });
 }
 
@@ -163,8 +178,10 @@ void apply_recorded_processing(ConfigReader& r, DaemonConfig& c) {
   std::string error;
   if (!reader.open(files.front(), error) || !record::header_from_json(reader.header_json(), header, error))
     r.fail("replay", "recordings", error);
-  const DaemonConfig recorded = load_config_string(header.config_toml, files.front() + " (recorded configuration)");
+  const DaemonConfig recorded = load_config_string(header.config_toml, files.front() + " (recorded configuration)",
+                                                   std::nullopt, header.calibration ? &*header.calibration : nullptr);
   c.pipeline.calibration = recorded.pipeline.calibration;
+  c.calibration_file_text = recorded.calibration_file_text;
   c.pipeline.processor = recorded.pipeline.processor;
   c.field = recorded.field;
   c.replay_start_fit_state = header.fit_state;
@@ -206,7 +223,53 @@ AxisCalibration read_axis(ConfigReader& r, const char* prefix) {
   return a;
 }
 
-DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
+// [calibration] file: a tool's calibration file (docs/calibration.md). Its K
+// maps counts straight into the tool frame, so the inline per-axis keys and
+// the axis map may not be given with it. recorded_text: the file's bytes as
+// a recording kept them, read instead of the file.
+void read_calibration(ConfigReader& r, DaemonConfig& c, const std::string* recorded_text) {
+  if (!r.has("calibration", "file")) {
+    SensorCalibration inline_keys;
+    inline_keys.accelerometer = read_axis(r, "accelerometer");
+    inline_keys.magnetometer = read_axis(r, "magnetometer");
+    const auto axes = r.strings3("calibration", "axes", {"+x", "+y", "+z"});
+    try {
+      inline_keys.axes = AxisMap::parse({axes[0], axes[1], axes[2]});
+    } catch (const std::invalid_argument& e) {
+      r.fail("calibration", "axes", e.what());
+    }
+    c.pipeline.calibration = order_zero_calibration(inline_keys);
+    return;
+  }
+  for (const char* key :
+       {"accelerometer_offset", "accelerometer_scale", "magnetometer_offset", "magnetometer_scale", "axes"})
+    if (r.has("calibration", key))
+      r.fail("calibration", key,
+             "may not be given with [calibration] file: the file's matrices map counts straight into the tool frame "
+             "(docs/calibration.md); remove it");
+  const std::string path = r.string("calibration", "file", "");
+  if (!std::filesystem::path(path).is_absolute())
+    r.fail("calibration", "file", "must be an absolute path, such as /etc/mwdd/tool-calibration.cal");
+  std::string text;
+  if (recorded_text) {
+    text = *recorded_text;
+  } else {
+    SmallFileOptions options;
+    options.max_bytes = 256 * 1024;  // a calibration file is a few kilobytes
+    options.regular_only = true;
+    SmallFile file = read_small_file(path, options);
+    if (!file.ok()) r.fail("calibration", "file", file.error);
+    text = std::move(file.bytes);
+  }
+  try {
+    c.pipeline.calibration = parse_calibration(text, path);
+  } catch (const ConfigError& e) {
+    r.fail("calibration", "file", std::string("is refused: ") + e.what());
+  }
+  c.calibration_file_text = std::move(text);
+}
+
+DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year, const std::string* recorded_calibration) {
   DaemonConfig c;
   c.source = r.name();
 
@@ -234,15 +297,7 @@ DaemonConfig read(ConfigReader& r, std::optional<double> today_decimal_year) {
     recorded_processing = c.link == LinkKind::replay && processing == "recorded";
   }
 
-  SensorCalibration& cal = c.pipeline.calibration;
-  cal.accelerometer = read_axis(r, "accelerometer");
-  cal.magnetometer = read_axis(r, "magnetometer");
-  const auto axes = r.strings3("calibration", "axes", {"+x", "+y", "+z"});
-  try {
-    cal.axes = AxisMap::parse({axes[0], axes[1], axes[2]});
-  } catch (const std::invalid_argument& e) {
-    r.fail("calibration", "axes", e.what());
-  }
+  read_calibration(r, c, recorded_calibration);
 
   ProcessorConfig& p = c.pipeline.processor;
   p.survey.azimuth_min_inclination_deg =
@@ -408,13 +463,13 @@ std::optional<ConfigKey> config_key_of(Setting s) noexcept {
 
 DaemonConfig load_config_file(const std::string& path, std::optional<double> today_decimal_year) {
   ConfigReader r = ConfigReader::from_file(path);
-  return read(r, today_decimal_year);
+  return read(r, today_decimal_year, nullptr);
 }
 
 DaemonConfig load_config_string(std::string_view text, const std::string& name,
-                                std::optional<double> today_decimal_year) {
+                                std::optional<double> today_decimal_year, const std::string* calibration_file_text) {
   ConfigReader r = ConfigReader::from_string(text, name);
-  return read(r, today_decimal_year);
+  return read(r, today_decimal_year, calibration_file_text);
 }
 
 }  // namespace mwd::daemon

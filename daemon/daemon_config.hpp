@@ -50,6 +50,9 @@ struct DaemonConfig {
   // Every setting as resolved (defaults and the WMM date included), as TOML
   // that loads back to this configuration: what a recording keeps.
   std::string resolved_toml;
+  // The bytes of [calibration] file (empty: the inline keys are in force),
+  // which a recording keeps beside the configuration.
+  std::string calibration_file_text;
 };
 
 // Where a core setting (core/config_problem.hpp) is given in mwdd.toml, for
@@ -66,7 +69,10 @@ std::optional<ConfigKey> config_key_of(Setting s) noexcept;
 // the date the WMM2025 is evaluated for when [field] gives none (default:
 // the current date; a replay passes the recording's).
 DaemonConfig load_config_file(const std::string& path, std::optional<double> today_decimal_year = std::nullopt);
+// calibration_file_text: a recorded configuration's calibration file, used
+// instead of reading [calibration] file (which may be gone, or changed).
 DaemonConfig load_config_string(std::string_view text, const std::string& name,
-                                std::optional<double> today_decimal_year = std::nullopt);
+                                std::optional<double> today_decimal_year = std::nullopt,
+                                const std::string* calibration_file_text = nullptr);
 
 }  // namespace mwd::daemon

@@ -76,6 +76,14 @@ ParsedCommand parse_display_command(std::string_view line) noexcept {
                         std::to_string(DisplayCommand::kMaxSurveyLimit));
         p.command.limit = l->get<std::uint64_t>();
       }
+    } else if (name == "average") {
+      p.command.kind = DisplayCommand::Kind::average;
+      const auto s = j.find("seconds");
+      if (s == j.end() || !s->is_number()) return refuse("average: \"seconds\" (a number) is required");
+      const double v = s->get<double>();
+      if (!std::isfinite(v) || v < 0.1 || v > DisplayCommand::kMaxAverageSeconds)
+        return refuse("average: \"seconds\" must be between 0.1 and 600");
+      p.command.seconds = v;
     } else {
       return refuse("unknown command \"" + name.substr(0, 64) + "\"");
     }

@@ -6,6 +6,8 @@
 //                                      refused while the tool moves unless "force":true
 //   {"cmd":"state"}                    (1.2) the latest FIT, VECTOR and STATUS in one STATE line
 //   {"cmd":"surveys","since":N,"limit":M}  (1.2) the survey log's records with an id above N
+//   {"cmd":"average","seconds":S}      (1.3) the raw counts averaged over the next S seconds of
+//                                      frames, sent as an AVERAGE line (a calibration stand)
 // Unknown keys are ignored (forward compatibility); anything else is an error.
 #pragma once
 
@@ -17,7 +19,8 @@
 namespace mwd::daemon {
 
 struct DisplayCommand {
-  enum class Kind : std::uint8_t { status, watch, calibrate, survey, state, surveys };
+  enum class Kind : std::uint8_t { status, watch, calibrate, survey, state, surveys, average };
+  static constexpr double kMaxAverageSeconds = 600.0;
   static constexpr std::uint64_t kDefaultSurveyLimit = 100;
   static constexpr std::uint64_t kMaxSurveyLimit = 500;  // a reply stays well inside a client's buffer
   Kind kind = Kind::status;
@@ -27,6 +30,7 @@ struct DisplayCommand {
   bool force = false;                                      // survey: take it even though the tool is moving
   std::uint64_t since = 0;                                 // surveys: records with an id above this
   std::uint64_t limit = kDefaultSurveyLimit;               // surveys: at most this many in one reply
+  double seconds = 0.0;                                    // average: how long
 };
 
 struct ParsedCommand {

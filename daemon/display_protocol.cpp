@@ -83,6 +83,12 @@ std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* b
     w.field("fit_id", fit_id);
   else
     w.null_field("fit_id");
+  // The tool's temperature (null: the link carries none, and the
+  // calibration's reference temperature was used).
+  if (p.frame.calibration.temperature_known)
+    w.field("temp_c", p.frame.calibration.temperature_c, 2);
+  else
+    w.null_field("temp_c");
   w.object("flags")
       .field("azimuth_undefined", s.ok() && !s.azimuth_defined)
       .field("fit_stale", p.correction.has_fit && p.correction.stale)
@@ -90,6 +96,8 @@ std::size_t format_survey(const ProcessedFrame& p, std::uint64_t fit_id, char* b
       .field("qc_gravity", s.ok() && p.qc.gravity.checked && !p.qc.gravity.pass)
       .field("qc_field", s.ok() && p.qc.field.checked && !p.qc.field.pass)
       .field("qc_dip", s.ok() && p.qc.dip.checked && !p.qc.dip.pass)
+      .field("calibration_temperature", p.frame.calibration.out_of_range)
+      .field("calibration_expired", p.frame.calibration.expired)
       .end();
   w.end();
   return w.finish_line();
@@ -195,6 +203,43 @@ std::size_t format_sweep(const ProcessedFrame& p, std::uint64_t filled_mask, std
   return w.finish_line();
 }
 
+CalibrationStatus calibration_status(const ToolCalibration& c) {
+  CalibrationStatus s;
+  s.id = c.id;
+  s.from_file = c.source == ToolCalibration::Source::file;
+  if (s.from_file) {
+    s.serial = c.serial;
+    s.valid_until = c.valid_until;
+    s.temp_min_c = c.temp_min_c;
+    s.temp_max_c = c.temp_max_c;
+  }
+  s.reference_temp_c = c.reference_temp_c;
+  return s;
+}
+
+namespace {
+// "calibration": the calibration in force; for a file also its serial,
+// valid-until day and temperature range, and for the last frame the
+// temperature it was calibrated at and where that came from ("tool", or
+// "reference" when the link carries no temperature).
+void calibration_object(JsonWriter& w, const CalibrationStatus& c) {
+  w.object("calibration").field("id", c.id).field("source", c.from_file ? "file" : "configuration");
+  if (c.from_file) {
+    w.field("serial", c.serial).field("valid_until", c.valid_until);
+    w.field("min_c", c.temp_min_c, 1).field("max_c", c.temp_max_c, 1);
+  }
+  w.field("reference_c", c.reference_temp_c, 1);
+  if (c.has_frame) {
+    w.field("temperature_source", c.last.temperature_known ? "tool" : "reference");
+    w.field("temperature_c", c.last.temperature_c, 2);
+    w.field("out_of_range", c.last.out_of_range).field("expired", c.last.expired);
+  } else {
+    w.null_field("temperature_source");
+  }
+  w.end();
+}
+}  // namespace
+
 std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noexcept {
   JsonWriter w(buf, cap);
   w.begin().field("class", "STATUS");
@@ -234,6 +279,7 @@ std::size_t format_status(const StatusReport& s, char* buf, std::size_t cap) noe
       .field("surveys_refused", s.surveys_refused)
       .end();
   w.field("mode", s.replay ? "replay" : "live");
+  calibration_object(w, s.calibration);
   w.object("record").field("enabled", s.record.enabled);
   if (s.record.enabled) {
     // The file's name only, and at most 160 bytes of the error: STATUS must fit its line.

@@ -10,15 +10,17 @@
 #include <string_view>
 
 #include "core/frame_processor.hpp"
+#include "core/tool_calibration.hpp"
 #include "daemon/recorder_status.hpp"
 #include "drivers/tool_link.hpp"
 
 namespace mwd::daemon {
 
 inline constexpr int kProtoMajor = 1;
-inline constexpr int kProtoMinor = 2;  // 1.1: vector model, QC, VECTOR and STATION lines; 1.2: state, surveys
+// 1.1: vector model, QC, VECTOR and STATION lines; 1.2: state, surveys; 1.3: average, the calibration
+inline constexpr int kProtoMinor = 3;
 
-enum class LineClass : std::uint8_t { version, survey, fit, sweep, status, error, vector, station };
+enum class LineClass : std::uint8_t { version, survey, fit, sweep, status, error, vector, station, average };
 
 // One formatted line as it travels from the processing thread to the I/O loop.
 struct OutputLine {
@@ -28,6 +30,20 @@ struct OutputLine {
   std::uint16_t len = 0;
   char text[kCapacity];
 };
+
+// The calibration in force, and what it said of the last frame.
+struct CalibrationStatus {
+  std::string id;
+  bool from_file = false;   // a calibration file; else the inline keys of mwdd.toml
+  std::string serial;       // file only
+  std::string valid_until;  // file only
+  double reference_temp_c = 0.0;
+  double temp_min_c = 0.0;  // file only
+  double temp_max_c = 0.0;
+  bool has_frame = false;  // a frame has been calibrated: last is meaningful
+  CalibrationQc last;
+};
+CalibrationStatus calibration_status(const ToolCalibration& c);
 
 // Everything a STATUS line reports.
 struct StatusReport {
@@ -56,12 +72,18 @@ struct StatusReport {
   std::uint64_t surveys_refused = 0;  // station surveys not logged
   RecorderStatus record;              // enabled false: recording is off
   bool replay = false;                // mode "replay": the frames come from a recording
+  CalibrationStatus calibration;
 };
 
 // Extra survey flags decided outside the core.
 struct SurveyContext {
   bool data_stale = false;
 };
+
+// A STATUS line's buffer: STATUS is formatted in the I/O loop, never through
+// the output ring, and with the link's and the recorder's errors and the
+// calibration it runs past a ring line's kilobyte.
+inline constexpr std::size_t kStatusLineCapacity = 2048;
 
 // Each returns the line length (ending in '\n'), or 0 if it did not fit.
 std::size_t format_version(char* buf, std::size_t cap, std::string_view release);

@@ -21,6 +21,7 @@ std::string serialize_fit_state(const FitState& s) {
   // One member a line, indented one space a level: the layout of the files
   // mwdd has always written (nlohmann::json's dump(1) wrote them before).
   w.pretty(1).begin().field("format", "mwdd-fit").field("version", kFitStateVersion);
+  w.field("calibration", s.calibration_id);
   w.object("fit").field("id", f.id).field("order", f.polynomial.order);
   w.array("coefficients");
   for (int i = 0; i < trig_coefficient_count(f.polynomial.order); ++i)
@@ -99,6 +100,13 @@ FitStateLoad parse_fit_state(std::string_view bytes) noexcept {
     }
     std::uint32_t want = 0;
     const std::string_view hex = crc_line.substr(kCrcPrefix.size());
+    // Written as 8 lower-case digits: anything else is damage, even a case
+    // change that from_chars would read as the same number.
+    for (const char c : hex)
+      if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) {
+        out.error = "checksum mismatch: the file is damaged";
+        return out;
+      }
     const auto r = std::from_chars(hex.data(), hex.data() + hex.size(), want, 16);
     const std::string_view body = bytes.substr(0, crc_at);
     if (r.ec != std::errc{} || r.ptr != hex.data() + hex.size() || crc32(body) != want) {
@@ -120,6 +128,7 @@ FitStateLoad parse_fit_state(std::string_view bytes) noexcept {
       return out;
     }
     FitState s;
+    if (version >= 3) s.calibration_id = j.at("calibration").get<std::string>();
     const auto& f = j.at("fit");
     ActiveFit& a = s.fit;
     a.id = f.at("id").get<std::uint64_t>();
@@ -202,6 +211,15 @@ std::string sectors_csv(const FitState& s) {
     out += line;
   }
   return out;
+}
+
+std::string calibration_mismatch(const FitState& state, const ToolCalibration& now) {
+  if (state.calibration_id == now.id) return {};
+  if (state.calibration_id.empty() && now.source == ToolCalibration::Source::configuration) return {};
+  return "it was made under calibration " +
+         (state.calibration_id.empty() ? std::string("(unrecorded: an earlier mwdd's inline keys)")
+                                       : state.calibration_id) +
+         " and calibration " + now.id + " is in force now";
 }
 
 }  // namespace mwd::daemon

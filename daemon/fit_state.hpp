@@ -11,20 +11,31 @@
 #include "core/compensator.hpp"
 #include "core/crc32.hpp"
 #include "core/sweep_collector.hpp"
+#include "core/tool_calibration.hpp"
 #include "core/vector_tracker.hpp"
 
 namespace mwd::daemon {
 
-// Version 2 adds the vector model's solution; version 1 files are still read.
-inline constexpr int kFitStateVersion = 2;
+// Version 2 adds the vector model's solution, version 3 the id of the
+// calibration the fit was made under; versions 1 and 2 are still read.
+inline constexpr int kFitStateVersion = 3;
 
 struct FitState {
+  // The calibration in force when the fit was made (ToolCalibration::id);
+  // empty in a file of version 1 or 2, written before calibrations had ids.
+  std::string calibration_id;
   ActiveFit fit;
   std::vector<SectorMean> sectors;
   std::optional<VectorSolution> vector;  // the vector model in force, when there is one
 };
 
 std::string serialize_fit_state(const FitState& state);
+
+// Why a saved fit may not be used under the calibration now in force (a fit
+// and a vector solution describe the interference as that calibration's
+// vectors showed it), or empty when it may. A file from before calibration
+// ids is taken as made under the inline keys, the only calibration there was.
+std::string calibration_mismatch(const FitState& state, const ToolCalibration& now);
 
 struct FitStateLoad {
   std::optional<FitState> state;

@@ -1,8 +1,11 @@
 #include "daemon/frame_stage.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace mwd::daemon {
 
-FrameStage::FrameStage(const SensorCalibration& calibration, const ProcessorConfig& processor)
+FrameStage::FrameStage(const ToolCalibration& calibration, const ProcessorConfig& processor)
     : calibration_(calibration), processor_(processor) {}
 
 const ProcessedFrame& FrameStage::process(const drivers::RawFrame& raw, bool live_lines, LineSink& sink) noexcept {
@@ -10,8 +13,12 @@ const ProcessedFrame& FrameStage::process(const drivers::RawFrame& raw, bool liv
   f.mono_ns = raw.mono_ns;
   f.utc_ns = raw.utc_ns;
   f.seq = raw.seq;
-  f.g = calibration_.gravity(Eigen::Vector3d(raw.g[0], raw.g[1], raw.g[2]));
-  f.h = calibration_.field(Eigen::Vector3d(raw.h[0], raw.h[1], raw.h[2]));
+  const double temp_c = raw.temperature == drivers::kNoTemperature ? std::numeric_limits<double>::quiet_NaN()
+                                                                   : static_cast<double>(raw.temperature) / 100.0;
+  f.calibration = calibration_.qc(temp_c, raw.utc_ns);
+  const double t = f.calibration.temperature_c;
+  f.g = calibration_.gravity(Eigen::Vector3d(raw.g[0], raw.g[1], raw.g[2]), t);
+  f.h = calibration_.field(Eigen::Vector3d(raw.h[0], raw.h[1], raw.h[2]), t);
   last_ = processor_.process(f);
   const ProcessedFrame& p = last_;
 
@@ -36,6 +43,14 @@ const ProcessedFrame& FrameStage::process(const drivers::RawFrame& raw, bool liv
       return format_vector(processor_, p.vector_event, f.utc_ns, b, n);
     });
   return p;
+}
+
+StationSurvey FrameStage::station_survey() const noexcept {
+  StationSurvey s = processor_.last_station_survey();
+  const std::size_t n = std::min(calibration_.id.size(), kMaxCalibrationIdLength);
+  std::copy_n(calibration_.id.data(), n, s.calibration_id.data());
+  s.calibration_id[n] = '\0';
+  return s;
 }
 
 Snapshot FrameStage::snapshot(std::uint64_t frames) const noexcept {
@@ -74,6 +89,10 @@ Snapshot FrameStage::snapshot(std::uint64_t frames) const noexcept {
   s.qc_gravity_fail = p.qc.gravity.checked && !p.qc.gravity.pass;
   s.qc_field_fail = p.qc.field.checked && !p.qc.field.pass;
   s.qc_dip_fail = p.qc.dip.checked && !p.qc.dip.pass;
+  s.temperature_known = p.frame.calibration.temperature_known;
+  s.temperature_c = p.frame.calibration.temperature_c;
+  s.calibration_out_of_range = p.frame.calibration.out_of_range;
+  s.calibration_expired = p.frame.calibration.expired;
   s.station_surveys = processor_.station_surveys();
   s.still_s = processor_.still_seconds();
   return s;

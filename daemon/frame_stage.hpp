@@ -1,5 +1,5 @@
 // One frame through mwdd's processing, without threads or clocks: the
-// sensor calibration, core::FrameProcessor, and the display lines the frame
+// sensor calibration at the tool's temperature, core::FrameProcessor, and the display lines the frame
 // makes (SURVEY, SWEEP, FIT, VECTOR), handed to a sink. The pipeline's
 // processing thread and `mwdctl replay` both run frames through this, so a
 // replay computes what the daemon computed.
@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "core/calibration.hpp"
 #include "core/frame_processor.hpp"
+#include "core/tool_calibration.hpp"
 #include "daemon/base/snapshot.hpp"
 #include "daemon/display_protocol.hpp"
 #include "drivers/tool_link.hpp"
@@ -43,9 +43,10 @@ class LineSink {
 
 class FrameStage {
  public:
-  FrameStage(const SensorCalibration& calibration, const ProcessorConfig& processor);  // throws on a bad config
+  FrameStage(const ToolCalibration& calibration, const ProcessorConfig& processor);  // throws on a bad config
 
-  // Calibrates and processes one frame. With live_lines, its SURVEY line and
+  // Calibrates one frame at the temperature it carries (the calibration's
+  // reference temperature when it carries none) and processes it. With live_lines, its SURVEY line and
   // (when the sweep moved) its SWEEP line go to sink; FIT and VECTOR lines
   // always do. No allocation, no exceptions.
   const ProcessedFrame& process(const drivers::RawFrame& raw, bool live_lines, LineSink& sink) noexcept;
@@ -56,9 +57,13 @@ class FrameStage {
   FrameProcessor& processor() noexcept { return processor_; }
   const FrameProcessor& processor() const noexcept { return processor_; }
   const ProcessedFrame& last() const noexcept { return last_; }
+  const ToolCalibration& calibration() const noexcept { return calibration_; }
+  // The station survey of the frame just processed (valid when it returned
+  // station_survey), with the calibration's id. No allocation.
+  StationSurvey station_survey() const noexcept;
 
  private:
-  SensorCalibration calibration_;
+  ToolCalibration calibration_;
   FrameProcessor processor_;
   ProcessedFrame last_{};
   int last_filled_ = -1;

@@ -92,6 +92,12 @@ bool Pipeline::request_survey(double md_m, bool force) noexcept {
   return true;
 }
 
+bool Pipeline::request_average(double seconds) noexcept {
+  if (!average_requests_.push(seconds)) return false;
+  wake_processing();
+  return true;
+}
+
 void Pipeline::calibrate(double reference_azimuth_deg) noexcept {
   calibrations_.push(reference_azimuth_deg);
   wake_processing();
@@ -145,6 +151,13 @@ void Pipeline::fill_status(StatusReport& r) const {
   r.fit_stale = fit_stale_.load();
   r.sectors_filled = sectors_filled_.load();
   r.sectors = config_.processor.sweep.sectors;
+  r.calibration = calibration_status(config_.calibration);
+  const Snapshot last = snapshot_.read();
+  r.calibration.has_frame = last.frames > 0;
+  r.calibration.last.temperature_known = last.temperature_known;
+  r.calibration.last.temperature_c = last.temperature_c;
+  r.calibration.last.out_of_range = last.calibration_out_of_range;
+  r.calibration.last.expired = last.calibration_expired;
 }
 
 void Pipeline::acquisition_loop() noexcept {
@@ -219,6 +232,20 @@ void Pipeline::line(LineClass cls, std::int64_t mono_ns, LineSink::Format format
   if (cls == LineClass::fit || cls == LineClass::vector) wake_output_now_ = true;
 }
 
+// A stand average (request_average()) takes the frames after the request.
+void Pipeline::average(const drivers::RawFrame& f) noexcept {
+  if (!averager_.active()) {
+    const double* seconds = average_requests_.begin_read();
+    if (!seconds) return;
+    averager_.start(*seconds);
+    average_requests_.commit_read();
+  }
+  if (!averager_.add(f)) return;
+  emit(LineClass::average, f.mono_ns,
+       [this](char* b, std::size_t n) noexcept { return format_average(averager_.result(), b, n); });
+  wake_output_now_ = true;
+}
+
 void Pipeline::record(const record::Record& r) noexcept {
   if (recorder_) recorder_->push(r);
 }
@@ -244,6 +271,7 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
     // Rare (once a sweep): the allocation here is off the per-frame path.
     try {
       FitState st;
+      st.calibration_id = config_.calibration.id;
       st.fit = processor.compensator().fit();
       const auto sectors = processor.last_sweep().sectors_view();
       st.sectors.assign(sectors.begin(), sectors.end());
@@ -259,7 +287,7 @@ void Pipeline::process(const drivers::RawFrame& raw) noexcept {
   if (p.station_survey) {
     // The I/O loop logs it (fsync) and then announces it: a survey is
     // acknowledged only once it is on disk.
-    if (!surveys_.push(processor.last_station_survey()))
+    if (!surveys_.push(stage_.station_survey()))
       log::limited(log::Level::error, "survey-queue", "station survey queue full: a survey was not logged");
     wake_output_now_ = true;
   }
@@ -311,6 +339,7 @@ void Pipeline::processing_loop() noexcept {
         }
       }
       process(*f);
+      average(*f);
       frames_.commit_read();
       if (++n == 512 && wake) {  // let the I/O loop start on a long burst
         signal_eventfd(output_efd_);

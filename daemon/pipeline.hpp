@@ -22,10 +22,12 @@
 
 #include "core/calibration.hpp"
 #include "core/frame_processor.hpp"
+#include "core/tool_calibration.hpp"
 #include "daemon/base/snapshot.hpp"
 #include "daemon/display_protocol.hpp"
 #include "daemon/fit_state.hpp"
 #include "daemon/frame_stage.hpp"
+#include "daemon/raw_average.hpp"
 #include "daemon/recorder.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "drivers/tool_link.hpp"
@@ -37,7 +39,8 @@ struct PipelineConfig {
   std::size_t output_lines = 2048;  // processing -> I/O loop (2 MiB of 1 KiB lines)
   int link_max_wait_ms = 50;        // bound on one link poll (keeps stop and watchdog prompt)
   bool replay = false;              // the link plays a recording: SURVEY lines say "replay":true
-  SensorCalibration calibration;
+  // The calibration in force: a file's, or the inline keys' order-0 one.
+  ToolCalibration calibration = order_zero_calibration(SensorCalibration{});
   ProcessorConfig processor;
 };
 
@@ -61,6 +64,9 @@ class Pipeline final : private LineSink {
   // A station survey on a coming frame (NaN: no depth; force: asked for a
   // moving tool, which a recording keeps); false when 64 are already waiting.
   bool request_survey(double md_m, bool force = false) noexcept;
+  // The raw counts averaged over the next `seconds` of frames, sent as an
+  // AVERAGE line (daemon/raw_average.hpp); false when 4 are already waiting.
+  bool request_average(double seconds) noexcept;
   // Before start(): every frame and command also goes to this recorder
   // (nullptr: none). The recorder outlives the pipeline's threads.
   void set_recorder(Recorder* recorder) noexcept { recorder_ = recorder; }
@@ -114,6 +120,7 @@ class Pipeline final : private LineSink {
   void processing_loop() noexcept;
   void process(const drivers::RawFrame& raw) noexcept;
   void record(const record::Record& r) noexcept;
+  void average(const drivers::RawFrame& f) noexcept;
   void wake_processing() noexcept;  // any thread
   // LineSink: a line of the frame being processed, into the output ring.
   void line(LineClass cls, std::int64_t mono_ns, LineSink::Format format, const void* ctx) noexcept override;
@@ -167,6 +174,8 @@ class Pipeline final : private LineSink {
   std::string link_error_;
   std::string link_description_;
 
+  SpscRing<double> average_requests_{4};  // I/O loop -> processing: seconds
+  RawAverager averager_;                  // processing thread only
   SnapshotCell snapshot_;
   std::mutex fit_mutex_;
   std::optional<FitState> new_fit_;

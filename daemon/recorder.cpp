@@ -123,6 +123,7 @@ std::string Recorder::header_json(std::int64_t created_utc_ns) const {
   h.link = run_.link;
   h.config_file = run_.config_path;
   h.config_toml = run_.config_toml;
+  if (!run_.calibration.empty()) h.calibration = run_.calibration;
   std::lock_guard lock(status_mutex_);
   // The run's first file starts from the state the run started from, so a
   // replay of it is exact; later files carry the last fit installed before

@@ -35,6 +35,7 @@ struct RecordingRun {
   std::string config_path;
   std::string config_toml;  // the resolved configuration (DaemonConfig::resolved_toml)
   std::string link;         // the link's description
+  std::string calibration;  // the calibration file's text (DaemonConfig::calibration_file_text; empty: inline)
 };
 
 class Recorder {

@@ -127,7 +127,7 @@ void ReplayRunner::process_frame(const drivers::RawFrame& f) {
   if (p.vector_event != VectorEvent::none) ++summary_.vectors[to_string(p.vector_event)];
   track_station(p);
   if (p.station_survey) {
-    StationSurvey s = stage_.processor().last_station_survey();
+    StationSurvey s = stage_.station_survey();
     s.id = next_survey_id_++;
     ++summary_.surveys;
     if (!s.qc.pass()) ++summary_.qc_failures;
@@ -186,7 +186,7 @@ void ReplayRunner::finish() {
   close_station();
   if (output_.line) {
     const StatusReport s = status("replay");
-    char buf[OutputLine::kCapacity];
+    char buf[kStatusLineCapacity];
     const std::size_t n = format_status(s, buf, sizeof buf);
     if (n) output_.line(LineClass::status, std::string_view(buf, n));
   }
@@ -208,6 +208,9 @@ StatusReport ReplayRunner::status(std::string_view link_description) const {
   s.sectors_filled = stage_.last().sectors_filled;
   s.sectors = config_.pipeline.processor.sweep.sectors;
   s.replay = true;  // a replay's STATUS never passes for live
+  s.calibration = calibration_status(stage_.calibration());
+  s.calibration.has_frame = summary_.frames > 0;
+  s.calibration.last = stage_.last().frame.calibration;
   return s;
 }
 

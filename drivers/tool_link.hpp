@@ -12,18 +12,29 @@
 
 namespace mwd::drivers {
 
+// The tool's temperature as the links carry it: int16 in 0.01 degC, with
+// 0x8000 meaning no reading (also what a link without the channel gives).
+inline constexpr std::int16_t kNoTemperature = INT16_MIN;
+// degC to the wire (rounded, clamped to what int16 carries); NaN: none.
+constexpr std::int16_t temperature_to_wire(double c) noexcept {
+  if (!(c == c)) return kNoTemperature;
+  const double x = c * 100.0 + (c >= 0 ? 0.5 : -0.5);
+  return x >= 32767.0 ? std::int16_t{32767} : x <= -32767.0 ? std::int16_t{-32767} : static_cast<std::int16_t>(x);
+}
+
 // One complete six-axis sample in raw sensor counts, sensor axes (the
 // daemon applies calibration and the axis map).
 struct RawFrame {
   // The sample's time: when it was received, or, on a polled link, when
   // the request reached the tool (which samples on it).
-  std::int64_t mono_ns = 0;         // CLOCK_MONOTONIC
-  std::int64_t utc_ns = 0;          // CLOCK_REALTIME
-  std::uint64_t seq = 0;            // assigned by the link, increments per frame delivered
-  std::array<std::int16_t, 3> g{};  // Gx, Gy, Gz counts
-  std::array<std::int16_t, 3> h{};  // Hx, Hy, Hz counts
-  std::uint8_t counter = 0;         // the tool's own sample counter
-  std::uint16_t status = 0;         // the tool's status word, where the link carries one
+  std::int64_t mono_ns = 0;                   // CLOCK_MONOTONIC
+  std::int64_t utc_ns = 0;                    // CLOCK_REALTIME
+  std::uint64_t seq = 0;                      // assigned by the link, increments per frame delivered
+  std::array<std::int16_t, 3> g{};            // Gx, Gy, Gz counts
+  std::array<std::int16_t, 3> h{};            // Hx, Hy, Hz counts
+  std::uint8_t counter = 0;                   // the tool's own sample counter
+  std::uint16_t status = 0;                   // the tool's status word, where the link carries one
+  std::int16_t temperature = kNoTemperature;  // 0.01 degC, where the link carries it
 };
 
 enum class LinkState : std::uint8_t {

@@ -112,6 +112,7 @@ void encode_payload(std::span<const Record> records, std::string& raw) {
   for (std::size_t a = 0; a < 3; ++a) column([a](const drivers::RawFrame& f) { return std::int64_t{f.h[a]}; });
   column([](const drivers::RawFrame& f) { return std::int64_t{f.counter}; });
   column([](const drivers::RawFrame& f) { return std::int64_t{f.status}; });
+  column([](const drivers::RawFrame& f) { return std::int64_t{f.temperature}; });  // since version 2
   std::uint64_t before = 0;
   for (const Record& r : records) {
     if (r.kind == RecordKind::frame) {
@@ -140,8 +141,8 @@ void encode_payload(std::span<const Record> records, std::string& raw) {
   }
 }
 
-bool decode_payload(std::string_view raw, std::uint32_t expected_records, std::vector<Record>& out,
-                    std::string& error) {
+bool decode_payload(std::string_view raw, std::uint32_t expected_records, std::vector<Record>& out, std::string& error,
+                    std::uint16_t format_version) {
   Cursor c(raw);
   std::uint64_t nframes = 0, nevents = 0;
   if (!c.varint(nframes) || !c.varint(nevents) || nframes + nevents != expected_records || nframes > kMaxBlockRecords ||
@@ -181,6 +182,10 @@ bool decode_payload(std::string_view raw, std::uint32_t expected_records, std::v
     });
   column([&](drivers::RawFrame& f, std::int64_t v) { f.counter = static_cast<std::uint8_t>(in_range(v, 0, 255)); });
   column([&](drivers::RawFrame& f, std::int64_t v) { f.status = static_cast<std::uint16_t>(in_range(v, 0, 65535)); });
+  if (format_version >= 2)
+    column([&](drivers::RawFrame& f, std::int64_t v) {
+      f.temperature = static_cast<std::int16_t>(in_range(v, -32768, 32767));
+    });
   if (!ok) {
     error = "frame columns are damaged";
     return false;
@@ -319,7 +324,8 @@ BlockStatus parse_block_header(std::string_view b, BlockHeader& h, std::string& 
   return BlockStatus::ok;
 }
 
-bool decode_block(std::string_view b, const BlockHeader& h, std::vector<Record>& out, std::string& error) {
+bool decode_block(std::string_view b, const BlockHeader& h, std::vector<Record>& out, std::string& error,
+                  std::uint16_t format_version) {
   const std::string_view stored = b.substr(kBlockHeaderBytes, h.stored_bytes);
   if (crc32(b.substr(0, 20), stored) != h.crc) {
     error = "block checksum mismatch";
@@ -337,7 +343,7 @@ bool decode_block(std::string_view b, const BlockHeader& h, std::vector<Record>&
     payload = raw;
   }
   const std::size_t before = out.size();
-  if (!decode_payload(payload, h.records, out, error)) {
+  if (!decode_payload(payload, h.records, out, error, format_version)) {
     out.resize(before);
     return false;
   }

@@ -36,6 +36,9 @@ BlockStatus parse_block_header(std::string_view bytes, BlockHeader& header, std:
 
 // Checks the CRC and decodes the block whose header was parsed; bytes holds
 // the header and at least header.stored_bytes of payload. Appends to out.
-bool decode_block(std::string_view bytes, const BlockHeader& header, std::vector<Record>& out, std::string& error);
+// format_version is the file's: version 1 blocks have no temperature column
+// (their frames read as kNoTemperature).
+bool decode_block(std::string_view bytes, const BlockHeader& header, std::vector<Record>& out, std::string& error,
+                  std::uint16_t format_version = kFormatVersion);
 
 }  // namespace mwd::record

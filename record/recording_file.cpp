@@ -146,9 +146,9 @@ bool RecordingReader::parse_header(std::string& error) {
     return fail(0, "not an mwdd recording (no MWDREC header)");
   if (b.size() < kFileHeaderBytes) return fail(b.size(), "truncated in the file header");
   version_ = static_cast<std::uint16_t>(static_cast<unsigned char>(b[8]) | static_cast<unsigned char>(b[9]) << 8);
-  if (version_ != kFormatVersion)
+  if (version_ < kOldestFormatVersion || version_ > kFormatVersion)
     return fail(8, "recording format version " + std::to_string(version_) + " is not supported (this mwdctl reads " +
-                       std::to_string(kFormatVersion) + ")");
+                       std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion) + ")");
   const std::uint32_t json_bytes = get_u32(b, 12);
   if (json_bytes > kMaxHeaderJsonBytes) return fail(12, "impossible header length");
   if (b.size() < kFileHeaderBytes + json_bytes)
@@ -217,7 +217,7 @@ RecordingReader::Step RecordingReader::next(std::vector<Record>& out) {
     at_ = all.size();
     return Step::end;
   }
-  if (!decode_block(rest, h, out, error)) {
+  if (!decode_block(rest, h, out, error, version_)) {
     set_problem(at_, error);
     resync_ = true;
     ++at_;

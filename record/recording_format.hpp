@@ -15,7 +15,9 @@ namespace mwd::record {
 
 inline constexpr std::string_view kFileMagic{"MWDREC\r\n", 8};
 inline constexpr std::string_view kBlockMagic{"MWDB", 4};
-inline constexpr std::uint16_t kFormatVersion = 1;
+// Version 2 adds the tool's temperature to every frame; version 1 files are still read.
+inline constexpr std::uint16_t kFormatVersion = 2;
+inline constexpr std::uint16_t kOldestFormatVersion = 1;
 inline constexpr std::size_t kFileHeaderBytes = 20;   // before the header JSON
 inline constexpr std::size_t kBlockHeaderBytes = 24;  // before the block payload
 // Limits a reader enforces, so that a damaged length cannot ask for gigabytes.

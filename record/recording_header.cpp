@@ -20,6 +20,7 @@ std::string header_to_json(const RecordingHeader& h) {
   j["link"] = h.link;
   j["config_file"] = h.config_file;
   j["config"] = h.config_toml;
+  j["calibration"] = h.calibration ? nlohmann::ordered_json(*h.calibration) : nlohmann::ordered_json();
   if (!h.note.empty()) j["note"] = h.note;
   nlohmann::ordered_json start;
   start["exact"] = h.start_exact;
@@ -84,6 +85,14 @@ bool header_from_json(std::string_view json, RecordingHeader& h, std::string& er
     h.config_file = j.value("config_file", "");
     h.config_toml = j.at("config").get<std::string>();
     h.note = j.value("note", "");
+    h.calibration.reset();
+    if (const auto it = j.find("calibration"); it != j.end() && !it->is_null()) {
+      if (!it->is_string()) {
+        error = "header member calibration is neither the calibration file's text nor null";
+        return false;
+      }
+      h.calibration = it->get<std::string>();
+    }
     const auto& start = j.at("start");
     h.start_exact = start.value("exact", false);
     if (!whole(start, "next_survey_id", std::uint64_t{1}, h.next_survey_id, error)) return false;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -19,6 +20,9 @@ struct RecordingHeader {
   std::string config_file;  // where the configuration came from
   std::string config_toml;  // the resolved configuration
   std::string note;         // import: what it was made from
+  // The text of the calibration file in force ([calibration] file), so that a
+  // replay calibrates as the run did; none: the inline keys of config_toml.
+  std::optional<std::string> calibration;
   // The state the file starts from. exact: the run's start-up state (the
   // first file of a run); otherwise the last fit installed before the file.
   bool start_exact = true;

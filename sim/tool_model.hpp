@@ -28,6 +28,31 @@ struct SimStation {
   double still_s = 0.0;
 };
 
+// The tool's temperature over a run: start_c, rising (or falling) at
+// ramp_c_per_min, held once it reaches end_c: a tool going down a hot hole.
+struct SimTemperature {
+  double start_c = 25.0;
+  double ramp_c_per_min = 0.0;
+  double end_c = 25.0;
+  double at(double t_s) const noexcept;
+};
+
+// One triad's own errors, in the forward form of docs/calibration.md:
+//   counts = D(T) · M · v + c(T),  D(T) = counts_per_unit · diag(1 + s + s' · (T − 25 degC)),
+//   c(T) = c0 + c' · (T − 25 degC)
+// with v the true vector in the tool frame and M the sensor block's
+// misalignment (non-orthogonality and tilt in the housing). All zero and M = I:
+// a perfect sensor, the default.
+struct SimTriadErrors {
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();         // c0, counts
+  Eigen::Vector3d bias_drift = Eigen::Vector3d::Zero();   // c', counts per degC
+  Eigen::Vector3d scale = Eigen::Vector3d::Zero();        // s, fraction (0.01 = +1 %)
+  Eigen::Vector3d scale_drift = Eigen::Vector3d::Zero();  // s', fraction per degC
+  Eigen::Matrix3d misalignment = Eigen::Matrix3d::Identity();
+  bool perfect() const noexcept;
+};
+inline constexpr double kSimErrorReferenceC = 25.0;  // the temperature the drifts are about
+
 struct ToolModelConfig {
   std::vector<SimStation> stations{SimStation{}};  // visited in order; the last is held
   double rpm = 10.0;                               // continuous rotation; 0 selects stepped toolface
@@ -41,6 +66,9 @@ struct ToolModelConfig {
   double counts_per_nt = 0.4;       // 2 counts per 5 nT
   double gravity_noise_g = 0.0005;  // per-axis sigma
   double field_noise_nt = 20.0;     // per-axis sigma
+  SimTemperature temperature;
+  SimTriadErrors accelerometer_errors;  // counts are of g
+  SimTriadErrors magnetometer_errors;   // counts are of nT
   std::uint32_t seed = 1;
 
   void validate() const;  // throws std::invalid_argument naming the setting
@@ -54,6 +82,13 @@ struct ToolModelConfig {
 // a station survey; the last is held still). Throws std::invalid_argument
 // for an unknown name.
 ToolModelConfig scenario(std::string_view name);
+
+// Named sensor errors for both triads: "none" (perfect sensors, the
+// default) and "typical" (a tool as it leaves the shop uncalibrated: scale
+// errors to 0.8 %, accelerometer bias to 4 mg, magnetometer bias to 250 nT,
+// misalignment to 0.4 deg, bias and scale drifting with temperature), at the
+// counts per unit of `config`. Throws std::invalid_argument for an unknown name.
+void apply_sensor_errors(std::string_view name, ToolModelConfig& config);
 std::vector<std::string> scenario_names();
 
 struct SimSample {
@@ -63,6 +98,7 @@ struct SimSample {
   std::array<std::int16_t, 3> g{};  // counts
   std::array<std::int16_t, 3> h{};  // counts
   bool saturated = false;           // a value was clipped to the int16 range
+  double temperature_c = 25.0;      // the tool's temperature (SimTemperature)
 };
 
 class ToolModel {
@@ -73,8 +109,17 @@ class ToolModel {
   SimSample sample(double t_s) noexcept;  // draws noise
   const ToolModelConfig& config() const noexcept { return config_; }
 
+  // Stand mode: the tool is held at a known attitude and temperature, as on a
+  // calibration stand, until the next hold (or release()); the scenario's
+  // stations, rotation and temperature profile are set aside meanwhile.
+  void hold(const Attitude& attitude, double temperature_c) noexcept;
+  void release() noexcept { held_ = false; }
+
  private:
   ToolModelConfig config_;
+  bool held_ = false;
+  Attitude held_attitude_;
+  double held_temperature_c_ = 25.0;
   std::mt19937 rng_;
   std::normal_distribution<double> unit_{0.0, 1.0};
 };

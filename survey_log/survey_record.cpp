@@ -1,5 +1,6 @@
 #include "survey_log/survey_record.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -20,7 +21,8 @@ namespace {
 // One table says, in the order of the line, each member's name, where its
 // value lives and how many decimals it is written with. The writer and the
 // reader both walk it, so they cannot disagree on a name, an order or a type.
-// Every member is required: format version 1 has no optional one.
+// Every member of a record's version is required; a record of version 1 has
+// no "calibration" (since 2), which reads as an unknown calibration.
 
 // Decimals per kind of quantity: enough to carry what the sensors resolve.
 constexpr int kAngleDecimals = 4;    // deg
@@ -33,18 +35,21 @@ struct FormatName {};     // "format": kSurveyFormat
 struct FormatVersion {};  // "version": kSurveyFormatVersion
 struct UtcText {};        // "utc": utc_ns as text; read as a string only (utc_ns is the value)
 struct QcObject {};       // "qc": the pass flag and the three checks (kQcMembers)
+// "calibration": {"id", "temperature_c" (null: none), "out_of_range", "expired"}
+struct CalibrationObject {};
 
 template <typename T>
 using Of = T StationSurvey::*;
 
-using Value =
-    std::variant<FormatName, FormatVersion, UtcText, QcObject, Of<std::uint64_t>, Of<std::int64_t>, Of<std::uint32_t>,
-                 Of<double>, Of<bool>, Of<Eigen::Vector3d>, Of<SurveyTrigger>, Of<ToolfaceKind>, Of<CorrectionModel>>;
+using Value = std::variant<FormatName, FormatVersion, UtcText, QcObject, CalibrationObject, Of<std::uint64_t>,
+                           Of<std::int64_t>, Of<std::uint32_t>, Of<double>, Of<bool>, Of<Eigen::Vector3d>,
+                           Of<SurveyTrigger>, Of<ToolfaceKind>, Of<CorrectionModel>>;
 
 struct Member {
   const char* name;
   Value value;
   int decimals = 0;  // numbers
+  int since = 1;     // the format version that added it
 };
 
 const Member kMembers[] = {
@@ -73,7 +78,9 @@ const Member kMembers[] = {
     {"qc", QcObject{}},
     {"model", &StationSurvey::model},
     {"fit_id", &StationSurvey::fit_id},
+    {"calibration", CalibrationObject{}, 0, 2},
 };
+constexpr int kTemperatureDecimals = 2;  // degC, as the links carry it
 
 // "qc": {"pass": whether every check made passed (derived from them; read
 // only to check its type), then each check, its numbers with the decimals of
@@ -132,11 +139,15 @@ void write_check(text::JsonWriter& w, const QcMember& m, const QcCheck& c) {
   w.end();
 }
 
+// A survey without a calibration id was read from a version-1 record (mwdd
+// gives every survey its calibration's id): it is written back as version 1,
+// so a record is always served exactly as the log holds it.
+int version_of(const StationSurvey& s) noexcept { return s.calibration().empty() ? 1 : kSurveyFormatVersion; }
+
 void write_member(text::JsonWriter& w, const Member& m, const StationSurvey& s) {
   std::visit(
       Overloaded{
-          [&](FormatName) { w.field(m.name, kSurveyFormat); },
-          [&](FormatVersion) { w.field(m.name, kSurveyFormatVersion); },
+          [&](FormatName) { w.field(m.name, kSurveyFormat); }, [&](FormatVersion) { w.field(m.name, version_of(s)); },
           [&](UtcText) {
             char utc[text::kUtcTextMax];
             const std::size_t n = text::format_utc_time(s.utc_ns, text::UtcForm::iso_milli, utc);
@@ -146,6 +157,11 @@ void write_member(text::JsonWriter& w, const Member& m, const StationSurvey& s) 
             w.object(m.name).field("pass", s.qc.pass());
             for (const QcMember& q : kQcMembers) write_check(w, q, s.qc.*q.check);
             w.end();
+          },
+          [&](CalibrationObject) {
+            w.object(m.name).field("id", s.calibration());
+            w.field("temperature_c", s.temperature_c, kTemperatureDecimals);
+            w.field("out_of_range", s.calibration_out_of_range).field("expired", s.calibration_expired).end();
           },
           [&](Of<std::uint64_t> p) { w.field(m.name, s.*p); }, [&](Of<std::int64_t> p) { w.field(m.name, s.*p); },
           [&](Of<std::uint32_t> p) { w.field(m.name, static_cast<std::uint64_t>(s.*p)); },
@@ -276,57 +292,78 @@ bool read_check(const json& qc, const QcMember& m, QcCheck& c, std::string& err)
 }
 
 bool read_member(const json& doc, const Member& m, StationSurvey& s, std::string& err) {
-  return std::visit(Overloaded{
-                        [&](FormatName) {
-                          std::string text;
-                          if (!get_string(doc, m.name, text, err)) return false;
-                          if (text == kSurveyFormat) return true;
-                          err = "format is \"" + text + "\", not \"mwdd-survey\"";
-                          return false;
-                        },
-                        [&](FormatVersion) {
-                          std::int64_t version = 0;
-                          if (!get_i64(doc, m.name, version, err)) return false;
-                          if (version == kSurveyFormatVersion) return true;
-                          err = "format version " + std::to_string(version) + " is not supported (this build reads " +
-                                std::to_string(kSurveyFormatVersion) + ")";
-                          return false;
-                        },
-                        [&](UtcText) {
-                          std::string text;
-                          return get_string(doc, m.name, text, err);
-                        },
-                        [&](QcObject) {
-                          const json* qc = member(doc, m.name, err);
-                          if (!qc) return false;
-                          if (!qc->is_object()) return wrong(m.name, "an object", err);
-                          bool pass = false;
-                          if (!get_bool(*qc, "pass", pass, err)) {
-                            err = "qc: " + err;
-                            return false;
-                          }
-                          for (const QcMember& q : kQcMembers)
-                            if (!read_check(*qc, q, s.qc.*q.check, err)) return false;
-                          return true;
-                        },
-                        [&](Of<std::uint64_t> p) { return get_u64(doc, m.name, s.*p, err); },
-                        [&](Of<std::int64_t> p) { return get_i64(doc, m.name, s.*p, err); },
-                        [&](Of<std::uint32_t> p) {
-                          std::uint64_t v = 0;
-                          if (!get_u64(doc, m.name, v, err)) return false;
-                          if (v > std::numeric_limits<std::uint32_t>::max()) {
-                            err = std::string("\"") + m.name + "\" is out of range";
-                            return false;
-                          }
-                          s.*p = static_cast<std::uint32_t>(v);
-                          return true;
-                        },
-                        [&](Of<double> p) { return get_number(doc, m.name, s.*p, err); },
-                        [&](Of<bool> p) { return get_bool(doc, m.name, s.*p, err); },
-                        [&](Of<Eigen::Vector3d> p) { return get_vec3(doc, m.name, s.*p, err); },
-                        [&](auto p) { return get_enum(doc, m.name, s.*p, err); },
-                    },
-                    m.value);
+  return std::visit(
+      Overloaded{
+          [&](FormatName) {
+            std::string text;
+            if (!get_string(doc, m.name, text, err)) return false;
+            if (text == kSurveyFormat) return true;
+            err = "format is \"" + text + "\", not \"mwdd-survey\"";
+            return false;
+          },
+          [&](FormatVersion) {
+            std::int64_t version = 0;
+            if (!get_i64(doc, m.name, version, err)) return false;
+            if (version >= 1 && version <= kSurveyFormatVersion) return true;
+            err = "format version " + std::to_string(version) + " is not supported (this build reads 1 to " +
+                  std::to_string(kSurveyFormatVersion) + ")";
+            return false;
+          },
+          [&](CalibrationObject) {
+            const json* c = member(doc, m.name, err);
+            if (!c) return false;
+            if (!c->is_object()) return wrong(m.name, "an object", err);
+            std::string id;
+            const bool ok = get_string(*c, "id", id, err) && get_number(*c, "temperature_c", s.temperature_c, err) &&
+                            get_bool(*c, "out_of_range", s.calibration_out_of_range, err) &&
+                            get_bool(*c, "expired", s.calibration_expired, err);
+            if (!ok) {
+              err = "calibration: " + err;
+              return false;
+            }
+            if (id.empty() || id.size() > kMaxCalibrationIdLength) {
+              err = "calibration: \"id\" is empty or longer than " + std::to_string(kMaxCalibrationIdLength);
+              return false;
+            }
+            std::copy(id.begin(), id.end(), s.calibration_id.begin());
+            s.calibration_id[id.size()] = '\0';
+            return true;
+          },
+          [&](UtcText) {
+            std::string text;
+            return get_string(doc, m.name, text, err);
+          },
+          [&](QcObject) {
+            const json* qc = member(doc, m.name, err);
+            if (!qc) return false;
+            if (!qc->is_object()) return wrong(m.name, "an object", err);
+            bool pass = false;
+            if (!get_bool(*qc, "pass", pass, err)) {
+              err = "qc: " + err;
+              return false;
+            }
+            for (const QcMember& q : kQcMembers)
+              if (!read_check(*qc, q, s.qc.*q.check, err)) return false;
+            return true;
+          },
+          [&](Of<std::uint64_t> p) { return get_u64(doc, m.name, s.*p, err); },
+          [&](Of<std::int64_t> p) { return get_i64(doc, m.name, s.*p, err); },
+          [&](Of<std::uint32_t> p) {
+            std::uint64_t v = 0;
+            if (!get_u64(doc, m.name, v, err)) return false;
+            if (v > std::numeric_limits<std::uint32_t>::max()) {
+              err = std::string("\"") + m.name + "\" is out of range";
+              return false;
+            }
+            s.*p = static_cast<std::uint32_t>(v);
+            return true;
+          },
+          [&](Of<double> p) { return get_number(doc, m.name, s.*p, err); },
+          [&](Of<bool> p) { return get_bool(doc, m.name, s.*p, err); },
+          [&](Of<Eigen::Vector3d> p) { return get_vec3(doc, m.name, s.*p, err); },
+          [&](auto p) { return get_enum(doc, m.name, s.*p, err); },
+      },
+      m.value);
 }
 
 SurveyLineParse fail(std::string reason) {
@@ -345,8 +382,12 @@ SurveyLineParse parse_checked(std::string_view line) {
 
   StationSurvey s;
   std::string err;
-  for (const Member& m : kMembers)
+  int version = 1;
+  for (const Member& m : kMembers) {
+    if (m.since > version) continue;
     if (!read_member(doc, m, s, err)) return fail(std::move(err));
+    if (std::holds_alternative<FormatVersion>(m.value)) version = doc.at(m.name).get<int>();
+  }
   SurveyLineParse r;
   r.survey = s;
   return r;
@@ -357,7 +398,8 @@ SurveyLineParse parse_checked(std::string_view line) {
 void append_survey_json_line(const StationSurvey& s, std::string& out) {
   text::JsonWriter w(out);
   w.begin();
-  for (const Member& m : kMembers) write_member(w, m, s);
+  for (const Member& m : kMembers)
+    if (m.since <= version_of(s)) write_member(w, m, s);
   end_with_crc_member(w);
   if (w.finish_line() == 0) throw std::bad_alloc();
 }

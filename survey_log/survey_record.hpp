@@ -23,7 +23,8 @@
 namespace mwd::survey_log {
 
 inline constexpr std::string_view kSurveyFormat = "mwdd-survey";
-inline constexpr int kSurveyFormatVersion = 1;
+// Version 2 adds "calibration"; version 1 records are still read.
+inline constexpr int kSurveyFormatVersion = 2;
 
 // Appends the line (with its '\n') to out; reuses out's capacity.
 void append_survey_json_line(const StationSurvey& s, std::string& out);

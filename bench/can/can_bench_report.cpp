@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   std::printf("  SYNC %d bits, TPDO %d bits\n", classic_frame_bits_worst(0), classic_frame_bits_worst(7));
   std::printf("  theoretical maximum at  500 kbit/s: %7.0f samples/s\n", max_samples_per_s(500e3));
   std::printf("  theoretical maximum at 1000 kbit/s: %7.0f samples/s\n", max_samples_per_s(1e6));
+  std::printf("with the temperature channel (can.temperature, 2 x 8-byte TPDO): %d bits\n", sample_bits_worst(8));
+  std::printf("  theoretical maximum at  500 kbit/s: %7.0f samples/s\n", max_samples_per_s(500e3, 8));
+  std::printf("  theoretical maximum at 1000 kbit/s: %7.0f samples/s\n", max_samples_per_s(1e6, 8));
   if (seconds > 0) {
     const double d = driver_frames / seconds, c = candump_samples / seconds;
     std::printf("measured on vcan (User-Mode Linux guest; only the ratios mean anything):\n");

@@ -64,7 +64,7 @@ void BM_ProcessFrame(benchmark::State& state) {
   daemon::RecordConfig rc;
   rc.queue_records = 1 << 22;  // at millions of frames a second, more than a second of them
   rc.flush_interval_s = 0.2;
-  daemon::Recorder recorder(rc, dir, {"bench", "", h.config_toml, "bench"});
+  daemon::Recorder recorder(rc, dir, {"bench", "", h.config_toml, "bench", ""});
   if (recording) recorder.start();
   NullSink sink;
   std::size_t i = 0;

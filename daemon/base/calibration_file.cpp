@@ -99,13 +99,21 @@ ToolCalibration parse_calibration(std::string_view text, const std::string& name
   r.integer("calibration", "version", kCalibrationFormatVersion, kCalibrationFormatVersion, kCalibrationFormatVersion);
   cal.id = r.string("calibration", "id", "");
   if (cal.id.empty()) r.fail("calibration", "id", "must not be empty");
+  if (cal.id.size() > kMaxCalibrationIdLength)
+    r.fail("calibration", "id", "is longer than " + std::to_string(kMaxCalibrationIdLength) + " characters");
+  for (const char c : cal.id)
+    if (c <= ' ' || c > '~' || c == '"' || c == '\\')
+      r.fail("calibration", "id", "may hold only printable ASCII without spaces, quotes or backslashes");
   cal.serial = r.string("calibration", "serial", "");
   if (cal.serial.empty()) r.fail("calibration", "serial", "must not be empty");
+  if (cal.serial.size() > 40) r.fail("calibration", "serial", "is longer than 40 characters");
   cal.made_utc = r.string("calibration", "made", "");
   if (!text::parse_utc_time(cal.made_utc))
     r.fail("calibration", "made", "must be a UTC time such as 2026-12-17T10:00:00Z");
   cal.valid_until = r.string("calibration", "valid_until", "");
   if (!is_calibration_date(cal.valid_until)) r.fail("calibration", "valid_until", "must be a date such as 2027-06-30");
+  // Valid through the whole of that day, UTC.
+  cal.valid_until_end_utc_ns = *text::parse_utc_time(cal.valid_until + "T00:00:00Z") + 86'400'000'000'000;
   cal.made_by = r.string("calibration", "made_by", "");
 
   for (const char* key : {"reference_c", "min_c", "max_c"}) require(r, "temperature", key);
@@ -127,6 +135,12 @@ ToolCalibration parse_calibration(std::string_view text, const std::string& name
     const char* table = p->triad == CalibrationProblem::Triad::magnetometer ? "magnetometer" : "accelerometer";
     r.fail(table, "k0_x", to_string(*p));
   }
+  // The id names the content, so a survey's calibration id says exactly which
+  // coefficients computed it: a file changed after it was made is refused.
+  if (const std::string want = calibration_id(cal); want != cal.id)
+    r.fail("calibration", "id",
+           "does not name this content (its content's id is " + want +
+               "): the file was changed after it was made; make it again with mwdctl calibrate-tool");
   return cal;
 }
 

@@ -47,6 +47,11 @@ struct Snapshot {
   bool qc_gravity_fail = false;
   bool qc_field_fail = false;
   bool qc_dip_fail = false;
+  // The calibration's word on this frame (core/calibration_qc.hpp).
+  bool temperature_known = false;  // the link gave the tool's temperature
+  double temperature_c = 0.0;      // the temperature calibrated at (the reference when unknown)
+  bool calibration_out_of_range = false;
+  bool calibration_expired = false;
   std::uint64_t station_surveys = 0;  // station surveys taken since start
   double still_s = 0.0;               // how long the tool has been still (0: moving, or surveys off)
 };

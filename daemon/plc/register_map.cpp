@@ -70,6 +70,8 @@ void build_register_image(const ImageInputs& in, const PlcMapConfig& config, Reg
   if (survey && s.qc_field_fail) st |= status_bit::qc_field_fail;
   if (survey && s.qc_dip_fail) st |= status_bit::qc_dip_fail;
   if (s.has_vector) st |= status_bit::vector_model;
+  if (have_frame && s.calibration_out_of_range) st |= status_bit::calibration_temperature;
+  if (have_frame && s.calibration_expired) st |= status_bit::calibration_expired;
   r[reg::status] = st;
   r[reg::heartbeat] = low16(s.frames);
   r[reg::data_age_ms] = unsigned_scaled(age_ms, 1.0);
@@ -116,6 +118,7 @@ void build_register_image(const ImageInputs& in, const PlcMapConfig& config, Reg
   r[reg::azimuth_vector_true] = angle_x100(azi_vec[1]);
   r[reg::azimuth_vector_grid] = angle_x100(azi_vec[2]);
   r[reg::station_surveys] = low16(s.station_surveys);
+  r[reg::tool_temperature] = signed_scaled(when(have_frame && s.temperature_known, s.temperature_c), 100.0);
 
   const PlcCounters& c = in.counters;
   r[reg::diag_clients] = low16(c.clients);

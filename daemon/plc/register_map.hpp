@@ -23,6 +23,7 @@ inline constexpr std::uint16_t fit_id = 4;  // low 16 bits; 0 = no fit
 inline constexpr std::uint16_t sweep_coverage_pct = 5;
 inline constexpr std::uint16_t sectors_filled = 6;
 inline constexpr std::uint16_t sectors = 7;
+inline constexpr std::uint16_t tool_temperature = 8;  // int16, degC x100 (sentinel: the link carries none)
 // Scaled integers.
 inline constexpr std::uint16_t inclination = 10;      // uint16, deg x100
 inline constexpr std::uint16_t azimuth_raw_mag = 11;  // uint16, deg x100, 0..35999
@@ -89,13 +90,15 @@ inline constexpr std::uint16_t fit_stale = 1u << 2;
 inline constexpr std::uint16_t link_up = 1u << 3;
 inline constexpr std::uint16_t azimuth_undefined = 1u << 4;
 inline constexpr std::uint16_t toolface_magnetic = 1u << 5;
-inline constexpr std::uint16_t frame_received = 1u << 6;   // at least one frame since start
-inline constexpr std::uint16_t frame_rejected = 1u << 7;   // the latest frame was rejected
-inline constexpr std::uint16_t qc_gravity_fail = 1u << 8;  // |g| off 1 g by more than the QC limit
-inline constexpr std::uint16_t qc_field_fail = 1u << 9;    // |B| off the reference field
-inline constexpr std::uint16_t qc_dip_fail = 1u << 10;     // dip off the reference dip
-inline constexpr std::uint16_t vector_model = 1u << 11;    // a vector model is in force (registers 26-28)
-inline constexpr std::uint16_t replay = 1u << 12;          // the data is a replayed recording, not live
+inline constexpr std::uint16_t frame_received = 1u << 6;            // at least one frame since start
+inline constexpr std::uint16_t frame_rejected = 1u << 7;            // the latest frame was rejected
+inline constexpr std::uint16_t qc_gravity_fail = 1u << 8;           // |g| off 1 g by more than the QC limit
+inline constexpr std::uint16_t qc_field_fail = 1u << 9;             // |B| off the reference field
+inline constexpr std::uint16_t qc_dip_fail = 1u << 10;              // dip off the reference dip
+inline constexpr std::uint16_t vector_model = 1u << 11;             // a vector model is in force (registers 26-28)
+inline constexpr std::uint16_t replay = 1u << 12;                   // the data is a replayed recording, not live
+inline constexpr std::uint16_t calibration_temperature = 1u << 13;  // the tool is outside the calibrated range
+inline constexpr std::uint16_t calibration_expired = 1u << 14;      // past the calibration's valid-until day
 }  // namespace status_bit
 
 inline constexpr std::uint16_t kSentinelU16 = 0xFFFF;      // unsigned value unavailable

@@ -94,6 +94,7 @@ CanCodec::CanCodec(const CanLinkConfig& c) noexcept
       emcy_id_(c.emcy()),
       node_(static_cast<std::uint8_t>(c.node_id)),
       fd_(c.fd),
+      temperature_(c.temperature),
       g_scale_(c.g_scale),
       h_scale_(c.h_scale) {}
 
@@ -118,12 +119,13 @@ DecodedMessage CanCodec::decode_from_tool(const CanFrame& f) const noexcept {
     case MessageKind::gravity_half:
     case MessageKind::field_half:
       if (f.fd) return with(DecodeStatus::wrong_format, kind);
-      if (f.len != kTpduLength) return with(DecodeStatus::wrong_length, kind);
+      if (f.len != (temperature_ ? kTpduTemperatureLength : kTpduLength)) return with(DecodeStatus::wrong_length, kind);
       if (kind == MessageKind::gravity_half)
         m.g = triple(f, 0, g_scale_);
       else
         m.h = triple(f, 0, h_scale_);
       m.counter = f.data[6];
+      if (temperature_) m.temperature_byte = f.data[7];
       return m;
     case MessageKind::full_sample:
       if (!f.fd) return with(DecodeStatus::wrong_format, kind);
@@ -131,6 +133,7 @@ DecodedMessage CanCodec::decode_from_tool(const CanFrame& f) const noexcept {
       m.g = triple(f, 0, g_scale_);
       m.h = triple(f, 6, h_scale_);
       m.counter = f.data[12];
+      if (temperature_) m.temperature = get_i16(f, 13);
       return m;
     case MessageKind::heartbeat:
       if (f.len != 1) return with(DecodeStatus::wrong_length, kind);
@@ -194,22 +197,26 @@ CanFrame CanCodec::emcy(std::uint16_t code, std::uint8_t error_register) const n
   return f;
 }
 
-CanFrame CanCodec::tpdo1(const std::array<std::int16_t, 3>& g, std::uint8_t counter) const noexcept {
-  CanFrame f = frame(tpdo1_id_, kTpduLength);
+CanFrame CanCodec::tpdo1(const std::array<std::int16_t, 3>& g, std::uint8_t counter,
+                         std::int16_t temperature) const noexcept {
+  CanFrame f = frame(tpdo1_id_, temperature_ ? kTpduTemperatureLength : kTpduLength);
   for (std::size_t i = 0; i < 3; ++i) put_i16(f, 2 * i, g[i]);
   f.data[6] = counter;
+  if (temperature_) f.data[7] = static_cast<std::uint8_t>(static_cast<std::uint16_t>(temperature) & 0xFFu);
   return f;
 }
 
-CanFrame CanCodec::tpdo2(const std::array<std::int16_t, 3>& h, std::uint8_t counter) const noexcept {
-  CanFrame f = frame(tpdo2_id_, kTpduLength);
+CanFrame CanCodec::tpdo2(const std::array<std::int16_t, 3>& h, std::uint8_t counter,
+                         std::int16_t temperature) const noexcept {
+  CanFrame f = frame(tpdo2_id_, temperature_ ? kTpduTemperatureLength : kTpduLength);
   for (std::size_t i = 0; i < 3; ++i) put_i16(f, 2 * i, h[i]);
   f.data[6] = counter;
+  if (temperature_) f.data[7] = static_cast<std::uint8_t>(static_cast<std::uint16_t>(temperature) >> 8);
   return f;
 }
 
 CanFrame CanCodec::fd_sample(const std::array<std::int16_t, 3>& g, const std::array<std::int16_t, 3>& h,
-                             std::uint8_t counter) const noexcept {
+                             std::uint8_t counter, std::int16_t temperature) const noexcept {
   CanFrame f = frame(tpdo1_id_, kFdSampleLength);
   f.fd = true;
   for (std::size_t i = 0; i < 3; ++i) {
@@ -217,6 +224,7 @@ CanFrame CanCodec::fd_sample(const std::array<std::int16_t, 3>& g, const std::ar
     put_i16(f, 6 + 2 * i, h[i]);
   }
   f.data[12] = counter;
+  if (temperature_) put_i16(f, 13, temperature);
   return f;
 }
 

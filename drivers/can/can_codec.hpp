@@ -1,6 +1,7 @@
 // Encoding and decoding of the tool link's CAN messages (docs/wire-can.md):
 // SYNC, NMT, heartbeat, EMCY, TPDO1 (Gx Gy Gz + counter), TPDO2 (Hx Hy Hz +
-// counter) and, with CAN FD, one frame with all six. Pure code: no sockets,
+// counter), each with one byte of the temperature when it is on, and, with
+// CAN FD, one frame with all six. Pure code: no sockets,
 // no clocks, no allocation; decode() never throws and reports a status.
 #pragma once
 
@@ -9,6 +10,7 @@
 
 #include "drivers/can/can_config.hpp"
 #include "drivers/can/can_frame.hpp"
+#include "drivers/tool_link.hpp"
 
 namespace mwd::drivers::can {
 
@@ -30,8 +32,9 @@ enum class NmtCommand : std::uint8_t {
   reset_communication = 0x82,
 };
 
-constexpr std::uint8_t kTpduLength = 7;       // three int16 LE + 8-bit counter
-constexpr std::uint8_t kFdSampleLength = 16;  // six int16 LE + counter + 3 reserved (FD length 16)
+constexpr std::uint8_t kTpduLength = 7;             // three int16 LE + 8-bit counter
+constexpr std::uint8_t kTpduTemperatureLength = 8;  // + one byte of the temperature (can.temperature)
+constexpr std::uint8_t kFdSampleLength = 16;        // six int16 LE + counter + 3 reserved (FD length 16)
 
 enum class MessageKind : std::uint8_t { gravity_half, field_half, full_sample, heartbeat, emcy, sync, nmt, unknown };
 const char* to_string(MessageKind k) noexcept;
@@ -53,6 +56,10 @@ struct DecodedMessage {
   std::array<std::int16_t, 3> g{};  // gravity_half / full_sample (scaled)
   std::array<std::int16_t, 3> h{};  // field_half / full_sample (scaled)
   std::uint8_t counter = 0;
+  // can.temperature: the TPDO's 8th byte (gravity half: the temperature's
+  // low byte, field half: its high byte), or the FD frame's whole value.
+  std::uint8_t temperature_byte = 0;
+  std::int16_t temperature = kNoTemperature;   // full_sample
   NmtState nmt_state = NmtState::boot_up;      // heartbeat
   std::uint16_t emcy_code = 0;                 // emcy
   std::uint8_t emcy_register = 0;              // emcy
@@ -73,10 +80,14 @@ class CanCodec {
   CanFrame nmt(NmtCommand command, std::uint8_t node) const noexcept;
   CanFrame heartbeat(NmtState state) const noexcept;
   CanFrame emcy(std::uint16_t code, std::uint8_t error_register) const noexcept;
-  CanFrame tpdo1(const std::array<std::int16_t, 3>& g, std::uint8_t counter) const noexcept;
-  CanFrame tpdo2(const std::array<std::int16_t, 3>& h, std::uint8_t counter) const noexcept;
-  CanFrame fd_sample(const std::array<std::int16_t, 3>& g, const std::array<std::int16_t, 3>& h,
-                     std::uint8_t counter) const noexcept;
+  // temperature (0.01 degC) is sent only when can.temperature is on.
+  CanFrame tpdo1(const std::array<std::int16_t, 3>& g, std::uint8_t counter,
+                 std::int16_t temperature = kNoTemperature) const noexcept;
+  CanFrame tpdo2(const std::array<std::int16_t, 3>& h, std::uint8_t counter,
+                 std::int16_t temperature = kNoTemperature) const noexcept;
+  CanFrame fd_sample(const std::array<std::int16_t, 3>& g, const std::array<std::int16_t, 3>& h, std::uint8_t counter,
+                     std::int16_t temperature = kNoTemperature) const noexcept;
+  bool temperature() const noexcept { return temperature_; }
 
   std::uint8_t node() const noexcept { return node_; }
 
@@ -84,6 +95,7 @@ class CanCodec {
   std::uint32_t sync_id_, nmt_id_, tpdo1_id_, tpdo2_id_, heartbeat_id_, emcy_id_;
   std::uint8_t node_;
   bool fd_;
+  bool temperature_;
   double g_scale_, h_scale_;
 };
 

@@ -25,7 +25,11 @@ struct CanLinkConfig {
   int heartbeat_timeout_ms = 3000;            // can.heartbeat_timeout_ms: silence that marks the tool offline
   bool send_nmt_start = true;                 // can.send_nmt_start: start a pre-operational tool
   bool fd = false;                            // can.fd: one CAN FD frame carries all six values
-  bool bus_error_frames = false;              // can.bus_error_frames: also report the (flooding) bus-error class
+  // can.temperature: the tool's temperature, int16 in 0.01 degC, rides in the
+  // 8th byte of each TPDO (TPDO1 the low byte, TPDO2 the high byte; 8-byte
+  // TPDOs), or in bytes 13-14 of the FD frame. Off: 7-byte TPDOs, as before.
+  bool temperature = false;
+  bool bus_error_frames = false;  // can.bus_error_frames: also report the (flooding) bus-error class
   // can.g_scale / can.h_scale: multiplier from the tool's counts to the
   // counts the daemon's calibration expects (1 = as sent). Saturates at int16.
   double g_scale = 1.0;

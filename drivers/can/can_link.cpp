@@ -41,7 +41,7 @@ std::string hex3(std::uint32_t id) {
 SocketCanLink::SocketCanLink(CanLinkConfig config)
     : config_((config.validate(), std::move(config))),
       codec_(config_),
-      pairer_(static_cast<std::int64_t>(config_.pair_timeout_ms) * kMs),
+      pairer_(static_cast<std::int64_t>(config_.pair_timeout_ms) * kMs, config_.temperature),
       period_ns_(static_cast<std::int64_t>(1e9 / config_.poll_rate_hz)),
       heartbeat_timeout_ns_(static_cast<std::int64_t>(config_.heartbeat_timeout_ms) * kMs) {
   socket_options_.receive_ids = {config_.tpdo1(), config_.heartbeat(), config_.emcy()};
@@ -185,7 +185,8 @@ void SocketCanLink::handle(const ReceivedFrame& rx, std::span<RawFrame> out, std
     case MessageKind::field_half: {
       RawFrame f;
       const bool g = m.kind == MessageKind::gravity_half;
-      const OfferResult r = pairer_.offer(g ? Half::gravity : Half::field, g ? m.g : m.h, m.counter, at, f);
+      const OfferResult r =
+          pairer_.offer(g ? Half::gravity : Half::field, g ? m.g : m.h, m.counter, m.temperature_byte, at, f);
       counters_.unpaired_dropped += r.dropped;
       if (!r.complete) return;
       f.seq = ++counters_.frames;
@@ -201,6 +202,7 @@ void SocketCanLink::handle(const ReceivedFrame& rx, std::span<RawFrame> out, std
       f.g = m.g;
       f.h = m.h;
       f.counter = m.counter;
+      f.temperature = m.temperature;
       f.seq = ++counters_.frames;
       out[n++] = f;
       last_frame_ns_ = now;

@@ -5,7 +5,7 @@
 namespace mwd::drivers::can {
 
 OfferResult SamplePairer::offer(Half half, const std::array<std::int16_t, 3>& values, std::uint8_t counter,
-                                ReceiveTime at, RawFrame& out) noexcept {
+                                std::uint8_t temperature_byte, ReceiveTime at, RawFrame& out) noexcept {
   OfferResult r;
   Slot& s = slots_[counter];
   if (s.has_g || s.has_h) {
@@ -20,6 +20,11 @@ OfferResult SamplePairer::offer(Half half, const std::array<std::int16_t, 3>& va
       out.g = half == Half::gravity ? values : s.g;
       out.h = half == Half::field ? values : s.h;
       out.counter = counter;
+      if (temperature_) {
+        const std::uint8_t low = half == Half::gravity ? temperature_byte : s.temperature_byte;
+        const std::uint8_t high = half == Half::field ? temperature_byte : s.temperature_byte;
+        out.temperature = static_cast<std::int16_t>(static_cast<std::uint16_t>(low | high << 8));
+      }
       s = Slot{};
       --pending_;
       r.complete = true;
@@ -36,6 +41,7 @@ OfferResult SamplePairer::offer(Half half, const std::array<std::int16_t, 3>& va
     s.h = values;
     s.has_h = true;
   }
+  s.temperature_byte = temperature_byte;
   s.first = at;
   ++pending_;
   return r;

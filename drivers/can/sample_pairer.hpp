@@ -2,6 +2,8 @@
 // tool's 8-bit sample counter. A half whose partner does not arrive within
 // the timeout is dropped and counted; so is a half displaced by a newer one
 // with the same counter (a lost partner 256 samples ago, or a duplicate).
+// With the temperature channel, each half brings one byte of the tool's
+// temperature (gravity the low byte, field the high) and the pair joins them.
 // Fixed storage, no allocation: one slot per counter value.
 #pragma once
 
@@ -26,12 +28,18 @@ struct OfferResult {
 
 class SamplePairer {
  public:
-  explicit SamplePairer(std::int64_t timeout_ns) noexcept : timeout_ns_(timeout_ns) {}
+  explicit SamplePairer(std::int64_t timeout_ns, bool temperature = false) noexcept
+      : timeout_ns_(timeout_ns), temperature_(temperature) {}
 
-  // Offers one half. The completed frame takes the receive time of the
-  // earlier half: that is the closer one to when the tool sampled.
+  // Offers one half and its temperature byte (ignored without the channel).
+  // The completed frame takes the receive time of the earlier half: that is
+  // the closer one to when the tool sampled.
+  OfferResult offer(Half half, const std::array<std::int16_t, 3>& values, std::uint8_t counter,
+                    std::uint8_t temperature_byte, ReceiveTime at, RawFrame& out) noexcept;
   OfferResult offer(Half half, const std::array<std::int16_t, 3>& values, std::uint8_t counter, ReceiveTime at,
-                    RawFrame& out) noexcept;
+                    RawFrame& out) noexcept {
+    return offer(half, values, counter, 0, at, out);
+  }
 
   // Drops halves older than the timeout at now_mono_ns; returns how many.
   std::uint32_t expire(std::int64_t now_mono_ns) noexcept;
@@ -46,9 +54,11 @@ class SamplePairer {
   struct Slot {
     bool has_g = false, has_h = false;
     std::array<std::int16_t, 3> g{}, h{};
+    std::uint8_t temperature_byte = 0;  // the held half's
     ReceiveTime first;
   };
   std::int64_t timeout_ns_;
+  bool temperature_;
   std::array<Slot, 256> slots_{};
   std::uint32_t pending_ = 0;  // slots holding one half
 };

@@ -40,7 +40,7 @@ void RtuLinkConfig::validate() const {
   if (function != ReadFunction::input_registers && function != ReadFunction::holding_registers)
     fail("rtu.function", "must be 4 (input registers) or 3 (holding registers)");
   if (register_count < kAxisRegisters || register_count > kMapRegisters)
-    fail("rtu.register_count", "must be 6 to 8 (axes; + counter; + status)");
+    fail("rtu.register_count", "must be 6 to 9 (axes; + counter; + status; + temperature)");
   if (register_address < 0 || register_address + register_count > 65536)
     fail("rtu.register_address", "must be 0 to " + std::to_string(65536 - register_count));
   if (response_timeout_ms < 1 || response_timeout_ms > 10000) fail("rtu.response_timeout_ms", "must be 1 to 10000");

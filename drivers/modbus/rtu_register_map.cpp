@@ -6,7 +6,7 @@ const char* to_string(DecodeStatus s) noexcept {
   switch (s) {
     case DecodeStatus::ok: return "ok";
     case DecodeStatus::too_few_registers: return "too few registers (the axes need 6)";
-    case DecodeStatus::too_many_registers: return "too many registers (the map has 8)";
+    case DecodeStatus::too_many_registers: return "too many registers (the map has 9)";
   }
   return "unknown";
 }
@@ -27,6 +27,7 @@ DecodeStatus decode_registers(std::span<const std::uint16_t> regs, RawFrame& out
   // RawFrame keeps the counter's low byte, enough to see gaps and repeats.
   out.counter = regs.size() > kCounterRegister ? static_cast<std::uint8_t>(regs[kCounterRegister] & 0xFFu) : 0;
   out.status = regs.size() > kStatusRegister ? regs[kStatusRegister] : 0;
+  out.temperature = regs.size() > kTemperatureRegister ? as_signed(regs[kTemperatureRegister]) : kNoTemperature;
   return DecodeStatus::ok;
 }
 
@@ -38,6 +39,7 @@ std::array<std::uint16_t, kMapRegisters> encode_registers(const ToolRegisters& r
   }
   regs[kCounterRegister] = r.counter;
   regs[kStatusRegister] = r.status;
+  regs[kTemperatureRegister] = as_unsigned(r.temperature);
   return regs;
 }
 

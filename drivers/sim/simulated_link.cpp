@@ -60,6 +60,7 @@ std::size_t SimulatedLink::poll(std::span<RawFrame> out, int max_wait_ms) noexce
     f.h = s.h;
     f.counter = static_cast<std::uint8_t>(next_ & 0xFF);
     f.status = 0;
+    f.temperature = config_.temperature ? temperature_to_wire(s.temperature_c) : kNoTemperature;
     ++next_;
   }
   counters_.frames += n;

@@ -15,7 +15,8 @@ namespace mwd::drivers {
 struct SimulatedLinkConfig {
   sim::ToolModelConfig model = sim::scenario("demo");
   double rate_hz = 100.0;
-  void validate() const;  // throws std::invalid_argument
+  bool temperature = false;  // the frames carry the model's temperature (the links' optional channel)
+  void validate() const;     // throws std::invalid_argument
 };
 
 class SimulatedLink final : public ToolLink {

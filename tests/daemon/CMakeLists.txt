@@ -9,6 +9,8 @@ add_executable(daemon_unit_tests
   wits_record_test.cpp
   station_survey_output_test.cpp
   survey_store_test.cpp
+  calibration_in_force_test.cpp
+  raw_average_test.cpp
 )
 target_link_libraries(daemon_unit_tests PRIVATE mwdd_lib mwdctl_lib mwd_test_support GTest::gtest_main)
 gtest_discover_tests(daemon_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -52,8 +52,15 @@ declination_deg = 7.5
   EXPECT_TRUE(load_config_string("[link]\nkind = \"rtu\"\n[rtu]\ndevice = \"/dev/ttyS0\"\n", "d.toml").rtu.pipeline)
       << "pipelined polling is the default";
   EXPECT_EQ(c.pipeline.processor.reference_mode, ReferenceMode::sweep_mean);
-  EXPECT_DOUBLE_EQ(c.pipeline.calibration.magnetometer.scale.x(), 2.5);
-  EXPECT_EQ(c.pipeline.calibration.axes.to_string(), "[+y, -x, +z]");
+  // The inline keys are the order-0 calibration K = P * diag(scale): tool x
+  // is +sensor y, tool y is -sensor x.
+  const Eigen::Matrix3d& k = c.pipeline.calibration.magnetometer.matrix[0];
+  EXPECT_EQ(c.pipeline.calibration.magnetometer.order, 0);
+  EXPECT_DOUBLE_EQ(k(0, 1), 2.5);
+  EXPECT_DOUBLE_EQ(k(1, 0), -2.5);
+  EXPECT_DOUBLE_EQ(k(2, 2), 2.5);
+  EXPECT_EQ(k(0, 0), 0.0);
+  EXPECT_EQ(c.pipeline.calibration.source, ToolCalibration::Source::configuration);
   EXPECT_DOUBLE_EQ(c.pipeline.processor.north.declination_deg, 7.5);
 }
 

@@ -64,6 +64,19 @@ TEST(DisplayCommand, ParsesTheProtocol12Commands) {
   }
 }
 
+TEST(DisplayCommand, ParsesTheAverageCommand) {
+  const auto a = parse_display_command(R"({"cmd":"average","seconds":5})");
+  ASSERT_TRUE(a.ok) << a.error;
+  EXPECT_EQ(a.command.kind, DisplayCommand::Kind::average);
+  EXPECT_DOUBLE_EQ(a.command.seconds, 5.0);
+  for (const char* bad : {R"({"cmd":"average"})", R"({"cmd":"average","seconds":"5"})",
+                          R"({"cmd":"average","seconds":0.05})", R"({"cmd":"average","seconds":601})"}) {
+    const auto p = parse_display_command(bad);
+    EXPECT_FALSE(p.ok) << bad;
+    EXPECT_NE(p.error.find("average:"), std::string::npos) << p.error;
+  }
+}
+
 TEST(DisplayCommand, IgnoresUnknownKeys) {
   auto w = parse_display_command(R"({"cmd":"watch","rate_hz":2,"future":{"x":1}})");
   ASSERT_TRUE(w.ok);

@@ -103,17 +103,18 @@ TEST(FitState, RefusesOtherFormatsAndVersions) {
     return body + line;
   };
   const std::string body = doc.substr(0, doc.rfind("#crc32="));
-  std::string v3 = body;
-  v3.replace(v3.find("\"version\": 2"), 12, "\"version\": 3");
-  const auto r = parse_fit_state(recrc(v3));
+  std::string v4 = body;
+  v4.replace(v4.find("\"version\": 3"), 12, "\"version\": 4");
+  const auto r = parse_fit_state(recrc(v4));
   EXPECT_FALSE(r.state);
   EXPECT_NE(r.error.find("version"), std::string::npos) << r.error;
 
   // A version 1 file (before the vector model) is still read.
   std::string v1 = body;
-  v1.replace(v1.find("\"version\": 2"), 12, "\"version\": 1");
+  v1.replace(v1.find("\"version\": 3"), 12, "\"version\": 1");
   const auto old = parse_fit_state(recrc(v1));
   ASSERT_TRUE(old.state) << old.error;
+  EXPECT_EQ(old.state->calibration_id, "") << "version 1 and 2 files name no calibration";
   EXPECT_EQ(old.state->fit.vector_id, 0u);
   EXPECT_FALSE(old.state->vector);
   EXPECT_FALSE(parse_fit_state(recrc("{\"format\":\"other\"}\n")).state);

@@ -39,8 +39,9 @@ TEST(ResolvedConfig, LoadsBackToTheSameConfiguration) {
   EXPECT_TRUE(config_differences(a.resolved_toml, b.resolved_toml).empty());
   EXPECT_EQ(b.link, LinkKind::rtu);
   EXPECT_EQ(b.rtu.serial.baud, 19200);
-  EXPECT_EQ(b.pipeline.calibration.accelerometer.offset.x(), 1.5);
-  EXPECT_EQ(b.pipeline.calibration.magnetometer.scale.y(), 2.4);
+  EXPECT_EQ(b.pipeline.calibration.accelerometer.bias[0].x(), 1.5);
+  EXPECT_EQ(b.pipeline.calibration.magnetometer.matrix[0](0, 1), 2.4);  // tool x = +sensor y
+  EXPECT_EQ(b.pipeline.calibration.id, a.pipeline.calibration.id);
   EXPECT_EQ(b.pipeline.processor.qc.dip_tolerance_deg, 0.1);
   // Values the file left out are written out too, at their defaults.
   EXPECT_NE(a.resolved_toml.find("sectors = 12"), std::string::npos) << a.resolved_toml;

@@ -78,3 +78,11 @@ set_tests_properties(integration.daemon_replay_link PROPERTIES LABELS integratio
 add_test(NAME integration.daemon_protocol12
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/daemon_protocol12_test.py --mwdd $<TARGET_FILE:mwdd>)
 set_tests_properties(integration.daemon_protocol12 PROPERTIES LABELS integration TIMEOUT 120)
+
+# A tool calibrated through mwdd's own tools: mwd-sim's stand mode with the
+# sensors' own errors and temperature, mwdctl stand-capture through mwdd,
+# calibrate-tool, mwdd with the calibration file; live surveys equal apply's.
+add_test(NAME integration.stand_calibration
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stand_calibration_test.py
+                 --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl> --mwd-sim $<TARGET_FILE:mwd-sim>)
+set_tests_properties(integration.stand_calibration PROPERTIES LABELS integration TIMEOUT 300)

@@ -75,7 +75,8 @@ def main():
     d = Daemon(args.mwdd, workdir("mwdd-proto12-"), CONFIG).start()
     watcher = Client(d.socket)
     version = watcher.first("VERSION", 5.0)
-    t.check("VERSION says protocol 1.2", version and version.get("proto_major") == 1 and version.get("proto_minor") == 2,
+    t.check("VERSION says protocol 1.2 or a later 1.x", version and version.get("proto_major") == 1 and
+            version.get("proto_minor", 0) >= 2,
             json.dumps(version))
     early = Client(d.socket)
     early.send('{"cmd":"watch","rate_hz":1}\n{"cmd":"state"}\n')

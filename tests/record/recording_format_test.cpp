@@ -159,6 +159,7 @@ std::vector<Record> many_records(std::size_t n, std::uint64_t seed) {
           {static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng())},
           {static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng()), static_cast<std::int16_t>(rng())},
           static_cast<std::uint8_t>(rng()), static_cast<std::uint16_t>(rng()));
+      f.temperature = static_cast<std::int16_t>(f.seq);  // anything int16 holds, 0x8000 included
     } else {
       ++f.seq;
       f.mono_ns += 10'000'000 + static_cast<std::int64_t>(rng() % 1000);
@@ -167,6 +168,7 @@ std::vector<Record> many_records(std::size_t n, std::uint64_t seed) {
       for (auto& v : f.h) v = axis(v);
       ++f.counter;  // wraps 255 -> 0
       f.status = static_cast<std::uint16_t>(rng() % 4);
+      f.temperature = f.seq % 97 == 0 ? drivers::kNoTemperature : static_cast<std::int16_t>(2500 + f.seq % 12000);
     }
     out.push_back(Record::of_frame(f));
   }
@@ -188,6 +190,7 @@ void expect_same_record(const Record& want, const Record& got, std::size_t index
       EXPECT_EQ(want.frame.h, got.frame.h);
       EXPECT_EQ(int{want.frame.counter}, int{got.frame.counter});
       EXPECT_EQ(want.frame.status, got.frame.status);
+      EXPECT_EQ(want.frame.temperature, got.frame.temperature);
       break;
     case RecordKind::calibrate:
       EXPECT_EQ(bits(want.value), bits(got.value)) << want.value << " vs " << got.value;
@@ -733,7 +736,7 @@ TEST(RecordLayout, FileHeaderIsAsDocumented) {
   const std::string json = "{\"format\":\"mwdd-recording\"}";
   const std::string h = encode_file_header(json);
   std::string want("MWDREC\r\n", 8);
-  want += std::string("\x01\x00\x00\x00", 4);  // version 1, reserved 0
+  want += std::string("\x02\x00\x00\x00", 4);  // version 2, reserved 0
   put_u32(want, static_cast<std::uint32_t>(json.size()));
   put_u32(want, crc32(want.substr(8, 8) + json));
   want += json;
@@ -742,11 +745,12 @@ TEST(RecordLayout, FileHeaderIsAsDocumented) {
 }
 
 // Two frames and a calibration between them, stored: columns of zigzag
-// varint deltas (seq, mono, utc - mono, gx gy gz, hx hy hz, counter, status),
-// then each event with the number of frames before it.
+// varint deltas (seq, mono, utc - mono, gx gy gz, hx hy hz, counter, status,
+// temperature), then each event with the number of frames before it.
 TEST(RecordLayout, StoredBlockIsAsDocumented) {
-  const std::vector<Record> records{frame_record(10, 100, 1100, {1, -1, 300}, {0, 0, -300}, 255, 7),
-                                    calibrate(45.0, 11), frame_record(11, 90, 1095, {2, -1, 300}, {0, 0, -300}, 0, 7)};
+  std::vector<Record> records{frame_record(10, 100, 1100, {1, -1, 300}, {0, 0, -300}, 255, 7), calibrate(45.0, 11),
+                              frame_record(11, 90, 1095, {2, -1, 300}, {0, 0, -300}, 0, 7)};
+  records[2].frame.temperature = 8725;  // 87.25 degC; the first frame has none
   std::string payload;
   put_varint(payload, 2);                                      // frames
   put_varint(payload, 1);                                      // events
@@ -761,10 +765,14 @@ TEST(RecordLayout, StoredBlockIsAsDocumented) {
   for (std::int64_t d : {-300, 0}) put_svarint(payload, d);    // hz
   for (std::int64_t d : {255, -255}) put_svarint(payload, d);  // counter
   for (std::int64_t d : {7, 0}) put_svarint(payload, d);       // status
-  put_varint(payload, 1);                                      // one frame before the calibration
-  payload.push_back(static_cast<char>(RecordKind::calibrate));
-  put_f64(payload, 45.0);
-  put_varint(payload, 11);
+  const std::string before_temperature = payload;
+  for (std::int64_t d : {-32768, 8725 + 32768}) put_svarint(payload, d);  // temperature (since version 2)
+  std::string events;
+  put_varint(events, 1);  // one frame before the calibration
+  events.push_back(static_cast<char>(RecordKind::calibrate));
+  put_f64(events, 45.0);
+  put_varint(events, 11);
+  payload += events;
   EXPECT_EQ(encode(records, 0), forge_block(payload, 3));
   // And a block made by hand reads as those records.
   const std::string block = forge_block(payload, 3);
@@ -774,13 +782,23 @@ TEST(RecordLayout, StoredBlockIsAsDocumented) {
   std::vector<Record> got;
   ASSERT_TRUE(decode_block(block, h, got, error)) << error;
   expect_same_records(records, got);
+  EXPECT_EQ(got[2].frame.temperature, 8725);
+  // A version-1 block has no temperature column: its frames have none.
+  const std::string v1 = forge_block(before_temperature + events, 3);
+  ASSERT_EQ(parse_block_header(v1, h, error), BlockStatus::ok) << error;
+  got.clear();
+  ASSERT_TRUE(decode_block(v1, h, got, error, 1)) << error;
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[2].frame.temperature, drivers::kNoTemperature);
+  EXPECT_EQ(got[2].frame.status, 7);
+  EXPECT_EQ(got[1].kind, RecordKind::calibrate);
 }
 
 // Blocks whose checksum is right but whose payload is not a valid list of
 // records (a writer bug, or damage the CRC cannot see): damage at the
 // block's offset, no records from it, the next block read.
 TEST(RecordDamage, ChecksummedButInvalidPayloadsAreDamage) {
-  const std::string zero_frame(11, '\0');  // one frame: every column delta 0
+  const std::string zero_frame(12, '\0');  // one frame: every column delta 0
   auto head = [](std::uint64_t frames, std::uint64_t events) {
     std::string p;
     put_varint(p, frames);
@@ -872,12 +890,12 @@ TEST(RecordDamage, ChecksummedButInvalidPayloadsAreDamage) {
 
 TEST(RecordOpen, UnknownVersionIsRefusedAtOffset8) {
   SampleFile s = three_block_file(3);
-  s.bytes[8] = 2;
+  s.bytes[8] = 3;
   s.bytes[9] = 0;
   RecordingReader reader;
   std::string error;
-  EXPECT_FALSE(reader.open_bytes(s.bytes, "v2.mwdrec", error));
-  EXPECT_TRUE(contains(error, at_offset("v2.mwdrec", 8))) << error;
+  EXPECT_FALSE(reader.open_bytes(s.bytes, "v3.mwdrec", error));
+  EXPECT_TRUE(contains(error, at_offset("v3.mwdrec", 8))) << error;
   EXPECT_TRUE(contains(error, "version")) << error;
 }
 

@@ -54,11 +54,11 @@ n=$(wc -l <"$tmp/bad.out")
 check "the blocks before and after the corrupt one are replayed ($n of $total lines)" $?
 
 # A newer format version.
-cp "$rec" "$tmp/v2.mwdrec"
-printf '\x02' | dd of="$tmp/v2.mwdrec" bs=1 seek=8 conv=notrunc status=none
-"$mwdctl" replay "$tmp/v2.mwdrec" >/dev/null 2>"$tmp/v2.err"
+cp "$rec" "$tmp/v3.mwdrec"
+printf '\x03' | dd of="$tmp/v3.mwdrec" bs=1 seek=8 conv=notrunc status=none
+"$mwdctl" replay "$tmp/v3.mwdrec" >/dev/null 2>"$tmp/v3.err"
 [ $? -eq 1 ]; check "an unknown version exits 1" $?
-grep -q "$tmp/v2.mwdrec: offset 8: recording format version 2 is not supported" "$tmp/v2.err"; check "and says which version" $?
+grep -q "$tmp/v3.mwdrec: offset 8: recording format version 3 is not supported" "$tmp/v3.err"; check "and says which version" $?
 
 # Not a recording at all.
 echo "hello" >"$tmp/not.mwdrec"

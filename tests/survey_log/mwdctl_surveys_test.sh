@@ -16,7 +16,7 @@ for raw in open(sys.argv[1], "rb").read().split(b"\n")[:-1]:
     d = json.loads(raw)
     body = raw[:raw.rindex(b'"crc32":')]
     assert d["crc32"] == "%08x" % zlib.crc32(body), (d["crc32"], zlib.crc32(body))
-    assert list(d)[-1] == "crc32" and d["format"] == "mwdd-survey" and d["version"] == 1
+    assert list(d)[-1] == "crc32" and d["format"] == "mwdd-survey" and d["version"] == 2
 PY
 
 # Table.

@@ -1,7 +1,9 @@
 #include "tests/survey_log/sample_surveys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string_view>
 
 namespace mwd::survey_log::testing {
 
@@ -44,6 +46,11 @@ StationSurvey sample_survey(std::uint64_t id) {
     default: s.model = CorrectionModel::vector_polynomial; break;
   }
   s.fit_id = s.model == CorrectionModel::polynomial || s.model == CorrectionModel::vector_polynomial ? id / 2 + 1 : 0;
+  const std::string_view cal = id % 2 ? "MWD-4471-20261217-5E039987" : "config-62d51120";
+  std::copy(cal.begin(), cal.end(), s.calibration_id.begin());
+  s.temperature_c = id % 2 ? 60.0 + 1.25 * k : std::numeric_limits<double>::quiet_NaN();
+  s.calibration_out_of_range = id % 6 == 5;
+  s.calibration_expired = id % 8 == 7;
   return s;
 }
 

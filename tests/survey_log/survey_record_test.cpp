@@ -52,6 +52,11 @@ StationSurvey every_field_set() {
   s.qc.dip = {false, true, 1.5, 2.5, 0.45};
   s.model = CorrectionModel::vector_polynomial;
   s.fit_id = 42;
+  const std::string_view cal = "MWD-4471-20261217-5E039987";
+  std::copy(cal.begin(), cal.end(), s.calibration_id.begin());
+  s.temperature_c = 143.27;
+  s.calibration_out_of_range = false;
+  s.calibration_expired = true;
   return s;
 }
 
@@ -95,6 +100,10 @@ void expect_same(const StationSurvey& a, const StationSurvey& b) {
   EXPECT_EQ(a.qc.pass(), b.qc.pass());
   EXPECT_EQ(a.model, b.model);
   EXPECT_EQ(a.fit_id, b.fit_id);
+  EXPECT_EQ(a.calibration(), b.calibration());
+  EXPECT_TRUE(near_or_nan(a.temperature_c, b.temperature_c, 0.5e-2)) << a.temperature_c << " vs " << b.temperature_c;
+  EXPECT_EQ(a.calibration_out_of_range, b.calibration_out_of_range);
+  EXPECT_EQ(a.calibration_expired, b.calibration_expired);
 }
 
 TEST(SurveyCrc32, IsTheStandardIeeeCrc) {
@@ -176,10 +185,11 @@ TEST(SurveyRecord, IsJsonWithTheDocumentedNamesAndTheCrcLast) {
                                          "qc",
                                          "model",
                                          "fit_id",
+                                         "calibration",
                                          "crc32"};
   EXPECT_EQ(keys, want);
   EXPECT_EQ(j["format"], "mwdd-survey");
-  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["version"], 2);
   EXPECT_EQ(j["utc"], "2026-07-02T05:46:40.123Z");
   EXPECT_EQ(j["trigger"], "command");
   EXPECT_EQ(j["toolface_kind"], "magnetic");
@@ -197,6 +207,35 @@ TEST(SurveyRecord, IsJsonWithTheDocumentedNamesAndTheCrcLast) {
   std::snprintf(hex, sizeof hex, "%08x", crc32(body));
   EXPECT_EQ(j["crc32"], hex);
   EXPECT_EQ(body.back(), ',');
+}
+
+// A record of version 1 (before calibration ids) reads with no calibration and
+// writes back byte for byte: mwdd serves a record exactly as the log holds it.
+TEST(SurveyRecord, AVersion1RecordReadsAndWritesBackUnchanged) {
+  StationSurvey s = every_field_set();
+  s.calibration_id.fill('\0');
+  s.temperature_c = kNaN;
+  s.calibration_expired = false;
+  const std::string v1 = survey_to_json_line(s);
+  EXPECT_NE(v1.find("\"version\":1,"), std::string::npos) << v1;
+  EXPECT_EQ(v1.find("\"calibration\""), std::string::npos) << v1;
+  const SurveyLineParse p = parse_survey_line(v1);
+  ASSERT_TRUE(p.survey) << p.error;
+  EXPECT_EQ(p.survey->calibration(), "");
+  EXPECT_TRUE(std::isnan(p.survey->temperature_c));
+  EXPECT_EQ(survey_to_json_line(*p.survey), v1);
+  // A version-2 record must name its calibration.
+  const std::string v2 = survey_to_json_line(every_field_set());
+  const std::string body = v2.substr(0, v2.rfind("\"crc32\""));
+  std::string emptied = body;
+  emptied.replace(emptied.find("MWD-4471-20261217-5E039987"), 26, "");
+  const SurveyLineParse e = parse_survey_line(with_crc(emptied));
+  EXPECT_FALSE(e.survey);
+  EXPECT_NE(e.error.find("calibration: \"id\" is empty"), std::string::npos) << e.error;
+  EXPECT_NE(v2.find("\"calibration\":{\"id\":\"MWD-4471-20261217-5E039987\",\"temperature_c\":143.27,"
+                    "\"out_of_range\":false,\"expired\":true}"),
+            std::string::npos)
+      << v2;
 }
 
 TEST(SurveyRecord, ParsesWithOrWithoutTheNewline) {
@@ -236,7 +275,8 @@ TEST(SurveyRecord, RejectsValidlySignedLinesThatAreNotSurveys) {
   const struct {
     std::string from, to, reason;
   } cases[] = {
-      {"\"version\":1", "\"version\":2", "version 2"},
+      {"\"version\":2", "\"version\":3", "version 3"},
+      {"\"calibration\":{\"id\":", "\"calibration\":{\"id\":7,\"x\":", "calibration: \"id\""},
       {"\"format\":\"mwdd-survey\"", "\"format\":\"other\"", "format"},
       {"\"trigger\":\"still\"", "\"trigger\":\"maybe\"", "trigger"},
       {"\"model\":\"vector+polynomial\"", "\"model\":\"magic\"", "model"},

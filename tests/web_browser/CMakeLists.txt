@@ -15,3 +15,9 @@ set_tests_properties(web_browser.page PROPERTIES LABELS integration TIMEOUT 300 
 add_test(NAME web_browser.sessions_hostile
          COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sessions_hostile_test.py ${web_browser_args})
 set_tests_properties(web_browser.sessions_hostile PROPERTIES LABELS integration TIMEOUT 240 SKIP_RETURN_CODE 77)
+
+# The calibration's QC flags (expired, temperature out of range) on the page.
+add_test(NAME web_browser.calibration_alarms
+         COMMAND ${MWD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibration_alarm_test.py ${web_browser_args}
+                 --mwdctl $<TARGET_FILE:mwdctl> --screenshots ${CMAKE_CURRENT_BINARY_DIR}/calibration-screenshots)
+set_tests_properties(web_browser.calibration_alarms PROPERTIES LABELS integration TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -35,12 +35,19 @@ constexpr const char* kUsage =
     "  --noise-g S --noise-nt S      per-axis sensor noise (sigma)\n"
     "  --counts-per-g C --counts-per-nt C   integer scale of the counts sent\n"
     "  --seed N               noise seed\n"
+    "  --temperature C[,RAMP,END]  the tool's temperature: C degC, rising RAMP degC a minute\n"
+    "                         up to END (sent as Modbus register 8 / the TPDOs' 8th bytes)\n"
+    "  --sensor-errors NAME   none (default) or typical: the sensors' own bias, scale,\n"
+    "                         misalignment and temperature drift (docs/calibration.md)\n"
     "  --station-seconds S    time at each station of a multi-station scenario\n"
     "  --still-seconds S      the last S seconds at each station are still (no rotation,\n"
     "                         toolface frozen, noise kept), as for a station survey; 0 = none.\n"
     "                         A station held forever has no end, so no still period\n"
     "  --duration S           stop after S seconds (default: run until SIGINT/SIGTERM)\n"
-    "  --truth-log FILE       write every sample sent, with its truth, as CSV\n";
+    "  --truth-log FILE       write every sample sent, with its truth, as CSV\n"
+    "  --stand FILE           stand mode: hold the tool still at the position FILE gives,\n"
+    "                         one line INC AZI TF TEMP_C, re-read whenever it changes\n"
+    "                         (a calibration stand; docs/calibration.md)\n";
 
 void on_signal(int) { mwd::sim::g_stop = true; }
 
@@ -113,7 +120,24 @@ int main(int argc, char** argv) {
         opt.model.counts_per_g = a.number(o);
       else if (o == "--counts-per-nt")
         opt.model.counts_per_nt = a.number(o);
-      else if (o == "--seed")
+      else if (o == "--temperature") {
+        const std::string v(a.value(o));
+        if (v.find(',') == std::string::npos) {
+          char* end = nullptr;
+          const double c = std::strtod(v.c_str(), &end);
+          if (v.empty() || *end != '\0') throw UsageError("--temperature: bad number '" + v + "'");
+          opt.model.temperature = SimTemperature{c, 0.0, c};
+        } else {
+          const Eigen::Vector3d t = parse_vector(o, v);
+          opt.model.temperature = SimTemperature{t[0], t[1], t[2]};
+        }
+      } else if (o == "--sensor-errors") {
+        try {
+          apply_sensor_errors(a.value(o), opt.model);
+        } catch (const std::invalid_argument& e) {
+          throw UsageError(e.what());
+        }
+      } else if (o == "--seed")
         opt.model.seed = static_cast<std::uint32_t>(a.integer(o, 0, 2147483647));
       else if (o == "--duration")
         opt.duration_s = a.number(o);
@@ -123,6 +147,8 @@ int main(int argc, char** argv) {
         still_seconds = a.number(o);
       else if (o == "--truth-log")
         opt.truth_log = a.value(o);
+      else if (o == "--stand")
+        opt.stand_file = a.value(o);
       else
         link_args.emplace_back(o);  // the link runner parses the rest
     }

@@ -14,6 +14,7 @@ struct SimOptions {
   ToolModelConfig model;
   double duration_s = 0.0;  // 0: run until SIGINT/SIGTERM
   std::string truth_log;    // CSV of every sample sent, with its truth ("" = none)
+  std::string stand_file;   // stand mode: the position file (stand_pose.hpp); "" = none
 };
 
 // Set by SIGINT/SIGTERM; runners poll it and return 0 when set.

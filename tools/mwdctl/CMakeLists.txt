@@ -12,7 +12,7 @@ mwd_export_headers(mwd_csv_table)
 target_link_libraries(mwd_csv_table PUBLIC mwd::core mwd_daemon_base)
 
 add_library(mwdctl_lib STATIC fit_command.cpp display_client.cpp watch_command.cpp field_command.cpp vector_command.cpp
-  surveys_command.cpp survey_request_command.cpp replay_command.cpp record_import_command.cpp
+  surveys_command.cpp survey_request_command.cpp stand_capture_command.cpp replay_command.cpp record_import_command.cpp
   calibrate_tool_command.cpp)
 mwd_export_headers(mwdctl_lib)
 target_link_libraries(mwdctl_lib PUBLIC mwd_wellpath_options mwd_csv_table mwd_calibration_file)

@@ -344,14 +344,17 @@ int apply_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
     out << "gx,gy,gz,hx,hy,hz,inclination_deg,azimuth_deg,toolface_deg,flags\n";
     std::size_t outside = 0;
     for (std::size_t r = 0; r < table.rows(); ++r) {
-      const double t = table.number(r, "temp_c");
+      // An empty temp_c is a frame without a temperature: the reference
+      // temperature, as mwdd uses then (mwdctl replay --output frames writes it so).
+      const bool no_temperature = table.text(r, "temp_c").empty();
+      const double t = no_temperature ? cal.reference_temp_c : table.number(r, "temp_c");
       const Eigen::Vector3d g =
           cal.gravity(Eigen::Vector3d(table.number(r, "gx"), table.number(r, "gy"), table.number(r, "gz")), t);
       const Eigen::Vector3d h =
           cal.field(Eigen::Vector3d(table.number(r, "hx"), table.number(r, "hy"), table.number(r, "hz")), t);
       const Survey s = compute_survey(g, h);
-      std::string flags;
-      if (!cal.in_range(t)) {
+      std::string flags = no_temperature ? "no_temperature" : "";
+      if (!no_temperature && !cal.in_range(t)) {
         flags = "temperature_out_of_range";
         ++outside;
       }

@@ -7,6 +7,7 @@
 #include "tools/mwdctl/fit_command.hpp"
 #include "tools/mwdctl/record_import_command.hpp"
 #include "tools/mwdctl/replay_command.hpp"
+#include "tools/mwdctl/stand_capture_command.hpp"
 #include "tools/mwdctl/survey_request_command.hpp"
 #include "tools/mwdctl/surveys_command.hpp"
 #include "tools/mwdctl/uplink_watch_command.hpp"
@@ -28,7 +29,9 @@ constexpr const char* kUsage =
     "  record-import  a recording from a candump -L log or a CSV of raw samples (mwdctl record-import --help)\n"
     "  uplink-watch   every rig on an MQTT broker fed by mwd-uplink, one row each (mwdctl uplink-watch --help)\n"
     "  calibrate-tool STAND.csv  a tool's sensor calibration from a stand run; apply CAL RAW.csv checks one\n"
-    "                 (mwdctl calibrate-tool --help)\n";
+    "                 (mwdctl calibrate-tool --help)\n"
+    "  stand-capture  record a calibration-stand run through mwdd, position by position\n"
+    "                 (mwdctl stand-capture --help)\n";
 }
 
 int main(int argc, char** argv) {
@@ -50,6 +53,8 @@ int main(int argc, char** argv) {
   if (command == "replay") return mwd::tools::replay_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "record-import") return mwd::tools::record_import_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "uplink-watch") return mwd::tools::uplink_watch_main(argc - 2, argv + 2, std::cout, std::cerr);
+  if (command == "stand-capture")
+    return mwd::tools::stand_capture_main(argc - 2, argv + 2, std::cin, std::cout, std::cerr);
   if (command == "calibrate-tool") return mwd::tools::calibrate_tool_main(argc - 2, argv + 2, std::cout, std::cerr);
   if (command == "status") return mwd::tools::status_main(argc - 2, argv + 2, std::cout, std::cerr);
   std::cerr << "mwdctl: unknown command '" << command << "'\n" << kUsage;

@@ -37,7 +37,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: mwdctl replay RECORDING... [--config FILE] [--from T] [--to T]\n"
-    "                     [--output lines|surveys|summary] [--classes LIST] [--survey-every N] [--plc-registers]\n"
+    "                     [--output lines|surveys|summary|frames] [--classes LIST] [--survey-every N]\n"
+    "                     [--plc-registers]\n"
     "  Runs a recording's frames through mwdd's own processing, in the recording's\n"
     "  time, with the survey and calibrate commands where they were given live.\n"
     "  RECORDING: .mwdrec files of one or more runs, in time order (a directory\n"
@@ -58,15 +59,18 @@ constexpr const char* kUsage =
     "                   its wellpath from the default tie-in, in metres, true north)\n"
     "  --output summary frames, gaps, link events, fits, surveys, QC failures and the\n"
     "                   azimuth spread of each station\n"
+    "  --output frames  the recorded frames as CSV, raw as the link delivered them:\n"
+    "                   seq,time,temp_c,gx,gy,gz,hx,hy,hz,counter,status (temp_c empty when\n"
+    "                   the link carried none); `mwdctl calibrate-tool apply CAL` reads it\n"
     "  --output A,B     several in one pass (lines, then summary, then surveys, each after\n"
-    "                   a \"# summary\" or \"# surveys\" heading line)\n"
+    "                   a \"# summary\" or \"# surveys\" heading line; frames alone)\n"
     "  --classes LIST   lines: only these classes (e.g. fit,vector,station)\n"
     "  --survey-every N lines: one SURVEY line in N (default 1: all)\n"
     "  --plc-registers  lines: the PLC register image after each run (a PLC line)\n"
     "exit status: 0 replayed; 1 a recording is damaged (what came before the damage\n"
     "was replayed, and the error names the file and offset); 2 usage or configuration.\n";
 
-enum class OutputKind { lines, surveys, summary };
+enum class OutputKind { lines, surveys, summary, frames };
 
 struct Options {
   std::vector<std::string> recordings;
@@ -112,6 +116,7 @@ const char* class_name(daemon::LineClass c) {
     case daemon::LineClass::error: return "error";
     case daemon::LineClass::vector: return "vector";
     case daemon::LineClass::station: return "station";
+    case daemon::LineClass::average: return "average";
   }
   return "?";
 }
@@ -140,14 +145,22 @@ class RunReplay {
   RunReplay(const Options& opt, const record::RecordingHeader& h, const std::string& file, std::ostream& out,
             std::ostream& err)
       : opt_(opt), header_(h), out_(out) {
-    const daemon::DaemonConfig recorded = daemon::load_config_string(h.config_toml, file + " (recorded configuration)");
+    // The recorded calibration file's text stands in for the file itself,
+    // which may be gone or changed since the run.
+    const std::string* recorded_calibration = h.calibration ? &*h.calibration : nullptr;
+    const daemon::DaemonConfig recorded = daemon::load_config_string(h.config_toml, file + " (recorded configuration)",
+                                                                     std::nullopt, recorded_calibration);
     if (opt.config || !opt.sets.empty()) {
       config_ = opt.config ? daemon::load_config_file(*opt.config, decimal_year_of(h.created_utc_ns)) : recorded;
       if (!opt.sets.empty())
-        config_ = daemon::load_config_string(apply_sets(config_.resolved_toml, opt.sets),
-                                             opt.config ? *opt.config + " with --set" : file + " with --set",
-                                             decimal_year_of(h.created_utc_ns));
+        config_ =
+            daemon::load_config_string(apply_sets(config_.resolved_toml, opt.sets),
+                                       opt.config ? *opt.config + " with --set" : file + " with --set",
+                                       decimal_year_of(h.created_utc_ns), opt.config ? nullptr : recorded_calibration);
       changes_ = daemon::config_differences(recorded.resolved_toml, config_.resolved_toml);
+      // The same file name may hold another calibration now: the id says.
+      if (recorded.pipeline.calibration.id != config_.pipeline.calibration.id)
+        changes_.push_back({"calibration (id)", recorded.pipeline.calibration.id, config_.pipeline.calibration.id});
       // Where the daemon's own files and sockets are does not change a replay.
       std::erase_if(changes_, [](const daemon::ConfigDifference& d) {
         for (const char* t : {"link.", "can.", "rtu.", "sim.", "display.", "state.", "plc.", "plc_rtu.", "wits.",
@@ -167,8 +180,13 @@ class RunReplay {
     start.next_survey_id = h.next_survey_id;
     if (!h.fit_state.empty()) {
       daemon::FitStateLoad loaded = daemon::parse_fit_state(h.fit_state);
-      if (loaded.state)
+      const std::string why =
+          loaded.state ? daemon::calibration_mismatch(*loaded.state, config_.pipeline.calibration) : std::string();
+      if (loaded.state && why.empty())
         start.fit = std::move(loaded.state);
+      else if (loaded.state)
+        err << "mwdctl replay: " << file << ": the recorded start fit is dropped: " << why
+            << " (the replay fits again at its first sweep)\n";
       else
         err << "mwdctl replay: " << file << ": the recorded start fit is unusable (" << loaded.error
             << "); starting without it\n";
@@ -210,7 +228,11 @@ class RunReplay {
     to_ns_ = to;
     runner_->set_window({from, to});
   }
-  bool feed(const record::Record& r) { return runner_->feed(r); }
+  bool feed(const record::Record& r) {
+    if (opt_.has(OutputKind::frames) && r.kind == record::RecordKind::frame && in_window(r.frame.utc_ns))
+      print_frame(r.frame);
+    return runner_->feed(r);
+  }
   daemon::ReplayRunner& runner() { return *runner_; }
 
   void finish(std::vector<StationSurvey>& all_surveys, std::vector<std::string>& summaries) {
@@ -234,6 +256,21 @@ class RunReplay {
   }
 
  private:
+  bool in_window(std::int64_t utc_ns) const {
+    return (!from_ns_ || utc_ns >= *from_ns_) && (!to_ns_ || utc_ns <= *to_ns_);
+  }
+  void print_frame(const drivers::RawFrame& f) {
+    char utc[text::kUtcTextMax];
+    const std::size_t n = text::format_utc_time(f.utc_ns, text::UtcForm::iso_micro, utc);
+    char temp[16] = "";
+    if (f.temperature != drivers::kNoTemperature) std::snprintf(temp, sizeof temp, "%.2f", f.temperature / 100.0);
+    char buf[192];
+    std::snprintf(buf, sizeof buf, "%llu,%.*s,%s,%d,%d,%d,%d,%d,%d,%u,%u\n", static_cast<unsigned long long>(f.seq),
+                  static_cast<int>(n), utc, temp, f.g[0], f.g[1], f.g[2], f.h[0], f.h[1], f.h[2],
+                  static_cast<unsigned>(f.counter), static_cast<unsigned>(f.status));
+    out_ << buf;
+  }
+
   void print_line(daemon::LineClass c, std::string_view text) {
     if (!opt_.classes.empty() && !opt_.classes.count(class_name(c))) return;
     if (c == daemon::LineClass::survey && opt_.survey_every > 1 && (survey_lines_++ % opt_.survey_every) != 0) return;
@@ -340,11 +377,15 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
             opt.outputs.insert(OutputKind::surveys);
           else if (v == "summary")
             opt.outputs.insert(OutputKind::summary);
+          else if (v == "frames")
+            opt.outputs.insert(OutputKind::frames);
           else
-            throw UsageError("--output must be lines, surveys or summary (or several, comma-separated), got '" + v +
-                             "'");
+            throw UsageError("--output must be lines, surveys, summary or frames (or several, comma-separated), got '" +
+                             v + "'");
         }
-        if (opt.outputs.empty()) throw UsageError("--output needs lines, surveys or summary");
+        if (opt.outputs.empty()) throw UsageError("--output needs lines, surveys, summary or frames");
+        if (opt.outputs.count(OutputKind::frames) && opt.outputs.size() > 1)
+          throw UsageError("--output frames is a CSV of its own: give it alone");
       } else if (a == "--classes") {
         std::stringstream list{std::string(args.value(a))};
         std::string c;
@@ -396,6 +437,7 @@ int replay_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
 
   int status = 0;
   std::unique_ptr<RunReplay> run;
+  if (opt.has(OutputKind::frames)) out << "seq,time,temp_c,gx,gy,gz,hx,hy,hz,counter,status\n";
   std::string run_id, last_file;
   std::uint32_t next_index = 0;
   std::vector<StationSurvey> surveys;

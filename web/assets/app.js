@@ -696,6 +696,13 @@
     if (isNum(st.clients)) parts.push(`clients ${st.clients}`);
     if (isObj(st.state) && st.state.writable === false) parts.push('STATE DIRECTORY NOT WRITABLE: fits and surveys are not saved');
     if (isObj(st.record) && st.record.enabled) parts.push(st.record.recording ? 'recording' : ('recording stopped' + (st.record.error ? ': ' + st.record.error : '')));
+    const cal = isObj(st.calibration) ? st.calibration : null;
+    if (cal) {
+      let c = cal.source === 'file' ? `calibration ${cal.id}` : 'calibration from mwdd.toml';
+      if (cal.temperature_source === 'tool' && isNum(cal.temperature_c)) c += ` · tool ${fmt(cal.temperature_c, 1)} °C`;
+      else if (cal.temperature_source === 'reference' && cal.source === 'file') c += ` · no tool temperature: ${fmt(cal.reference_c, 1)} °C assumed`;
+      parts.push(c);
+    }
     if (link.error) parts.push('link: ' + link.error);
     const t = $('status-text');
     t.textContent = parts.join(' · ');
@@ -729,6 +736,17 @@
       if (f.qc_field) names.push('B total');
       if (f.qc_dip) names.push('dip');
       out.push(['qc-failed', 'QC FAILED — ' + (names.length ? names.join(', ') : 'a check failed')]);
+    }
+    // The calibration's flags: a survey taken with coefficients outside their
+    // range or past their date is not one a driller should trust unsaid.
+    const cal = st && isObj(st.calibration) ? st.calibration : {};
+    const sf = s && s.flags ? s.flags : {};
+    if (sf.calibration_temperature) {
+      const range = isNum(cal.min_c) && isNum(cal.max_c) ? ` ${fmt(cal.min_c, 0)}–${fmt(cal.max_c, 0)} °C` : '';
+      out.push(['calibration-temperature', `CALIBRATION RANGE — tool at ${isNum(s.temp_c) ? fmt(s.temp_c, 1) + ' °C' : '?'}, outside the calibrated${range}`]);
+    }
+    if (sf.calibration_expired) {
+      out.push(['calibration-expired', 'CALIBRATION EXPIRED' + (cal.valid_until ? ` — valid until ${cal.valid_until}` : '') + (cal.id ? ` (${cal.id})` : '')]);
     }
     return out;
   }

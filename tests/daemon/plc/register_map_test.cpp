@@ -77,7 +77,8 @@ TEST(PlcRegisterMap, ScalesAFrame) {
   EXPECT_EQ(static_cast<std::int16_t>(r[reg::dip]), -6235);
   EXPECT_EQ(r[reg::fit_residual_rms], 46);
   EXPECT_EQ(static_cast<std::int16_t>(r[reg::correction]), 3001);  // 30.004 - 359.996 wrapped = +30.008
-  EXPECT_EQ(r[8], 0);                                              // reserved registers read 0
+  EXPECT_EQ(r[reg::tool_temperature], 0x8000);                     // the link carries no temperature
+  EXPECT_EQ(r[9], 0);                                              // reserved registers read 0
   EXPECT_EQ(r[99], 0);
 }
 

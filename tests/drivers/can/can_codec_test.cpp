@@ -40,6 +40,38 @@ TEST(CanCodec, Tpdo1IsThreeLittleEndianInt16AndCounter) {
   EXPECT_EQ(m.counter, 42);
 }
 
+// can.temperature: 8-byte TPDOs, the 8th byte of TPDO1 the temperature's low
+// byte and of TPDO2 its high byte; without it the 7-byte TPDOs of today, and
+// each length is refused where the other is configured.
+TEST(CanCodec, TheTemperatureRidesInTheTpdosEighthBytes) {
+  CanLinkConfig c = node5();
+  c.temperature = true;
+  const CanCodec codec(c);
+  const std::int16_t t = 8725;  // 87.25 degC = 0x2215
+  const CanFrame f1 = codec.tpdo1({1000, -1000, 16384}, 42, t), f2 = codec.tpdo2({1, 2, 3}, 42, t);
+  ASSERT_EQ(f1.len, 8);
+  ASSERT_EQ(f2.len, 8);
+  EXPECT_EQ(f1.data[6], 42);
+  EXPECT_EQ(f1.data[7], 0x15);
+  EXPECT_EQ(f2.data[7], 0x22);
+  const DecodedMessage m1 = codec.decode_from_tool(f1), m2 = codec.decode_from_tool(f2);
+  ASSERT_EQ(m1.status, DecodeStatus::ok);
+  EXPECT_EQ(m1.temperature_byte, 0x15);
+  EXPECT_EQ(m2.temperature_byte, 0x22);
+  EXPECT_EQ(m1.g, (std::array<std::int16_t, 3>{1000, -1000, 16384}));
+  const CanCodec without(node5());
+  EXPECT_EQ(without.tpdo1({}, 0, t).len, 7) << "off: today's 7-byte TPDOs, the temperature not sent";
+  EXPECT_EQ(without.decode_from_tool(f1).status, DecodeStatus::wrong_length);
+  EXPECT_EQ(codec.decode_from_tool(without.tpdo1({}, 0)).status, DecodeStatus::wrong_length);
+  // CAN FD: bytes 13 and 14 of the one frame, little-endian.
+  c.fd = true;
+  const CanCodec fd(c);
+  const CanFrame f = fd.fd_sample({1, 2, 3}, {4, 5, 6}, 9, -1234);
+  EXPECT_EQ(f.data[13], 0x2E);
+  EXPECT_EQ(f.data[14], 0xFB);
+  EXPECT_EQ(fd.decode_from_tool(f).temperature, -1234);
+}
+
 TEST(CanCodec, Tpdo2RoundTripsExtremes) {
   const CanCodec codec(node5());
   const std::array<std::int16_t, 3> h{-32768, 32767, 0};

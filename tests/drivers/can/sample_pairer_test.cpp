@@ -25,6 +25,23 @@ TEST(SamplePairer, PairsHalvesWithTheSameCounterInEitherOrder) {
   EXPECT_EQ(p.pending(), 0u);
 }
 
+// With the temperature channel the pair joins the halves' bytes: gravity's
+// is the low byte, field's the high, whichever comes first.
+TEST(SamplePairer, JoinsTheTemperatureBytesOfBothHalves) {
+  SamplePairer p(50 * kMs, true);
+  RawFrame f;
+  EXPECT_FALSE(p.offer(Half::field, kH, 7, 0xFB, {10 * kMs, 0}, f).complete);
+  ASSERT_TRUE(p.offer(Half::gravity, kG, 7, 0x2E, {11 * kMs, 0}, f).complete);
+  EXPECT_EQ(f.temperature, -1234);
+  EXPECT_FALSE(p.offer(Half::gravity, kG, 8, 0x00, {20 * kMs, 0}, f).complete);
+  ASSERT_TRUE(p.offer(Half::field, kH, 8, 0x80, {21 * kMs, 0}, f).complete);
+  EXPECT_EQ(f.temperature, kNoTemperature) << "0x8000: no reading";
+  SamplePairer off(50 * kMs);
+  off.offer(Half::gravity, kG, 1, 0x15, {0, 0}, f);
+  ASSERT_TRUE(off.offer(Half::field, kH, 1, 0x22, {1, 0}, f).complete);
+  EXPECT_EQ(f.temperature, kNoTemperature) << "without the channel the bytes mean nothing";
+}
+
 TEST(SamplePairer, DifferentCountersDoNotPair) {
   SamplePairer p(50 * kMs);
   RawFrame f;

@@ -42,7 +42,7 @@ TEST(RtuLinkConfig, EachBadSettingIsRefusedNamingItsKey) {
   EXPECT_EQ(refusal([](auto& c) { c.slave_id = 248; }).rfind("rtu.slave_id:", 0), 0u);
   EXPECT_EQ(refusal([](auto& c) { c.function = static_cast<ReadFunction>(6); }).rfind("rtu.function:", 0), 0u);
   EXPECT_EQ(refusal([](auto& c) { c.register_count = 5; }).rfind("rtu.register_count:", 0), 0u);
-  EXPECT_EQ(refusal([](auto& c) { c.register_count = 9; }).rfind("rtu.register_count:", 0), 0u);
+  EXPECT_EQ(refusal([](auto& c) { c.register_count = 10; }).rfind("rtu.register_count:", 0), 0u);
   EXPECT_EQ(refusal([](auto& c) { c.register_address = 65530; }).rfind("rtu.register_address:", 0), 0u);
   EXPECT_EQ(refusal([](auto& c) { c.response_timeout_ms = 0; }).rfind("rtu.response_timeout_ms:", 0), 0u);
   EXPECT_EQ(refusal([](auto& c) { c.byte_timeout_ms = 0; }).rfind("rtu.byte_timeout_ms:", 0), 0u);

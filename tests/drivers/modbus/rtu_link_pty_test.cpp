@@ -15,6 +15,7 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -160,7 +161,7 @@ class AnsweringTool {
         r.counter = static_cast<std::uint16_t>(k);
         const auto regs = encode_registers(r);
         std::vector<std::uint8_t> reply{1, 4, 16};
-        for (const std::uint16_t v : regs) {
+        for (const std::uint16_t v : std::span(regs).first(8)) {  // the link reads 8
           reply.push_back(static_cast<std::uint8_t>(v >> 8));
           reply.push_back(static_cast<std::uint8_t>(v & 0xFF));
         }

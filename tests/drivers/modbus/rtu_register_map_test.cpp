@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <string_view>
 
 namespace mwd::drivers::rtu {
@@ -38,9 +39,9 @@ TEST(RtuRegisterMap, ShorterReadsLeaveCounterAndStatusZero) {
 
 TEST(RtuRegisterMap, RefusesReadsThatDoNotFitTheMap) {
   RawFrame f;
-  const std::array<std::uint16_t, 9> nine{};
-  EXPECT_EQ(decode_registers(std::span(nine).first(5), f), DecodeStatus::too_few_registers);
-  EXPECT_EQ(decode_registers(nine, f), DecodeStatus::too_many_registers);
+  const std::array<std::uint16_t, 10> ten{};
+  EXPECT_EQ(decode_registers(std::span(ten).first(5), f), DecodeStatus::too_few_registers);
+  EXPECT_EQ(decode_registers(ten, f), DecodeStatus::too_many_registers);
   EXPECT_NE(std::string_view(to_string(DecodeStatus::too_few_registers)).find("6"), std::string_view::npos);
 }
 
@@ -54,6 +55,28 @@ TEST(RtuRegisterMap, EncodeThenDecodeGivesTheSameValues) {
   EXPECT_EQ(f.g, r.g);
   EXPECT_EQ(f.h, r.h);
   EXPECT_EQ(f.counter, 0xFF);
+}
+
+// Register 8, read with register_count 9: the tool's temperature, int16 in
+// 0.01 degC, 0x8000 for no reading; a read of 8 leaves it unknown.
+TEST(RtuRegisterMap, TheNinthRegisterIsTheToolsTemperature) {
+  ToolRegisters r;
+  r.temperature = -1234;  // -12.34 degC
+  const auto regs = encode_registers(r);
+  EXPECT_EQ(regs[kTemperatureRegister], 0xFB2E);
+  RawFrame f;
+  ASSERT_EQ(decode_registers(regs, f), DecodeStatus::ok);
+  EXPECT_EQ(f.temperature, -1234);
+  ASSERT_EQ(decode_registers(std::span(regs).first(8), f), DecodeStatus::ok);
+  EXPECT_EQ(f.temperature, kNoTemperature);
+  r.temperature = kNoTemperature;
+  ASSERT_EQ(decode_registers(encode_registers(r), f), DecodeStatus::ok);
+  EXPECT_EQ(f.temperature, kNoTemperature);
+  EXPECT_EQ(encode_registers(r)[kTemperatureRegister], 0x8000);
+  EXPECT_EQ(temperature_to_wire(87.456), 8746);
+  EXPECT_EQ(temperature_to_wire(-0.004), 0);
+  EXPECT_EQ(temperature_to_wire(1e6), 32767);
+  EXPECT_EQ(temperature_to_wire(std::nan("")), kNoTemperature);
 }
 
 TEST(RtuRegisterMap, Crc16MatchesTheModbusCheckValueAndARealFrame) {

@@ -40,6 +40,14 @@ TEST(RtuTiming, At115200Baud8E1EightRegistersAllowAbout160Hz) {
   EXPECT_NEAR(max_poll_rate_hz(f, 8), 159.512, 1e-2);
 }
 
+// The temperature register: 8 + 23 = 31 bytes, the figures of the wire doc's table.
+TEST(RtuTiming, NineRegistersWithTheTemperature) {
+  EXPECT_NEAR(poll_transaction_s({19200, 'E', 8, 1}, 9), 38.0 * 11.0 / 19200.0, 1e-12);  // 21.77 ms
+  EXPECT_NEAR(max_poll_rate_hz({19200, 'E', 8, 1}, 9), 45.93, 1e-2);
+  EXPECT_NEAR(max_poll_rate_hz({115200, 'E', 8, 1}, 9), 154.80, 1e-2);
+  EXPECT_NEAR(max_poll_rate_hz({9600, 'E', 8, 1}, 9), 22.97, 1e-2);
+}
+
 TEST(RtuTiming, FewerBitsAndFewerRegistersAreFaster) {
   EXPECT_NEAR(max_poll_rate_hz({115200, 'N', 8, 1}, 8), 1.0 / (29.0 * 10.0 / 115200.0 + 3.5e-3), 1e-9);  // 166.2
   EXPECT_NEAR(max_poll_rate_hz({9600, 'E', 8, 1}, 6), 9600.0 / (32.0 * 11.0), 1e-9);                     // 27.27

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "drivers/can/can_codec.hpp"
@@ -16,6 +17,7 @@
 #include "drivers/clock.hpp"
 #include "tools/mwd-sim/can/can_tool_options.hpp"
 #include "tools/mwd-sim/sim_options.hpp"
+#include "tools/mwd-sim/stand_pose.hpp"
 
 namespace mwd::sim {
 namespace {
@@ -30,6 +32,7 @@ class SimulatedCanNode {
  public:
   SimulatedCanNode(const SimOptions& sim, CanToolOptions options)
       : options_(std::move(options)), codec_(options_.link), model_(sim.model), duration_s_(sim.duration_s) {
+    if (!sim.stand_file.empty()) stand_.emplace(sim.stand_file);
     socket_options_.receive_ids = {options_.link.sync_id, options_.link.nmt_id};
     socket_options_.fd = options_.link.fd;
     if (!sim.truth_log.empty()) {
@@ -150,16 +153,18 @@ class SimulatedCanNode {
 
   void answer_sync() {
     const double t = seconds_since_start();
+    if (stand_) stand_->update(model_);
     const SimSample s = model_.sample(t);
     ++samples_;
     bool tpdo2 = options_.send_tpdo2;
     if (options_.drop_tpdo2_every > 0 && samples_ % static_cast<std::uint64_t>(options_.drop_tpdo2_every) == 0)
       tpdo2 = false;
+    const std::int16_t temperature = drivers::temperature_to_wire(s.temperature_c);
     if (options_.link.fd) {
-      send(codec_.fd_sample(s.g, s.h, counter_));
+      send(codec_.fd_sample(s.g, s.h, counter_, temperature));
     } else {
-      send(codec_.tpdo1(s.g, counter_));
-      if (tpdo2) send(codec_.tpdo2(s.h, counter_));
+      send(codec_.tpdo1(s.g, counter_, temperature));
+      if (tpdo2) send(codec_.tpdo2(s.h, counter_, temperature));
     }
     if (truth_) {
       char line[256];
@@ -175,6 +180,7 @@ class SimulatedCanNode {
   CanToolOptions options_;
   CanCodec codec_;
   ToolModel model_;
+  std::optional<StandPose> stand_;
   double duration_s_;
   CanSocketOptions socket_options_;
   CanSocket socket_;

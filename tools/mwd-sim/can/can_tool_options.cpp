@@ -7,7 +7,7 @@
 namespace mwd::sim {
 
 const char* const kCanToolUsage =
-    "mwd-sim can --interface IF [--node N] [--heartbeat-ms MS] [--fd] [--operational]\n"
+    "mwd-sim can --interface IF [--node N] [--heartbeat-ms MS] [--fd] [--temperature-channel] [--operational]\n"
     "            [--sync-id ID] [--nmt-id ID] [--tpdo1-id ID] [--tpdo2-id ID] [--heartbeat-id ID]\n"
     "            [--no-tpdo2] [--drop-tpdo2-every N] [--verbose]\n";
 
@@ -43,6 +43,8 @@ CanToolOptions parse_can_tool_options(const std::vector<std::string>& args) {
       o.heartbeat_ms = static_cast<int>(parse_integer(a, value(), 0, 600000));
     else if (a == "--fd")
       o.link.fd = true;
+    else if (a == "--temperature-channel")
+      o.link.temperature = true;  // the TPDOs' 8th bytes (docs/wire-can.md)
     else if (a == "--operational")
       o.start_operational = true;
     else if (a == "--sync-id")

@@ -136,7 +136,8 @@ void RtuSlave::serve_read(const std::uint8_t* req, int req_len, double t_s) {
   }
   // Every read is one new sample: the counter moves on per sample served.
   const SimSample s = model_.sample(t_s);
-  const rtu::ToolRegisters values{s.g, s.h, sample_counter_, s.saturated ? rtu::kStatusSaturated : std::uint16_t{0}};
+  const rtu::ToolRegisters values{s.g, s.h, sample_counter_, s.saturated ? rtu::kStatusSaturated : std::uint16_t{0},
+                                  drivers::temperature_to_wire(s.temperature_c)};
   const auto regs = rtu::encode_registers(values);
   std::memcpy(map_->tab_input_registers, regs.data(), sizeof regs);
   std::memcpy(map_->tab_registers, regs.data(), sizeof regs);

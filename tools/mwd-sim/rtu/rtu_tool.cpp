@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -14,6 +15,7 @@
 #include "tools/mwd-sim/rtu/rtu_slave.hpp"
 #include "tools/mwd-sim/rtu/truth_log.hpp"
 #include "tools/mwd-sim/sim_options.hpp"
+#include "tools/mwd-sim/stand_pose.hpp"
 
 namespace mwd::sim {
 
@@ -92,9 +94,12 @@ int run_rtu_tool(const SimOptions& options, const std::vector<std::string>& link
   bool up = port.open();
   if (!up && !o.pty_link.empty()) return 1;
   double last_flush = 0.0;
+  std::optional<StandPose> stand;
+  if (!options.stand_file.empty()) stand.emplace(options.stand_file);
   while (!g_stop) {
     const double t = elapsed();
     if (options.duration_s > 0.0 && t >= options.duration_s) break;
+    if (stand) stand->update(model);
     if (next_reopen < reopens.size() && t >= reopens[next_reopen]) {
       ++next_reopen;
       port.close();
