@@ -21,6 +21,7 @@ add_library(mwd_core STATIC
   survey_qc.cpp
   tool_calibration.cpp
   stand_fit.cpp
+  tumble_fit.cpp
   normal_gravity.cpp
   crc32.cpp
   crc16.cpp

@@ -26,6 +26,7 @@ add_executable(core_tests
   crc32_test.cpp
   tool_calibration_test.cpp
   stand_fit_test.cpp
+  tumble_fit_test.cpp
   normal_gravity_test.cpp
 )
 # paper_reproduction_test runs mwdctl fit's own reader and fit on the paper's tables.

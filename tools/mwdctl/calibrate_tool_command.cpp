@@ -11,6 +11,7 @@
 #include "core/angles.hpp"
 #include "core/normal_gravity.hpp"
 #include "core/survey.hpp"
+#include "core/tumble_fit.hpp"
 #include "daemon/base/atomic_file.hpp"
 #include "daemon/base/calibration_file.hpp"
 #include "daemon/base/config_reader.hpp"
@@ -112,22 +113,27 @@ void print_triad(std::ostream& out, const char* name, const TriadEstimate& e, co
 
 std::vector<StandRow> read_stand_rows(const CsvTable& table, const StandOptions& options,
                                       std::vector<std::string>& notes) {
-  for (const char* c : {"inc_deg", "azi_deg", "tf_deg", "temp_c", "gx", "gy", "gz", "hx", "hy", "hz"})
-    if (!table.has_column(c))
-      throw CsvError(table.source() + ": no column '" + c +
-                     "' (the stand CSV needs inc_deg, azi_deg, tf_deg, temp_c, gx, gy, gz, hx, hy, hz)");
+  for (const std::string_view c : {"inc_deg", "azi_deg", "tf_deg", "temp_c", "gx", "gy", "gz", "hx", "hy", "hz"})
+    if (const bool attitude = c == "inc_deg" || c == "azi_deg" || c == "tf_deg";
+        !table.has_column(c) && !(options.tumble && attitude))
+      throw CsvError(table.source() + ": no column '" + std::string(c) + "' (" +
+                     (options.tumble ? "a tumble needs temp_c, gx, gy, gz, hx, hy, hz"
+                                     : "the stand CSV needs inc_deg, azi_deg, tf_deg, temp_c, gx, gy, gz, hx, hy, hz") +
+                     ")");
   std::vector<StandRow> rows;
   for (std::size_t r = 0; r < table.rows(); ++r) {
     StandRow row;
     row.lines.push_back(table.line_of(r));
     StandPosition& p = row.position;
-    p.attitude.inclination_deg = table.number(r, "inc_deg");
-    const double azi = table.number(r, "azi_deg");
-    p.attitude.azimuth_deg = wrap_360(options.declination_deg ? azi - *options.declination_deg : azi);
-    p.attitude.toolface_deg = wrap_360(table.number(r, "tf_deg"));
     p.temp_c = table.number(r, "temp_c");
-    if (p.attitude.inclination_deg < 0.0 || p.attitude.inclination_deg > 180.0)
-      throw CalibrationError(where(table, r) + ": inc_deg must be between 0 and 180");
+    if (!options.tumble) {
+      p.attitude.inclination_deg = table.number(r, "inc_deg");
+      const double azi = table.number(r, "azi_deg");
+      p.attitude.azimuth_deg = wrap_360(options.declination_deg ? azi - *options.declination_deg : azi);
+      p.attitude.toolface_deg = wrap_360(table.number(r, "tf_deg"));
+      if (p.attitude.inclination_deg < 0.0 || p.attitude.inclination_deg > 180.0)
+        throw CalibrationError(where(table, r) + ": inc_deg must be between 0 and 180");
+    }
     double raw[6];
     for (int i = 0; i < 6; ++i) {
       raw[i] = table.number(r, kRawColumns[i]);
@@ -137,6 +143,10 @@ std::vector<StandRow> read_stand_rows(const CsvTable& table, const StandOptions&
     }
     p.g_raw = Eigen::Vector3d(raw[0], raw[1], raw[2]);
     p.h_raw = Eigen::Vector3d(raw[3], raw[4], raw[5]);
+    if (options.tumble) {  // no attitude to call two readings the same
+      rows.push_back(row);
+      continue;
+    }
     // The same attitude at the same temperature is a repeat: averaged.
     auto same = std::find_if(rows.begin(), rows.end(), [&](const StandRow& o) {
       return same_attitude(o.position.attitude, p.attitude) &&
@@ -181,17 +191,28 @@ StandResult run_stand_calibration(const CsvTable& table, const StandOptions& opt
   for (const double t : res.temperatures) t0 += t;
   t0 = options.reference_temp_c.value_or(std::round(t0 / distinct * 10.0) / 10.0);
 
-  std::vector<StandPosition> positions;
-  for (const StandRow& r : res.rows) positions.push_back(r.position);
-  res.fit = fit_stand(positions, options.reference, t0, res.order);
+  if (options.tumble) {
+    std::vector<TumbleReading> readings;
+    for (const StandRow& r : res.rows) readings.push_back({r.position.temp_c, r.position.g_raw, r.position.h_raw});
+    res.fit = fit_tumble(readings, options.reference, t0, res.order);
+  } else {
+    std::vector<StandPosition> positions;
+    for (const StandRow& r : res.rows) positions.push_back(r.position);
+    res.fit = fit_stand(positions, options.reference, t0, res.order);
+  }
   if (!res.fit.ok) throw CalibrationError(table.source() + ": " + res.fit.reason);
 
   ToolCalibration& cal = res.calibration;
   cal.serial = options.serial;
   cal.made_utc = options.made_utc.empty() ? now_utc() : options.made_utc;
   cal.valid_until = options.valid_until.empty() ? date_after(cal.made_utc, 180) : options.valid_until;
-  cal.made_by = "mwdctl calibrate-tool: stand run " + table.source() + " (" + std::to_string(res.rows.size()) +
-                " positions at " + std::to_string(distinct) + " temperatures, order " + std::to_string(res.order) + ")";
+  cal.made_by = std::string(options.tumble ? "mwdctl calibrate-tool --tumble: " : "mwdctl calibrate-tool: stand run ") +
+                table.source() + " (" + std::to_string(res.rows.size()) +
+                (options.tumble ? " readings at " : " positions at ") + std::to_string(distinct) +
+                " temperatures, order " + std::to_string(res.order) +
+                (options.tumble ? "; magnitude and dip only: no tilt of the block in the housing, no toolface zero, "
+                                  "no drift of the misalignment)"
+                                : ")");
   cal.reference_temp_c = t0;
   cal.temp_min_c = res.temperatures.front() - kSameTemperatureC;
   cal.temp_max_c = res.temperatures.back() + kSameTemperatureC;
@@ -273,13 +294,19 @@ void print_stand_result(std::ostream& out, const StandResult& res, const StandOp
       << " degC, gravity " << options.reference.gravity_g << " g, field " << options.reference.field.total << " nT dip "
       << options.reference.field.dip_deg << " deg\n";
   for (const std::string& n : res.notes) out << "# note: " << n << '\n';
+  if (options.tumble)
+    out << "# a tumble: magnitude and dip only, the accelerometer's K0 symmetric (docs/calibration.md)\n";
   out << "position,line,inc_deg,azi_deg,tf_deg,temp_c,gravity_residual_g,field_residual_nt,dip_residual_deg\n";
   for (std::size_t i = 0; i < res.rows.size(); ++i) {
     const StandPosition& p = res.rows[i].position;
     const PositionResidual& r = res.fit.residuals[i];
-    out << i + 1 << ',' << res.rows[i].lines.front() << ',' << fmt("%.3f", p.attitude.inclination_deg) << ','
-        << fmt("%.3f", p.attitude.azimuth_deg) << ',' << fmt("%.3f", p.attitude.toolface_deg) << ','
-        << fmt("%.2f", p.temp_c) << ',' << fmt("%.6f", r.gravity_g) << ',' << fmt("%.2f", r.field_nt) << ','
+    out << i + 1 << ',' << res.rows[i].lines.front() << ',';
+    if (options.tumble)
+      out << ",,,";  // no known attitude
+    else
+      out << fmt("%.3f", p.attitude.inclination_deg) << ',' << fmt("%.3f", p.attitude.azimuth_deg) << ','
+          << fmt("%.3f", p.attitude.toolface_deg) << ',';
+    out << fmt("%.2f", p.temp_c) << ',' << fmt("%.6f", r.gravity_g) << ',' << fmt("%.2f", r.field_nt) << ','
         << fmt("%.4f", r.dip_deg) << '\n';
   }
   out << "parameter,value,sigma\n";
@@ -438,10 +465,14 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
       "                             [--order N] [--reference-temp C]\n"
       "                             [--valid-until YYYY-MM-DD] [--max-gravity-residual G]\n"
       "                             [--max-field-residual NT] [--max-dip-residual DEG]\n"
+      "       mwdctl calibrate-tool TUMBLE.csv --tumble --reference-field TOTAL_NT,DIP_DEG --serial SERIAL -o FILE "
+      "...\n"
       "       mwdctl calibrate-tool apply CAL RAW.csv\n"
       "       mwdctl calibrate-tool import VENDOR.toml -o FILE [--order N]\n"
       "STAND.csv: a header and one row per position: inc_deg, azi_deg (magnetic unless --declination),\n"
-      "tf_deg (gravity toolface), temp_c, and the raw counts gx, gy, gz, hx, hy, hz (docs/calibration.md)\n";
+      "tf_deg (gravity toolface), temp_c, and the raw counts gx, gy, gz, hx, hy, hz (docs/calibration.md)\n"
+      "--tumble: no known attitudes (temp_c and the counts only): magnitude and dip constraints; it cannot\n"
+      "give the block's tilt in the housing, the toolface zero or a misalignment that drifts (docs/calibration.md)\n";
   if (argc >= 1 && std::string_view(argv[0]) == "apply") return apply_main(argc - 1, argv + 1, out, err);
   if (argc >= 1 && std::string_view(argv[0]) == "import") return import_main(argc - 1, argv + 1, out, err);
   StandOptions opt;
@@ -484,6 +515,8 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
         opt.max_dip_residual_deg = args.number(a);
       else if (a == "-o" || a == "--output")
         opt.output = std::string(args.value(a));
+      else if (a == "--tumble")
+        opt.tumble = true;
       else if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;
@@ -502,6 +535,7 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
       throw UsageError("--height needs --latitude");
     }
     if (opt.path.empty()) throw UsageError("no stand file given");
+    if (opt.tumble && opt.declination_deg) throw UsageError("--declination means nothing to a tumble: no azimuths");
     if (!opt.have_reference) throw UsageError("--reference-field TOTAL_NT,DIP_DEG is required (the stand's field)");
     if (opt.serial.empty()) throw UsageError("--serial is required (the tool's serial number goes in the file)");
     if (opt.output.empty()) throw UsageError("-o FILE is required (where the calibration file is written)");

@@ -32,6 +32,9 @@ struct StandOptions {
   std::optional<double> reference_temp_c;  // default: the mean temperature of the positions
   std::string made_utc;                    // default: now
   std::string valid_until;                 // default: 180 days after made
+  // --tumble: no known attitudes (the inc/azi/tf columns are not read), only
+  // magnitude and dip (core/tumble_fit.hpp); every row is a reading.
+  bool tumble = false;
   // Acceptance: a position whose residual exceeds one of these fails the run.
   double max_gravity_residual_g = 0.003;
   double max_field_residual_nt = 150.0;

@@ -169,6 +169,52 @@ TEST_F(CalibrateTool, ApplySurveysRawReadingsAsTheTruthAndFlagsATemperatureOutOf
   EXPECT_NE(err_.str().find("1 rows outside the calibration's temperature range"), std::string::npos) << err_.str();
 }
 
+// A tumble: the attitude columns are not needed and not read. The file keeps
+// every magnitude and the dip (what a tumble can give); says in made_by what
+// it cannot give.
+TEST_F(CalibrateTool, ATumbleGivesMagnitudeAndDipWithoutKnownAttitudes) {
+  std::string csv = stand_csv({25.0, 87.5, 150.0}, 24, 0.0, 0.0);
+  // Drop inc_deg, azi_deg and tf_deg: a tumble knows no attitude.
+  std::istringstream in(csv);
+  std::ostringstream cut;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    cut << f[0];
+    for (std::size_t i = 4; i < f.size(); ++i) cut << ',' << f[i];
+    cut << '\n';
+  }
+  const std::string tumble = write("tumble.csv", cut.str());
+  const std::string cal_path = dir_ + "/tumble.cal";
+  EXPECT_EQ(run({tumble, "--reference-field", "48500,62", "--serial", "MWD-9", "-o", cal_path}), 3)
+      << "without --tumble the attitudes are required";
+  EXPECT_NE(err_.str().find("no column 'inc_deg'"), std::string::npos) << err_.str();
+  ASSERT_EQ(run({tumble, "--tumble", "--reference-field", "48500,62", "--serial", "MWD-9", "-o", cal_path}), 0)
+      << err_.str() << out_.str();
+  EXPECT_NE(out_.str().find("# a tumble: magnitude and dip only"), std::string::npos) << out_.str();
+  const ToolCalibration cal = daemon::read_calibration_file(cal_path);
+  EXPECT_NE(cal.made_by.find("--tumble"), std::string::npos);
+  EXPECT_NE(cal.made_by.find("no tilt of the block in the housing"), std::string::npos) << cal.made_by;
+  const Truth t = truth();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst_g = 0, worst_b = 0, worst_dip = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Attitude a{rad_to_deg(std::acos(1.0 - 2.0 * u(rng))), 360.0 * u(rng), 360.0 * u(rng)};
+    const double temp = 25.0 + 125.0 * u(rng);
+    const SensorReadings v = ideal_readings(a, kField);
+    const Eigen::Vector3d g = cal.gravity(reading(t.acc, v.g, temp), temp);
+    const Eigen::Vector3d h = cal.field(reading(t.mag, v.h, temp), temp);
+    worst_g = std::max(worst_g, std::abs(g.norm() - 1.0));
+    worst_b = std::max(worst_b, std::abs(h.norm() - kField.total));
+    worst_dip = std::max(worst_dip, std::abs(rad_to_deg(std::asin(g.dot(h) / (g.norm() * h.norm()))) - 62.0));
+  }
+  EXPECT_LT(worst_g, 1e-6);
+  EXPECT_LT(worst_b, 0.05);
+  EXPECT_LT(worst_dip, 1e-4);
+}
+
 TEST_F(CalibrateTool, BadInputIsRefusedNamingTheRow) {
   const std::string good = stand_csv({25.0, 87.5}, 12, 0.0, 0.0);
   const std::string cal = dir_ + "/tool.cal";
