@@ -86,3 +86,9 @@ add_test(NAME integration.stand_calibration
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stand_calibration_test.py
                  --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl> --mwd-sim $<TARGET_FILE:mwd-sim>)
 set_tests_properties(integration.stand_calibration PROPERTIES LABELS integration TIMEOUT 300)
+
+# mwdctl stand-capture in tmux, typed into as a stand operator would.
+add_test(NAME integration.stand_capture_tmux
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stand_capture_tmux_test.py
+                 --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl> --mwd-sim $<TARGET_FILE:mwd-sim>)
+set_tests_properties(integration.stand_capture_tmux PROPERTIES LABELS integration TIMEOUT 120)
