@@ -220,3 +220,25 @@ interface = "{can_if}"
 node_id = 5
 poll_rate_hz = {poll_rate_hz}
 """
+
+
+def set_stand_pose(path, inc, azi, tf, temp_c):
+    """Moves mwd-sim's stand (--stand FILE): one line INC AZI TF TEMP_C, replaced whole."""
+    with open(path + ".tmp", "w") as f:
+        f.write(f"{inc} {azi} {tf} {temp_c}\n")
+    os.replace(path + ".tmp", path)
+
+
+def rtu_temperature_link(pty, poll_rate_hz=50):
+    """The [link] and [rtu] tables for mwd-sim on a pty at 115200 8E1, with
+    the tool's temperature (register_count 9); [rtu] is left open last."""
+    return f"""
+[link]
+kind = "rtu"
+[rtu]
+device = "{pty}"
+baud = 115200
+parity = "E"
+poll_rate_hz = {poll_rate_hz}
+register_count = 9
+"""

@@ -26,7 +26,8 @@ import select
 import subprocess
 import time
 
-from mwdd_harness import Checks, Client, Daemon, angle_diff, start_rtu_sim, status_of, workdir
+from mwdd_harness import (Checks, Client, Daemon, angle_diff, rtu_temperature_link, set_stand_pose, start_rtu_sim,
+                          status_of, workdir)
 
 TEMPERATURES = [30.0, 90.0, 145.0]
 PER_TEMPERATURE = 14
@@ -47,16 +48,13 @@ CHECKS = [(35.0, 20.0, 40.0, 50.0), (60.0, 135.0, 200.0, 110.0), (88.0, 250.0, 3
 
 
 class Stand:
-    """The stand operator's side of mwd-sim --stand: one line INC AZI TF TEMP."""
+    """The stand operator's side of mwd-sim --stand."""
 
     def __init__(self, path):
         self.path = path
 
     def set(self, inc, azi, tf, temp):
-        tmp = self.path + ".tmp"
-        with open(tmp, "w") as f:
-            f.write(f"{inc} {azi} {tf} {temp}\n")
-        os.replace(tmp, self.path)
+        set_stand_pose(self.path, inc, azi, tf, temp)
 
 
 def mwdd_config(pty, calibration=None):
@@ -64,19 +62,11 @@ def mwdd_config(pty, calibration=None):
 accelerometer_scale = [6.103515625e-05, 6.103515625e-05, 6.103515625e-05]
 magnetometer_scale = [2.5, 2.5, 2.5]
 """
-    return f"""
-[link]
-kind = "rtu"
-[rtu]
-device = "{pty}"
-baud = 115200
-parity = "E"
-poll_rate_hz = 50
-register_count = 9
+    return rtu_temperature_link(pty) + """
 [display]
-socket = "{{socket}}"
+socket = "{socket}"
 [state]
-directory = "{{state}}"
+directory = "{state}"
 [record]
 flush_interval_s = 0.2
 """ + cal

@@ -12,13 +12,7 @@ import subprocess
 import threading
 import time
 
-from mwdd_harness import Checks, Daemon, start_rtu_sim, workdir
-
-
-def set_stand(path, inc, azi, tf, temp):
-    with open(path + ".tmp", "w") as f:
-        f.write(f"{inc} {azi} {tf} {temp}\n")
-    os.replace(path + ".tmp", path)
+from mwdd_harness import Checks, Daemon, rtu_temperature_link, set_stand_pose as set_stand, start_rtu_sim, workdir
 
 
 def main():
@@ -32,19 +26,11 @@ def main():
     pose = os.path.join(wd, "stand.pose")
     set_stand(pose, 90.0, 30.0, 120.0, 60.0)
     sim, pty = start_rtu_sim(args.mwd_sim, wd, "--baud", "115200", "--stand", pose, "--bias", "0,0,0")
-    d = Daemon(args.mwdd, wd, f"""
-[link]
-kind = "rtu"
-[rtu]
-device = "{pty}"
-baud = 115200
-parity = "E"
-poll_rate_hz = 50
-register_count = 9
+    d = Daemon(args.mwdd, wd, rtu_temperature_link(pty) + """
 [display]
-socket = "{{socket}}"
+socket = "{socket}"
 [state]
-directory = "{{state}}"
+directory = "{state}"
 """).start()
     tmux = ["tmux", "-L", f"mwd-stand-{os.getpid()}"]
     out_csv = os.path.join(wd, "STAND.csv")

@@ -21,6 +21,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from web_harness import (Checks, Daemon, Sim, WebServer, page_snapshot, say, set_viewport,  # noqa: E402
                          skip_unless_browser, start_chromium, stop_all, wait_for, workdir)
+from mwdd_harness import rtu_temperature_link, set_stand_pose  # noqa: E402  (web_harness put it on the path)
 
 VENDOR = """# a vendor's calibration in the forward form: raw = A v + c
 [tool]
@@ -56,12 +57,6 @@ directory = "{{state}}"
 """
 
 
-def set_stand(path, inc, azi, tf, temp):
-    with open(path + ".tmp", "w") as f:
-        f.write(f"{inc} {azi} {tf} {temp}\n")
-    os.replace(path + ".tmp", path)
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--mwd-web", required=True)
@@ -84,14 +79,13 @@ def main():
         t.finish()
     cal_id = next(l.split('"')[1] for l in open(cal) if l.startswith("id = "))
     pose = os.path.join(wd, "stand.pose")
-    set_stand(pose, 60.0, 120.0, 45.0, 80.0)
+    set_stand_pose(pose, 60.0, 120.0, 45.0, 80.0)
 
     driver = sim = d = web = None
     try:
         driver = start_chromium()
         sim = Sim(args.mwd_sim, wd, ["--stand", pose, "--bias", "0,0,0"]).start()
-        # The link's [rtu] table comes last: the temperature register joins it.
-        d = Daemon(args.mwdd, wd, sim.mwdd_link_config() + "register_count = 9\n" + MWDD_CONFIG.format(cal=cal)).start()
+        d = Daemon(args.mwdd, wd, rtu_temperature_link(sim.link, 100) + MWDD_CONFIG.format(cal=cal)).start()
         web = WebServer(args.mwd_web, wd, f'[display]\nsocket = "{d.socket}"\n').start()
         set_viewport(driver, 1280, 800)
         driver.get(f"http://127.0.0.1:{web.port}/")
@@ -108,14 +102,14 @@ def main():
         driver.save_screenshot(os.path.join(shots, "calibration-expired.png"))
 
         say("the tool at 170 degC")
-        set_stand(pose, 60.0, 120.0, 45.0, 170.0)
+        set_stand_pose(pose, 60.0, 120.0, 45.0, 170.0)
         hot = wait_for(lambda: (lambda s: s if "calibration-temperature" in s["alarms"] else None)(
             page_snapshot(driver)), 10)
         t.check("at 170 degC: CALIBRATION RANGE with the temperature and the calibrated range",
                 hot is not None and "tool at 170.0 °C, outside the calibrated 20–150 °C" in hot["alarm_text"],
                 str(hot and hot["alarm_text"]))
         driver.save_screenshot(os.path.join(shots, "calibration-range.png"))
-        set_stand(pose, 60.0, 120.0, 45.0, 80.0)
+        set_stand_pose(pose, 60.0, 120.0, 45.0, 80.0)
         back = wait_for(lambda: (lambda s: s if "calibration-temperature" not in s["alarms"] else None)(
             page_snapshot(driver)), 10)
         t.check("back at 80 degC: the range alarm clears, the expiry stays",
