@@ -92,3 +92,10 @@ add_test(NAME integration.stand_capture_tmux
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stand_capture_tmux_test.py
                  --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl> --mwd-sim $<TARGET_FILE:mwd-sim>)
 set_tests_properties(integration.stand_capture_tmux PROPERTIES LABELS integration TIMEOUT 120)
+
+# A saved fit belongs to its calibration: dropped, with a journal line, when
+# mwdd restarts under another; restored under the same.
+add_test(NAME integration.calibration_change
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/calibration_change_test.py
+                 --mwdd $<TARGET_FILE:mwdd> --mwdctl $<TARGET_FILE:mwdctl>)
+set_tests_properties(integration.calibration_change PROPERTIES LABELS integration TIMEOUT 120)

@@ -165,7 +165,10 @@ def main():
         cal_id = next((l.split('"')[1] for l in open(cal) if l.startswith("id = ")), "") if os.path.exists(cal) else ""
 
         # ---- mwdd with the calibration
-        d2 = Daemon(args.mwdd, wd, mwdd_config(pty, cal), name="calibrated").start()
+        # Its own state directory, so that its recording is the calibrated run's alone.
+        wd2 = os.path.join(wd, "calibrated")
+        os.makedirs(wd2)
+        d2 = Daemon(args.mwdd, wd2, mwdd_config(pty, cal), name="calibrated").start()
         c2 = Client(d2.socket)
         c2.send('{"cmd":"watch","rate_hz":0}\n')
         live = []
@@ -207,7 +210,7 @@ def main():
         sim.wait()
 
     # ---- live equals apply, frame by frame
-    recs = sorted(os.path.join(root, f) for root, _, files in os.walk(os.path.join(wd, "state", "recordings"))
+    recs = sorted(os.path.join(root, f) for root, _, files in os.walk(os.path.join(wd2, "state", "recordings"))
                   for f in files if f.endswith(".mwdrec"))
     frames = subprocess.run([args.mwdctl, "replay", *recs, "--output", "frames"], capture_output=True, text=True)
     t.check("mwdctl replay --output frames gives the raw frames", frames.returncode == 0 and
@@ -231,6 +234,27 @@ def main():
     print(f"  live against apply: {compared} frames, largest difference {worst:.5f} deg", flush=True)
     t.check("the surveys mwdd computed live are apply's, frame by frame (to the lines' rounding)",
             compared >= 50 and worst <= 0.0011, f"{compared} frames, worst {worst}")
+
+    # ---- the recording keeps the calibration: replayed as recorded it is the
+    # live run; replayed with the inline keys instead, the run is surveyed again.
+    os.rename(cal, cal + ".gone")  # the file is not needed: the recording holds its text
+    uncal = os.path.join(wd, "uncalibrated.toml")
+    open(uncal, "w").write(mwdd_config(pty).format(socket="/tmp/unused.sock", state=os.path.join(wd, "replay-state")))
+
+    def replay_surveys(*extra):
+        r = subprocess.run([args.mwdctl, "replay", *recs, "--output", "lines", "--classes", "survey", *extra],
+                           capture_output=True, text=True)
+        return r, {o["seq"]: o for o in map(json.loads, r.stdout.splitlines()) if o.get("valid")}
+    as_recorded, rec_lines = replay_surveys()
+    again, new_lines = replay_surveys("--config", uncal)
+    same = sum(1 for s in live if s["seq"] in rec_lines and s == {k: v for k, v in rec_lines[s["seq"]].items()})
+    moved = [abs(angle_diff(new_lines[q]["azi_raw"]["mag"], rec_lines[q]["azi_raw"]["mag"]))
+             for q in rec_lines if q in new_lines]
+    t.check("replayed as recorded (the calibration file gone), the SURVEY lines are the live ones",
+            as_recorded.returncode == 0 and same == len(live), f"{same} of {len(live)}: {as_recorded.stderr[-300:]}")
+    t.check("replayed with another calibration: the run is surveyed again, and mwdctl says the calibration differs",
+            again.returncode == 0 and moved and max(moved) > 0.5 and "calibration (id)" in again.stderr,
+            f"largest change {max(moved) if moved else None}: {again.stderr[-400:]}")
     t.finish()
 
 

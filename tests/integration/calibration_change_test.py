@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""A saved fit belongs to the calibration it was made under. mwdd with the
+inline calibration saves a fit (fit.json names calibration config-...);
+restarted with a calibration file it drops that fit, says so in the journal
+with both ids, and has no fit until it fits again; the fit it then saves
+names the file's id, and a restart with the same file restores it."""
+import argparse
+import json
+import os
+import subprocess
+import time
+
+from mwdd_harness import Checks, Client, Daemon, DEFAULT_SCALES, status_of, workdir
+
+LINK = """
+[link]
+kind = "sim"
+[sim]
+scenario = "demo"
+rate_hz = 1000
+rpm = 30
+[reference]
+mode = "fixed"
+azimuth_deg = 30
+[display]
+socket = "{socket}"
+[state]
+directory = "{state}"
+min_interval_s = 0
+max_interval_s = 1
+"""
+
+# mwd-sim's own scale (16384 counts per g, 0.4 counts per nT) as a vendor's
+# forward form: the same numbers as the inline keys, but a file with an id.
+VENDOR = """
+[tool]
+serial = "SIM-1"
+axes = "tool"
+reference_c = 25.0
+min_c = 0.0
+max_c = 150.0
+valid_until = "2099-12-31"
+made = "2026-12-01T00:00:00Z"
+source = "mwd-sim's scale"
+[accelerometer]
+order = 0
+c0 = [0.0, 0.0, 0.0]
+a0_x = [16384.0, 0.0, 0.0]
+a0_y = [0.0, 16384.0, 0.0]
+a0_z = [0.0, 0.0, 16384.0]
+[magnetometer]
+order = 0
+c0 = [0.0, 0.0, 0.0]
+a0_x = [0.4, 0.0, 0.0]
+a0_y = [0.0, 0.4, 0.0]
+a0_z = [0.0, 0.0, 0.4]
+"""
+
+
+def saved_calibration(state):
+    body = open(os.path.join(state, "fit.json")).read().split("#crc32=")[0]
+    return json.loads(body).get("calibration")
+
+
+def fit_saved(d, want_calibration, seconds=15.0):
+    """Waits for an accepted FIT and for fit.json to name want_calibration."""
+    c = Client(d.socket)
+    fit = c.first("FIT", seconds, lambda o: o.get("accepted"))
+    c.close()
+    end = time.time() + 5
+    while time.time() < end:
+        try:
+            if saved_calibration(d.state) == want_calibration:
+                return fit
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.1)
+    return None
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--mwdd", required=True)
+    ap.add_argument("--mwdctl", required=True)
+    args = ap.parse_args()
+    t = Checks()
+    wd = workdir("mwdd-calibration-change-")
+    vendor = os.path.join(wd, "vendor.toml")
+    open(vendor, "w").write(VENDOR)
+    cal = os.path.join(wd, "sim.cal")
+    r = subprocess.run([args.mwdctl, "calibrate-tool", "import", vendor, "-o", cal], capture_output=True, text=True)
+    t.check("the vendor calibration imports", r.returncode == 0, r.stderr)
+    cal_id = next(l.split('"')[1] for l in open(cal) if l.startswith("id = "))
+
+    d = Daemon(args.mwdd, wd, LINK + DEFAULT_SCALES, name="inline").start()
+    inline_id = status_of(d.socket)["calibration"]["id"]
+    t.check("with the inline keys, a fit is saved under the inline calibration's id",
+            inline_id.startswith("config-") and fit_saved(d, inline_id) is not None, inline_id)
+    d.stop()
+
+    with_file = LINK + f'[calibration]\nfile = "{cal}"\n'
+    d2 = Daemon(args.mwdd, wd, with_file, name="file").start()
+    st = status_of(d2.socket)
+    log = d2.read_log()
+    t.check("restarted with a calibration file: the saved fit is dropped, the journal names both ids",
+            "dropped: it was made under calibration " + inline_id in log and cal_id in log, log[-600:])
+    t.check("and mwdd starts without a fit", st["has_fit"] is False and st["calibration"]["id"] == cal_id,
+            json.dumps({"has_fit": st["has_fit"], "calibration": st["calibration"]}))
+    t.check("it fits again, and the fit it saves names the file's calibration", fit_saved(d2, cal_id) is not None,
+            str(saved_calibration(d2.state)))
+    d2.stop()
+
+    d3 = Daemon(args.mwdd, wd, with_file, name="again").start()
+    st = status_of(d3.socket)
+    t.check("restarted with the same file: the fit is restored at once",
+            st["has_fit"] is True and "restored fit" in d3.read_log(), d3.read_log()[-400:])
+    d3.stop()
+    t.finish()
+
+
+if __name__ == "__main__":
+    main()
