@@ -4,7 +4,8 @@
 //
 // Each run draws a tool: scale errors up to 1 %, accelerometer bias up to
 // 5 mg, magnetometer bias up to 300 nT, misalignment up to 0.5 deg, bias and
-// scale drifting linearly over 25..150 degC; each stand position carries
+// scale drifting linearly over 25..150 degC, each drawn at 0.6 to 1 of its
+// bound with a random sign (the hard end of "up to"); each stand position carries
 // 0.5 mg and 20 nT of noise. 24 positions at each of 25, 87.5 and 150 degC
 // are fitted with order 1, and the fit is judged on:
 //   - the parameters against the truth, in units of their reported sigmas;
@@ -43,12 +44,19 @@ struct Tool {
   TriadCalibration acc, mag;
 };
 
+// A signed fraction of a bound, 0.6 to 1 of it: the truth is drawn near the
+// issue's bounds ("up to"), not spread below them, so the runs are the hard ones.
+double near_bound(std::mt19937& rng) {
+  std::uniform_real_distribution<double> mag(0.6, 1.0);
+  return (rng() & 1u ? 1.0 : -1.0) * mag(rng);
+}
+
 Eigen::Matrix3d misalignment(std::mt19937& rng, double max_deg) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   // A random rotation up to max_deg, and non-orthogonality (each axis tilted
   // by up to a fifth of it) on top.
   const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
-  const double angle = deg_to_rad(max_deg) * std::abs(u(rng));
+  const double angle = deg_to_rad(max_deg) * std::abs(near_bound(rng));
   Eigen::Matrix3d skew = Eigen::Matrix3d::Identity();
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
@@ -58,17 +66,17 @@ Eigen::Matrix3d misalignment(std::mt19937& rng, double max_deg) {
 
 // K(T) = K0 (1 + s dt) per axis, b(T) = b0 + b1 dt: linear in T about kT0.
 TriadCalibration triad(std::mt19937& rng, double units_per_count, double max_bias_units, double max_bias_drift_units) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto u = [&rng] { return near_bound(rng); };
   TriadCalibration t;
   t.order = 1;
-  const Eigen::Vector3d scale(1.0 + 0.01 * u(rng), 1.0 + 0.01 * u(rng), 1.0 + 0.01 * u(rng));
+  const Eigen::Vector3d scale(1.0 + 0.01 * u(), 1.0 + 0.01 * u(), 1.0 + 0.01 * u());
   t.matrix[0] = misalignment(rng, 0.5) * scale.asDiagonal() * units_per_count;
   // Scale drift: up to 0.5 % over the 125 degC range.
-  const Eigen::Vector3d drift(0.005 * u(rng) / 125.0, 0.005 * u(rng) / 125.0, 0.005 * u(rng) / 125.0);
+  const Eigen::Vector3d drift(0.005 * u() / 125.0, 0.005 * u() / 125.0, 0.005 * u() / 125.0);
   t.matrix[1] = t.matrix[0] * drift.asDiagonal();
   for (int a = 0; a < 3; ++a) {
-    t.bias[0](a) = max_bias_units * u(rng) / units_per_count;
-    t.bias[1](a) = max_bias_drift_units * u(rng) / 125.0 / units_per_count;
+    t.bias[0](a) = max_bias_units * u() / units_per_count;
+    t.bias[1](a) = max_bias_drift_units * u() / 125.0 / units_per_count;
   }
   return t;
 }
