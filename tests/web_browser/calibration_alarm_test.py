@@ -109,6 +109,12 @@ def main():
                 hot is not None and "tool at 170.0 °C, outside the calibrated 20–150 °C" in hot["alarm_text"],
                 str(hot and hot["alarm_text"]))
         driver.save_screenshot(os.path.join(shots, "calibration-range.png"))
+        # The terminal view says the same.
+        w = subprocess.run([args.mwdctl, "watch", "--socket", d.socket, "--plain", "--duration", "1.5"],
+                           capture_output=True, text=True, timeout=20)
+        t.check("mwdctl watch: the calibration alarm line",
+                "*** CALIBRATION: tool at 170.0 degC, outside the calibrated range 20..150 degC; calibration EXPIRED "
+                "(valid until 2026-12-01) ***" in w.stdout, w.stdout[-600:] + w.stderr[-300:])
         set_stand_pose(pose, 60.0, 120.0, 45.0, 80.0)
         back = wait_for(lambda: (lambda s: s if "calibration-temperature" not in s["alarms"] else None)(
             page_snapshot(driver)), 10)

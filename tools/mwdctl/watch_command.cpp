@@ -100,6 +100,46 @@ std::string status_text(const json& s) {
   return t;
 }
 
+// The calibration in force (STATUS "calibration"): which, and where the
+// temperature comes from.
+std::string calibration_text(const json& s) {
+  const auto c = s.find("calibration");
+  if (c == s.end() || !c->is_object()) return "";
+  std::string t = "calibration " + str(*c, "id");
+  if (str(*c, "source") == "file")
+    t += " (tool " + str(*c, "serial") + ", " + fmt("%.0f", num(*c, "min_c")) + ".." + fmt("%.0f", num(*c, "max_c")) +
+         " degC, valid until " + str(*c, "valid_until") + ")";
+  else
+    t += " (mwdd.toml's offset, scale and axes)";
+  const std::string source = str(*c, "temperature_source");
+  if (source == "tool")
+    t += ", tool at " + fmt("%.2f", num(*c, "temperature_c")) + " degC";
+  else if (source == "reference")
+    t += ", no temperature from the tool: " + fmt("%.1f", num(*c, "reference_c")) + " degC assumed";
+  if (flag(*c, "out_of_range")) t += " - OUTSIDE THE CALIBRATED RANGE";
+  if (flag(*c, "expired")) t += " - EXPIRED";
+  return t;
+}
+
+// The SURVEY's calibration flags as a line that cannot be missed, or "".
+std::string calibration_alarm(const json& survey, const json& status) {
+  const json flags = survey.value("flags", json::object());
+  const json cal = status.is_object() ? status.value("calibration", json::object()) : json::object();
+  std::string t;
+  if (flag(flags, "calibration_temperature")) {
+    const auto temp = survey.find("temp_c");
+    t += "tool at " +
+         (temp != survey.end() && temp->is_number() ? fmt("%.1f", temp->get<double>()) : std::string("?")) +
+         " degC, outside the calibrated range";
+    if (cal.contains("min_c"))
+      t += " " + fmt("%.0f", num(cal, "min_c")) + ".." + fmt("%.0f", num(cal, "max_c")) + " degC";
+  }
+  if (flag(flags, "calibration_expired"))
+    t += std::string(t.empty() ? "" : "; ") + "calibration EXPIRED" +
+         (cal.contains("valid_until") ? " (valid until " + str(cal, "valid_until") + ")" : std::string());
+  return t.empty() ? "" : "*** CALIBRATION: " + t + " ***";
+}
+
 struct View {
   json survey, sweep, fit, status;
   std::string release;
@@ -165,6 +205,8 @@ struct View {
     l.push_back("Sweep " + (sweep.is_null() ? std::string("(no progress yet)")
                                             : progress_bar(sweep.value("filled", 0), sweep.value("sectors", 12))));
     l.push_back(correction_line());
+    if (const std::string a = survey.is_null() ? std::string() : calibration_alarm(survey, status); !a.empty())
+      l.push_back(a);
     return l;
   }
 
@@ -328,6 +370,7 @@ int status_main(int argc, char** argv, std::ostream& out, std::ostream& err) {
           << (flag(*msg, "has_fit") ? (flag(*msg, "fit_stale") ? "correction STALE" : "correction active")
                                     : "no correction yet")
           << ", sweep " << progress_bar(msg->value("sectors_filled", 0), msg->value("sectors", 12)) << '\n';
+      if (const std::string cal_line = calibration_text(*msg); !cal_line.empty()) out << cal_line << '\n';
       return 0;
     }
     err << "mwdctl status: no STATUS from mwdd within 5 s\n";
