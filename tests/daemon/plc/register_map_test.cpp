@@ -82,6 +82,31 @@ TEST(PlcRegisterMap, ScalesAFrame) {
   EXPECT_EQ(r[99], 0);
 }
 
+// The calibration's QC on the PLC: status bits 13 (temperature outside the
+// calibrated range) and 14 (expired), and register 8, the tool's temperature.
+TEST(PlcRegisterMap, CalibrationFlagsAndTheToolsTemperature) {
+  Snapshot s = survey_frame();
+  RegisterImage r = build(s, true);
+  EXPECT_EQ(r[reg::status] & (status_bit::calibration_temperature | status_bit::calibration_expired), 0);
+  EXPECT_EQ(r[reg::tool_temperature], 0x8000) << "no temperature on the link: the int16 sentinel";
+  s.temperature_known = true;
+  s.temperature_c = 151.236;
+  s.calibration_out_of_range = true;
+  r = build(s, true);
+  EXPECT_EQ(r[reg::status] & status_bit::calibration_temperature, status_bit::calibration_temperature);
+  EXPECT_EQ(r[reg::status] & status_bit::calibration_expired, 0);
+  EXPECT_EQ(r[reg::tool_temperature], 15124);
+  s.calibration_out_of_range = false;
+  s.calibration_expired = true;
+  s.temperature_c = -12.34;
+  r = build(s, true);
+  EXPECT_EQ(r[reg::status] & status_bit::calibration_expired, status_bit::calibration_expired);
+  EXPECT_EQ(r[reg::status] & status_bit::calibration_temperature, 0);
+  EXPECT_EQ(static_cast<std::int16_t>(r[reg::tool_temperature]), -1234);
+  EXPECT_EQ(status_bit::calibration_temperature, 0x2000);
+  EXPECT_EQ(status_bit::calibration_expired, 0x4000);
+}
+
 TEST(PlcRegisterMap, FloatsInBothWordOrders) {
   for (const WordOrder o : {WordOrder::big, WordOrder::little}) {
     PlcMapConfig cfg;
