@@ -64,6 +64,34 @@ declination_deg = 7.5
   EXPECT_DOUBLE_EQ(c.pipeline.processor.north.declination_deg, 7.5);
 }
 
+// [sim]: the simulated tool's own sensor errors and temperature, and the
+// temperature channel of the built-in link.
+TEST(DaemonConfig, ReadsTheSimulatedToolsSensorErrorsAndTemperature) {
+  const DaemonConfig c = load_config_string(R"([link]
+kind = "sim"
+[sim]
+sensor_errors = "typical"
+temperature = true
+temperature_start_c = 30.0
+temperature_ramp_c_per_min = 2.5
+temperature_end_c = 140.0
+)",
+                                            "sim.toml");
+  EXPECT_TRUE(c.sim.temperature);
+  EXPECT_EQ(c.sim.model.temperature.start_c, 30.0);
+  EXPECT_EQ(c.sim.model.temperature.ramp_c_per_min, 2.5);
+  EXPECT_EQ(c.sim.model.temperature.end_c, 140.0);
+  EXPECT_FALSE(c.sim.model.accelerometer_errors.perfect());
+  EXPECT_TRUE(load_config_string("[link]\nkind = \"sim\"\n", "d.toml").sim.model.magnetometer_errors.perfect());
+  try {
+    load_config_string("[link]\nkind = \"sim\"\n[sim]\nsensor_errors = \"sloppy\"\n", "bad.toml");
+    ADD_FAILURE() << "an unknown error set was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:4: sim.sensor_errors: unknown sensor errors"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(DaemonConfig, ErrorsNameFileLineKeyAndReason) {
   EXPECT_EQ(error_of("[sweep]\nsectors = 99\n"), "test.toml:2: sweep.sectors: must be between 3 and 72, got 99");
   EXPECT_EQ(error_of("[sweep]\nsectors = \"twelve\"\n"), "test.toml:2: sweep.sectors: must be a whole number");
