@@ -116,6 +116,28 @@ expect_exit "candump with node 6: no frame" 1 "$MWDCTL" record-import --candump 
 grep -q "0 frames written" "$tmp/err"; check "node 6: 0 frames" $?
 [ ! -e "$tmp/n6.mwdrec" ]; check "no frame: no file is left" $?
 
+# ---- The tool's temperature in the TPDOs' 8th bytes (docs/wire-can.md) and a
+# calibration file: the recording keeps both, so the replay needs no file.
+cat >"$tmp/temp-bus.log" <<'EOF'
+(1700000000.100200) vcan0 185#E80318FC00402A15
+(1700000000.100900) vcan0 285#39300000C7CF2A22
+(1700000000.200200) vcan0 185#E80318FC00402B2E
+(1700000000.200900) vcan0 285#39300000C7CF2BFB
+EOF
+cp "$CONFIG_DIR/tool-calibration.example.cal" "$tmp/tool.cal"
+printf '[can]\ntemperature = true\n[calibration]\nfile = "%s"\n' "$tmp/tool.cal" >"$tmp/temp.toml"
+expect_exit "candump import with the temperature channel and a calibration file" 0 \
+  "$MWDCTL" record-import --candump "$tmp/temp-bus.log" --config "$tmp/temp.toml" --output "$tmp/temp.mwdrec"
+rm "$tmp/tool.cal"
+expect_exit "its replay, the calibration file gone" 0 "$MWDCTL" replay "$tmp/temp.mwdrec" --output lines --classes survey
+$PY - "$tmp/out" <<'PY'; check "the temperatures joined from both halves: 87.25 and -12.34 degC" $?
+import json, sys
+t = [json.loads(l)["temp_c"] for l in open(sys.argv[1])]
+assert t == [87.25, -12.34], t
+PY
+expect_exit "its frames" 0 "$MWDCTL" replay "$tmp/temp.mwdrec" --output frames
+grep -q "^1,2023-11-14T22:13:20.100200Z,87.25,1000,-1000,16384," "$tmp/out"; check "replay --output frames: seq, time, temp_c, counts" $?
+
 # ---- Errors.
 expect_exit "existing output refused" 2 "$MWDCTL" record-import --candump "$tmp/bus.log" --output "$tmp/bus.mwdrec"
 grep -q "bus.mwdrec: exists" "$tmp/err"; check "existing output named" $?

@@ -422,7 +422,7 @@ void import_candump(const Options& o, const drivers::can::CanLinkConfig& can, st
                     std::ostream& err, Reporter& unparsed, Reporter& bad_frames, CandumpStats& st) {
   namespace c = drivers::can;
   const c::CanCodec codec(can);
-  c::SamplePairer pairer(static_cast<std::int64_t>(can.pair_timeout_ms) * 1'000'000);
+  c::SamplePairer pairer(static_cast<std::int64_t>(can.pair_timeout_ms) * 1'000'000, can.temperature);
   std::uint64_t seq = 0;
   std::string line;
   CandumpLine p;
@@ -472,7 +472,8 @@ void import_candump(const Options& o, const drivers::can::CanLinkConfig& can, st
         // as time goes on, then the half is offered.
         st.unpaired += pairer.expire(p.time_ns);
         const bool g = m.kind == c::MessageKind::gravity_half;
-        const c::OfferResult r = pairer.offer(g ? c::Half::gravity : c::Half::field, g ? m.g : m.h, m.counter, at, f);
+        const c::OfferResult r =
+            pairer.offer(g ? c::Half::gravity : c::Half::field, g ? m.g : m.h, m.counter, m.temperature_byte, at, f);
         st.unpaired += r.dropped;
         if (!r.complete) continue;
         break;
@@ -483,6 +484,7 @@ void import_candump(const Options& o, const drivers::can::CanLinkConfig& can, st
         f.g = m.g;
         f.h = m.h;
         f.counter = m.counter;
+        f.temperature = m.temperature;
         break;
       default:
         ++st.other_frames;  // heartbeat, EMCY
@@ -814,6 +816,7 @@ int run_import(const Options& o, std::ostream& err) {
     h.created_utc_ns = first_utc_ns;
     h.config_file = o.config ? *o.config : "";
     h.config_toml = dated.resolved_toml;
+    if (!dated.calibration_file_text.empty()) h.calibration = dated.calibration_file_text;  // as mwdd's own recordings
     h.start_exact = true;
     h.next_survey_id = 1;
     std::string note, link;
