@@ -126,6 +126,10 @@ std::vector<StandRow> read_stand_rows(const CsvTable& table, const StandOptions&
     row.lines.push_back(table.line_of(r));
     StandPosition& p = row.position;
     p.temp_c = table.number(r, "temp_c");
+    // What a calibration file can hold ([temperature], docs/calibration.md).
+    if (!(p.temp_c >= -60.0 && p.temp_c <= 250.0))
+      throw CalibrationError(where(table, r) + ": temp_c = " + fmt("%g", p.temp_c) +
+                             " degC is outside what a calibration file can hold (-60 to 250 degC)");
     if (!options.tumble) {
       p.attitude.inclination_deg = table.number(r, "inc_deg");
       const double azi = table.number(r, "azi_deg");

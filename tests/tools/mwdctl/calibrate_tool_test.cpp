@@ -237,6 +237,21 @@ TEST_F(CalibrateTool, BadInputIsRefusedNamingTheRow) {
   // A saturated reading: position 5, on line 6.
   EXPECT_EQ(run(with(write("c.csv", stand_csv({25.0, 87.5}, 12, 0.0, 0.0, 5)))), 4) << err_.str();
   EXPECT_NE(err_.str().find("c.csv:6: gx = 32767 is at the sensor's saturation"), std::string::npos) << err_.str();
+  // A temperature a calibration file cannot hold, on line 3.
+  std::string hot = good;
+  const auto row2 = hot.find('\n', hot.find('\n') + 1) + 1;  // the second data row
+  std::string line2 = hot.substr(row2, hot.find('\n', row2) - row2);
+  std::vector<std::string> f;
+  std::stringstream fields(line2);
+  for (std::string c; std::getline(fields, c, ',');) f.push_back(c);
+  f[4] = "275.0";  // temp_c
+  std::string edited;
+  for (std::size_t i = 0; i < f.size(); ++i) edited += (i ? "," : "") + f[i];
+  hot.replace(row2, line2.size(), edited);
+  EXPECT_EQ(run(with(write("h.csv", hot))), 4) << err_.str();
+  EXPECT_NE(err_.str().find("h.csv:3: temp_c = 275 degC is outside what a calibration file can hold"),
+            std::string::npos)
+      << err_.str();
   // An order the temperatures cannot give.
   std::vector<std::string> order = with(write("d.csv", good));
   order.insert(order.end(), {"--order", "2"});
