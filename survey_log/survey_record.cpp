@@ -372,12 +372,18 @@ SurveyLineParse fail(std::string reason) {
   return r;
 }
 
+SurveyLineParse parse_members(const json& doc);
+
 SurveyLineParse parse_checked(std::string_view line) {
   if (std::string crc_error = check_crc_member(line, "survey record"); !crc_error.empty())
     return fail(std::move(crc_error));
 
   const json doc = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded()) return fail("checksum matches but the line is not valid JSON");
+  return parse_members(doc);
+}
+
+SurveyLineParse parse_members(const json& doc) {
   if (!doc.is_object()) return fail("not a JSON object");
 
   StationSurvey s;
@@ -424,6 +430,19 @@ SurveyLineParse parse_survey_line(std::string_view line) noexcept {
     return r;
   } catch (...) {
     return SurveyLineParse{};
+  }
+}
+
+SurveyLineParse parse_survey_object(const nlohmann::json& record) noexcept {
+  try {
+    return parse_members(record);
+  } catch (const std::exception& e) {
+    SurveyLineParse r;
+    try {
+      r.error = std::string("unreadable record: ") + e.what();
+    } catch (...) {
+    }
+    return r;
   }
 }
 

@@ -18,6 +18,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "core/station_survey.hpp"
 
 namespace mwd::survey_log {
@@ -38,5 +40,10 @@ struct SurveyLineParse {
 // Accepts the line with or without its trailing '\n'. Checks the CRC first,
 // then the JSON and every field; never throws.
 SurveyLineParse parse_survey_line(std::string_view line) noexcept;
+
+// The same record as a JSON object already parsed (a STATION line's "survey"
+// as a display client received it): every field checked, the CRC not (the
+// object's bytes are no longer the log's). Never throws.
+SurveyLineParse parse_survey_object(const nlohmann::json& record) noexcept;
 
 }  // namespace mwd::survey_log

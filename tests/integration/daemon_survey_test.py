@@ -154,6 +154,11 @@ def main():
     t.check("mwdctl survey --md logs a survey and prints it",
             out.returncode == 0 and got is not None and got["survey"]["md_m"] == 1250.0 and got["logged"],
             out.stdout[-300:] + out.stderr)
+    table = subprocess.run([args.mwdctl, "survey", "--socket", d.socket, "--md", "1260"],
+                           capture_output=True, text=True, timeout=30)
+    t.check("mwdctl survey prints the survey as the surveys table (header and its row, MD 1260)",
+            table.returncode == 0 and "UTC time" in table.stdout and " 1260.00 " in table.stdout and
+            not table.stdout.lstrip().startswith("{"), table.stdout[-400:] + table.stderr)
 
     # kill -9 during a burst of surveys: every acknowledged one is in the log.
     for _ in range(30):

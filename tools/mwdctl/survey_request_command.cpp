@@ -82,7 +82,8 @@ int survey_request_main(int argc, char** argv, std::ostream& out, std::ostream& 
       if (as_json) {
         out << msg->dump() << '\n';
       } else {
-        const auto parsed = survey_log::parse_survey_line(s.dump());
+        // The object as received: its bytes are no longer the log's, so no CRC to check.
+        const auto parsed = survey_log::parse_survey_object(s);
         if (parsed.survey)
           print_surveys_table(out, {*parsed.survey});
         else
