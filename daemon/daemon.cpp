@@ -51,6 +51,16 @@ std::string reply_line(const char* cls, const char* key, double value, const cha
   return std::string(buf, n);
 }
 
+// The reply to an average command: its time and id (the AVERAGE line follows).
+std::string averaging_line(double seconds, std::uint64_t id) {
+  char buf[256];
+  text::JsonWriter w(buf, sizeof buf);
+  w.begin().field("class", "AVERAGING").field("id", id).field("seconds", seconds, 3);
+  w.field("note", "the raw counts of the next frames; an AVERAGE line with this id follows when the time is in");
+  w.end();
+  return std::string(buf, w.finish_line());
+}
+
 class Daemon {
  public:
   Daemon(std::string config_path, DaemonConfig config)
@@ -212,10 +222,9 @@ class Daemon {
           return format_error_line("survey refused: 64 survey requests are already waiting for frames");
         return reply_line("SURVEY_REQUEST", "md_m", c.md_m, "the survey follows as a STATION line once logged");
       case DisplayCommand::Kind::average:
-        if (!pipeline_.request_average(c.seconds))
+        if (!pipeline_.request_average(c.seconds, c.request_id))
           return format_error_line("average refused: 4 averages are already waiting for frames");
-        return reply_line("AVERAGING", "seconds", c.seconds,
-                          "the raw counts of the next frames; an AVERAGE line follows when the time is in");
+        return averaging_line(c.seconds, c.request_id);
       case DisplayCommand::Kind::state: return state_line();
       case DisplayCommand::Kind::surveys: return survey_records(c.since, static_cast<std::size_t>(c.limit));
     }

@@ -139,7 +139,9 @@ void read_sim(ConfigReader& r, drivers::SimulatedLinkConfig& c) {
   sim::SimTemperature& t = c.model.temperature;
   t.start_c = r.number("sim", "temperature_start_c", t.start_c, -60.0, 250.0);
   t.ramp_c_per_min = r.number("sim", "temperature_ramp_c_per_min", t.ramp_c_per_min, -100.0, 100.0);
-  t.end_c = r.number("sim", "temperature_end_c", t.start_c, -60.0, 250.0);
+  // Without an end, a ramp runs to the end of the range it heads for.
+  const double open_end = t.ramp_c_per_min > 0.0 ? 250.0 : t.ramp_c_per_min < 0.0 ? -60.0 : t.start_c;
+  t.end_c = r.number("sim", "temperature_end_c", open_end, -60.0, 250.0);
   const std::string errors = r.string("sim", "sensor_errors", "none");
   try {
     sim::apply_sensor_errors(errors, c.model);

@@ -84,6 +84,10 @@ ParsedCommand parse_display_command(std::string_view line) noexcept {
       if (!std::isfinite(v) || v < 0.1 || v > DisplayCommand::kMaxAverageSeconds)
         return refuse("average: \"seconds\" must be between 0.1 and 600");
       p.command.seconds = v;
+      if (const auto id = j.find("id"); id != j.end()) {
+        if (!id->is_number_unsigned()) return refuse("average: \"id\" must be a whole number >= 0");
+        p.command.request_id = id->get<std::uint64_t>();
+      }
     } else {
       return refuse("unknown command \"" + name.substr(0, 64) + "\"");
     }

@@ -6,8 +6,9 @@
 //                                      refused while the tool moves unless "force":true
 //   {"cmd":"state"}                    (1.2) the latest FIT, VECTOR and STATUS in one STATE line
 //   {"cmd":"surveys","since":N,"limit":M}  (1.2) the survey log's records with an id above N
-//   {"cmd":"average","seconds":S}      (1.3) the raw counts averaged over the next S seconds of
-//                                      frames, sent as an AVERAGE line (a calibration stand)
+//   {"cmd":"average","seconds":S,"id":N}  (1.3) the raw counts averaged over the next S seconds of
+//                                      frames, sent as an AVERAGE line carrying the request's id N
+//                                      (optional, a whole number; 0 when not given)
 // Unknown keys are ignored (forward compatibility); anything else is an error.
 #pragma once
 
@@ -31,6 +32,7 @@ struct DisplayCommand {
   std::uint64_t since = 0;                                 // surveys: records with an id above this
   std::uint64_t limit = kDefaultSurveyLimit;               // surveys: at most this many in one reply
   double seconds = 0.0;                                    // average: how long
+  std::uint64_t request_id = 0;                            // average: echoed in AVERAGING and AVERAGE
 };
 
 struct ParsedCommand {

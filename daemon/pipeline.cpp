@@ -92,8 +92,8 @@ bool Pipeline::request_survey(double md_m, bool force) noexcept {
   return true;
 }
 
-bool Pipeline::request_average(double seconds) noexcept {
-  if (!average_requests_.push(seconds)) return false;
+bool Pipeline::request_average(double seconds, std::uint64_t request_id) noexcept {
+  if (!average_requests_.push(AverageRequest{seconds, request_id})) return false;
   wake_processing();
   return true;
 }
@@ -233,14 +233,14 @@ void Pipeline::line(LineClass cls, std::int64_t mono_ns, LineSink::Format format
 }
 
 // A stand average (request_average()) takes the frames after the request.
-void Pipeline::average(const drivers::RawFrame& f) noexcept {
+void Pipeline::average(const drivers::RawFrame& f, bool usable) noexcept {
   if (!averager_.active()) {
-    const double* seconds = average_requests_.begin_read();
-    if (!seconds) return;
-    averager_.start(*seconds);
+    const AverageRequest* q = average_requests_.begin_read();
+    if (!q) return;
+    averager_.start(q->seconds, q->id);
     average_requests_.commit_read();
   }
-  if (!averager_.add(f)) return;
+  if (!averager_.add(f, usable)) return;
   emit(LineClass::average, f.mono_ns,
        [this](char* b, std::size_t n) noexcept { return format_average(averager_.result(), b, n); });
   wake_output_now_ = true;
@@ -339,7 +339,7 @@ void Pipeline::processing_loop() noexcept {
         }
       }
       process(*f);
-      average(*f);
+      average(*f, stage_.last().survey.ok());
       frames_.commit_read();
       if (++n == 512 && wake) {  // let the I/O loop start on a long burst
         signal_eventfd(output_efd_);

@@ -66,7 +66,7 @@ class Pipeline final : private LineSink {
   bool request_survey(double md_m, bool force = false) noexcept;
   // The raw counts averaged over the next `seconds` of frames, sent as an
   // AVERAGE line (daemon/raw_average.hpp); false when 4 are already waiting.
-  bool request_average(double seconds) noexcept;
+  bool request_average(double seconds, std::uint64_t request_id = 0) noexcept;
   // Before start(): every frame and command also goes to this recorder
   // (nullptr: none). The recorder outlives the pipeline's threads.
   void set_recorder(Recorder* recorder) noexcept { recorder_ = recorder; }
@@ -120,7 +120,7 @@ class Pipeline final : private LineSink {
   void processing_loop() noexcept;
   void process(const drivers::RawFrame& raw) noexcept;
   void record(const record::Record& r) noexcept;
-  void average(const drivers::RawFrame& f) noexcept;
+  void average(const drivers::RawFrame& f, bool usable) noexcept;
   void wake_processing() noexcept;  // any thread
   // LineSink: a line of the frame being processed, into the output ring.
   void line(LineClass cls, std::int64_t mono_ns, LineSink::Format format, const void* ctx) noexcept override;
@@ -174,8 +174,12 @@ class Pipeline final : private LineSink {
   std::string link_error_;
   std::string link_description_;
 
-  SpscRing<double> average_requests_{4};  // I/O loop -> processing: seconds
-  RawAverager averager_;                  // processing thread only
+  struct AverageRequest {
+    double seconds = 0.0;
+    std::uint64_t id = 0;
+  };
+  SpscRing<AverageRequest> average_requests_{4};  // I/O loop -> processing
+  RawAverager averager_;                          // processing thread only
   SnapshotCell snapshot_;
   std::mutex fit_mutex_;
   std::optional<FitState> new_fit_;

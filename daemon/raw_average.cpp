@@ -7,15 +7,20 @@
 
 namespace mwd::daemon {
 
-void RawAverager::start(double seconds) noexcept {
+void RawAverager::start(double seconds, std::uint64_t request_id) noexcept {
   *this = RawAverager{};
   active_ = true;
   seconds_ = seconds;
+  request_id_ = request_id;
 }
 
-bool RawAverager::add(const drivers::RawFrame& f) noexcept {
+bool RawAverager::add(const drivers::RawFrame& f, bool usable) noexcept {
   if (!active_) return false;
-  if (n_ == 0) first_mono_ns_ = f.mono_ns;
+  if (!started_) {
+    started_ = true;
+    first_mono_ns_ = f.mono_ns;
+  }
+  if (!usable) return finish_if_due(f);
   ++n_;
   for (std::size_t i = 0; i < 3; ++i) {
     const double v[2] = {static_cast<double>(f.g[i]), static_cast<double>(f.h[i])};
@@ -29,9 +34,14 @@ bool RawAverager::add(const drivers::RawFrame& f) noexcept {
     temp_sum_ += static_cast<double>(f.temperature) / 100.0;
   }
   if (f.status & 0x0001u) ++saturated_;  // the tools' "a value was clipped" bit
+  return finish_if_due(f);
+}
+
+bool RawAverager::finish_if_due(const drivers::RawFrame& f) noexcept {
   const double span = static_cast<double>(f.mono_ns - first_mono_ns_) * 1e-9;
-  if (span < seconds_) return false;
+  if (span < seconds_ || n_ == 0) return false;
   RawAverage& r = result_;
+  r.request_id = request_id_;
   r.frames = n_;
   r.seconds = span;
   const double n = static_cast<double>(n_);
@@ -53,7 +63,7 @@ bool RawAverager::add(const drivers::RawFrame& f) noexcept {
 
 std::size_t format_average(const RawAverage& a, char* buf, std::size_t cap) noexcept {
   text::JsonWriter w(buf, cap);
-  w.begin().field("class", "AVERAGE");
+  w.begin().field("class", "AVERAGE").field("id", a.request_id);
   char utc[text::kUtcTextMax];
   w.field("time", std::string_view(utc, text::format_utc_time(a.last_utc_ns, text::UtcForm::iso_micro, utc)));
   w.field("frames", a.frames).field("seconds", a.seconds, 3);

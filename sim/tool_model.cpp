@@ -33,6 +33,9 @@ void ToolModelConfig::validate() const {
   if (!in(temperature.start_c, -60.0, 250.0) || !in(temperature.end_c, -60.0, 250.0))
     fail("temperatures must be in [-60, 250] degC");
   if (!in(temperature.ramp_c_per_min, -100.0, 100.0)) fail("temperature ramp must be in [-100, 100] degC/min");
+  if ((temperature.ramp_c_per_min > 0.0 && temperature.end_c < temperature.start_c) ||
+      (temperature.ramp_c_per_min < 0.0 && temperature.end_c > temperature.start_c))
+    fail("the temperature's end must lie the way its ramp goes");
   for (const SimTriadErrors* e : {&accelerometer_errors, &magnetometer_errors}) {
     if (!e->bias.allFinite() || !e->bias_drift.allFinite() || !e->misalignment.allFinite())
       fail("sensor errors must be finite");

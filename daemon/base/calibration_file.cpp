@@ -1,5 +1,7 @@
 #include "daemon/base/calibration_file.hpp"
 
+#include <limits>
+
 #include <cstdio>
 #include <string>
 
@@ -85,6 +87,16 @@ std::string triad_text(const char* table, const TriadCalibration& t, const char*
 
 }  // namespace
 
+std::string calibration_serial_problem(std::string_view serial) {
+  if (serial.empty()) return "must not be empty";
+  if (serial.size() > kMaxCalibrationSerialLength)
+    return "is longer than " + std::to_string(kMaxCalibrationSerialLength) + " characters";
+  for (const char c : serial)
+    if (c <= ' ' || c > '~' || c == '"' || c == '\\')
+      return "may hold only printable ASCII without spaces, quotes or backslashes (it is part of the id)";
+  return {};
+}
+
 bool is_calibration_date(std::string_view s) {
   return s.size() == 10 && text::parse_utc_time(std::string(s) + "T00:00:00Z");
 }
@@ -105,15 +117,19 @@ ToolCalibration parse_calibration(std::string_view text, const std::string& name
     if (c <= ' ' || c > '~' || c == '"' || c == '\\')
       r.fail("calibration", "id", "may hold only printable ASCII without spaces, quotes or backslashes");
   cal.serial = r.string("calibration", "serial", "");
-  if (cal.serial.empty()) r.fail("calibration", "serial", "must not be empty");
-  if (cal.serial.size() > 40) r.fail("calibration", "serial", "is longer than 40 characters");
+  if (const std::string why = calibration_serial_problem(cal.serial); !why.empty())
+    r.fail("calibration", "serial", why);
   cal.made_utc = r.string("calibration", "made", "");
   if (!text::parse_utc_time(cal.made_utc))
     r.fail("calibration", "made", "must be a UTC time such as 2026-12-17T10:00:00Z");
   cal.valid_until = r.string("calibration", "valid_until", "");
   if (!is_calibration_date(cal.valid_until)) r.fail("calibration", "valid_until", "must be a date such as 2027-06-30");
   // Valid through the whole of that day, UTC.
-  cal.valid_until_end_utc_ns = *text::parse_utc_time(cal.valid_until + "T00:00:00Z") + 86'400'000'000'000;
+  constexpr std::int64_t kDayNs = 86'400'000'000'000;
+  const std::int64_t day = *text::parse_utc_time(cal.valid_until + "T00:00:00Z");
+  cal.valid_until_end_utc_ns = day > std::numeric_limits<std::int64_t>::max() - kDayNs
+                                   ? std::numeric_limits<std::int64_t>::max()  // past 2262: never, in int64 ns
+                                   : day + kDayNs;
   cal.made_by = r.string("calibration", "made_by", "");
 
   for (const char* key : {"reference_c", "min_c", "max_c"}) require(r, "temperature", key);

@@ -18,7 +18,7 @@ struct RtuLinkConfig {
   int slave_id = 1;                                       // rtu.slave_id, 1..247
   ReadFunction function = ReadFunction::input_registers;  // rtu.function: 4 (default) or 3
   int register_address = 0;                               // rtu.register_address: where the map starts
-  int register_count = 8;                                 // rtu.register_count: 6..8 (axes, + counter, + status)
+  int register_count = 8;          // rtu.register_count: 6..9 (axes, + counter, + status, + temperature)
   double poll_rate_hz = 10.0;      // rtu.poll_rate_hz; 0 = back to back, as fast as the tool answers
   int response_timeout_ms = 100;   // rtu.response_timeout_ms: wait for a reply to start
   int byte_timeout_ms = 20;        // rtu.byte_timeout_ms: longest gap inside a reply

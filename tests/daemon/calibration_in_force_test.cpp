@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -91,6 +92,17 @@ TEST_F(CalibrationInForce, AFileIsLoadedWithItsIdAndText) {
   std::filesystem::remove(cal_path_);
   const DaemonConfig again = load_config_string(c.resolved_toml, "recorded", std::nullopt, &c.calibration_file_text);
   EXPECT_EQ(again.pipeline.calibration.id, want.id);
+}
+
+// The last day int64 nanoseconds can hold: its end would overflow, so the
+// calibration never expires rather than at some wrapped-round time.
+TEST_F(CalibrationInForce, AValidUntilAtTheEndOfTimeNeverExpires) {
+  ToolCalibration far = drifting_calibration();
+  far.valid_until = "2262-04-11";
+  far.id = calibration_id(far);
+  const ToolCalibration back = parse_calibration(calibration_file_text(far), "far.cal");
+  EXPECT_EQ(back.valid_until_end_utc_ns, std::numeric_limits<std::int64_t>::max());
+  EXPECT_FALSE(back.qc(30.0, *text::parse_utc_time("2262-04-11T23:00:00Z")).expired);
 }
 
 TEST_F(CalibrationInForce, TheFileAndTheInlineKeysAreRefusedTogether) {

@@ -69,6 +69,11 @@ TEST(DisplayCommand, ParsesTheAverageCommand) {
   ASSERT_TRUE(a.ok) << a.error;
   EXPECT_EQ(a.command.kind, DisplayCommand::Kind::average);
   EXPECT_DOUBLE_EQ(a.command.seconds, 5.0);
+  EXPECT_EQ(a.command.request_id, 0u);
+  const auto b = parse_display_command(R"({"cmd":"average","seconds":2,"id":123456789012})");
+  ASSERT_TRUE(b.ok) << b.error;
+  EXPECT_EQ(b.command.request_id, 123456789012u);
+  EXPECT_FALSE(parse_display_command(R"({"cmd":"average","seconds":2,"id":-1})").ok);
   for (const char* bad : {R"({"cmd":"average"})", R"({"cmd":"average","seconds":"5"})",
                           R"({"cmd":"average","seconds":0.05})", R"({"cmd":"average","seconds":601})"}) {
     const auto p = parse_display_command(bad);

@@ -25,7 +25,7 @@ drivers::RawFrame frame(std::int64_t t_ms, std::int16_t gx, std::int16_t tempera
 TEST(RawAverager, AveragesTheFramesOfTheAskedTime) {
   RawAverager a;
   EXPECT_FALSE(a.add(frame(0, 1, 0))) << "idle: nothing is taken";
-  a.start(0.1);
+  a.start(0.1, 4711);
   // 20 ms apart: the average is complete at the frame 100 ms after the first.
   const std::int16_t gx[] = {10, 12, 14, 16, 18, 20};
   for (int i = 0; i < 5; ++i) EXPECT_FALSE(a.add(frame(20 * i, gx[i], i == 2 ? drivers::kNoTemperature : 8000)));
@@ -43,10 +43,21 @@ TEST(RawAverager, AveragesTheFramesOfTheAskedTime) {
   char buf[1024];
   const auto j = nlohmann::json::parse(std::string(buf, format_average(r, buf, sizeof buf)));
   EXPECT_EQ(j["class"], "AVERAGE");
+  EXPECT_EQ(j["id"], 4711) << "the request's id, for the client that asked";
   EXPECT_EQ(j["frames"], 6);
   EXPECT_DOUBLE_EQ(j["g"][0].get<double>(), 15.0);
   EXPECT_DOUBLE_EQ(j["temp_c"].get<double>(), 80.2);
   EXPECT_EQ(j["saturated_frames"], 1);
+}
+
+TEST(RawAverager, FramesTheSurveyRejectedAreNotAveraged) {
+  RawAverager a;
+  a.start(0.1);
+  EXPECT_FALSE(a.add(frame(0, 10, 8000)));
+  EXPECT_FALSE(a.add(frame(50, 30000, 8000), false));  // rejected: time moves on, counts are not taken
+  ASSERT_TRUE(a.add(frame(100, 20, 8000)));
+  EXPECT_EQ(a.result().frames, 2u);
+  EXPECT_DOUBLE_EQ(a.result().g[0], 15.0);
 }
 
 TEST(RawAverager, WithoutATemperatureTheLineSaysNull) {

@@ -95,9 +95,9 @@ def main():
     d = Daemon(args.mwdd, wd, LINK + DEFAULT_SCALES, name="inline").start()
     inline_id = status_of(d.socket)["calibration"]["id"]
     shown = subprocess.run([args.mwdctl, "status", "--socket", d.socket], capture_output=True, text=True).stdout
-    t.check("mwdctl status names the inline calibration and the assumed temperature",
-            f"calibration {inline_id} (mwdd.toml's offset, scale and axes), no temperature from the tool: 25.0 degC "
-            "assumed" in shown, shown)
+    t.check("mwdctl status names the inline calibration, which needs no temperature",
+            f"calibration {inline_id} (mwdd.toml's offset, scale and axes: the same at every temperature)" in shown and
+            "assumed" not in shown, shown)
     t.check("with the inline keys, a fit is saved under the inline calibration's id",
             inline_id.startswith("config-") and fit_saved(d, inline_id) is not None, inline_id)
     d.stop()
@@ -110,9 +110,13 @@ def main():
             "dropped: it was made under calibration " + inline_id in log and cal_id in log, log[-600:])
     t.check("and mwdd starts without a fit", st["has_fit"] is False and st["calibration"]["id"] == cal_id,
             json.dumps({"has_fit": st["has_fit"], "calibration": st["calibration"]}))
+    end = time.time() + 5  # a frame calibrated, so that STATUS says where its temperature came from
+    while time.time() < end and status_of(d2.socket)["frames"] == 0:
+        time.sleep(0.05)
     shown = subprocess.run([args.mwdctl, "status", "--socket", d2.socket], capture_output=True, text=True).stdout
     t.check("mwdctl status names the calibration file's id, tool, range and validity",
-            f"calibration {cal_id} (tool SIM-1, 0..150 degC, valid until 2099-12-31)" in shown, shown)
+            f"calibration {cal_id} (tool SIM-1, 0..150 degC, valid until 2099-12-31), no temperature from the tool: "
+            "25.0 degC assumed" in shown, shown)
     t.check("it fits again, and the fit it saves names the file's calibration", fit_saved(d2, cal_id) is not None,
             str(saved_calibration(d2.state)))
     d2.stop()

@@ -255,6 +255,15 @@ def main():
     t.check("replayed with another calibration: the run is surveyed again, and mwdctl says the calibration differs",
             again.returncode == 0 and moved and max(moved) > 0.5 and "calibration (id)" in again.stderr,
             f"largest change {max(moved) if moved else None}: {again.stderr[-400:]}")
+    # --set calibration.file names another file: that file is read, not the recorded text.
+    other = os.path.join(wd, "order0.cal")
+    made = subprocess.run([args.mwdctl, "calibrate-tool", stand_csv, "--reference-field", "50000,60", "--serial",
+                           "SIM-TYPICAL-11", "--order", "0", "-o", other], capture_output=True, text=True)
+    other_id = next(l.split('"')[1] for l in open(other) if l.startswith("id = ")) if made.returncode == 0 else "?"
+    setf, _ = replay_surveys("--set", f'calibration.file="{other}"')
+    t.check("replayed with --set calibration.file: the new file's calibration, and its id among the differences",
+            setf.returncode == 0 and f"calibration (id): recorded {cal_id}, now {other_id}" in setf.stderr,
+            setf.stderr[-500:])
     t.finish()
 
 

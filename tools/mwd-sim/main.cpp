@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
       if (std::string_view(argv[i]) == "--scenario") scenario_name = argv[i + 1];
     opt.model = scenario(scenario_name);
     bool single_station = false;
+    std::optional<std::string> sensor_errors;
     double station_seconds = 0.0;
     std::optional<double> still_seconds;
     SimStation station = opt.model.stations.front();
@@ -132,11 +133,7 @@ int main(int argc, char** argv) {
           opt.model.temperature = SimTemperature{t[0], t[1], t[2]};
         }
       } else if (o == "--sensor-errors") {
-        try {
-          apply_sensor_errors(a.value(o), opt.model);
-        } catch (const std::invalid_argument& e) {
-          throw UsageError(e.what());
-        }
+        sensor_errors = std::string(a.value(o));  // applied last: the errors are in counts of the final scale
       } else if (o == "--seed")
         opt.model.seed = static_cast<std::uint32_t>(a.integer(o, 0, 2147483647));
       else if (o == "--duration")
@@ -151,6 +148,13 @@ int main(int argc, char** argv) {
         opt.stand_file = a.value(o);
       else
         link_args.emplace_back(o);  // the link runner parses the rest
+    }
+    if (sensor_errors) {
+      try {
+        apply_sensor_errors(*sensor_errors, opt.model);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
     }
     if (single_station) {
       station.duration_s = 0.0;

@@ -218,8 +218,9 @@ StandResult run_stand_calibration(const CsvTable& table, const StandOptions& opt
                                   "no drift of the misalignment)"
                                 : ")");
   cal.reference_temp_c = t0;
-  cal.temp_min_c = res.temperatures.front() - kSameTemperatureC;
-  cal.temp_max_c = res.temperatures.back() + kSameTemperatureC;
+  // The range, widened by the grouping tolerance, within what a file can hold.
+  cal.temp_min_c = std::max(-60.0, res.temperatures.front() - kSameTemperatureC);
+  cal.temp_max_c = std::min(250.0, res.temperatures.back() + kSameTemperatureC);
   cal.accelerometer = res.fit.accelerometer.triad;
   cal.magnetometer = res.fit.magnetometer.triad;
   cal.residual_gravity_g = rms(res.fit.residuals, &PositionResidual::gravity_g);
@@ -240,7 +241,8 @@ ToolCalibration import_forward_calibration(const std::string& text, const std::s
     require("tool", key);
   ToolCalibration cal;
   cal.serial = r.string("tool", "serial", "");
-  if (cal.serial.empty()) r.fail("tool", "serial", "must not be empty");
+  if (const std::string why = daemon::calibration_serial_problem(cal.serial); !why.empty())
+    r.fail("tool", "serial", why);
   const std::string axes = r.string("tool", "axes", "");
   if (axes != "tool" && axes != "iscwsa") r.fail("tool", "axes", "must be \"tool\" or \"iscwsa\"");
   cal.reference_temp_c = r.number("tool", "reference_c", 25.0, -60.0, 250.0);
@@ -542,6 +544,8 @@ int calibrate_tool_main(int argc, char** argv, std::ostream& out, std::ostream& 
     if (opt.tumble && opt.declination_deg) throw UsageError("--declination means nothing to a tumble: no azimuths");
     if (!opt.have_reference) throw UsageError("--reference-field TOTAL_NT,DIP_DEG is required (the stand's field)");
     if (opt.serial.empty()) throw UsageError("--serial is required (the tool's serial number goes in the file)");
+    if (const std::string why = daemon::calibration_serial_problem(opt.serial); !why.empty())
+      throw UsageError("--serial " + why);
     if (opt.output.empty()) throw UsageError("-o FILE is required (where the calibration file is written)");
     if (!opt.valid_until.empty() && !daemon::is_calibration_date(opt.valid_until))
       throw UsageError("--valid-until must be a date such as 2027-06-30");

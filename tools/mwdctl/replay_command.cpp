@@ -152,11 +152,17 @@ class RunReplay {
                                                                      std::nullopt, recorded_calibration);
     if (opt.config || !opt.sets.empty()) {
       config_ = opt.config ? daemon::load_config_file(*opt.config, decimal_year_of(h.created_utc_ns)) : recorded;
-      if (!opt.sets.empty())
+      if (!opt.sets.empty()) {
+        const std::string set_toml = apply_sets(config_.resolved_toml, opt.sets);
+        // The recorded file's text stands in only while the file named is the
+        // recorded one: --set calibration.file=... reads the new file.
+        bool same_file = !opt.config;
+        for (const auto& d : daemon::config_differences(recorded.resolved_toml, set_toml))
+          if (d.key == "calibration.file") same_file = false;
         config_ =
-            daemon::load_config_string(apply_sets(config_.resolved_toml, opt.sets),
-                                       opt.config ? *opt.config + " with --set" : file + " with --set",
-                                       decimal_year_of(h.created_utc_ns), opt.config ? nullptr : recorded_calibration);
+            daemon::load_config_string(set_toml, opt.config ? *opt.config + " with --set" : file + " with --set",
+                                       decimal_year_of(h.created_utc_ns), same_file ? recorded_calibration : nullptr);
+      }
       changes_ = daemon::config_differences(recorded.resolved_toml, config_.resolved_toml);
       // The same file name may hold another calibration now: the id says.
       if (recorded.pipeline.calibration.id != config_.pipeline.calibration.id)

@@ -1,5 +1,7 @@
 #include "tools/mwdctl/stand_capture_command.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,10 +90,14 @@ double largest(const nlohmann::json& v) {
 }
 
 // One average from mwdd, or nothing (err says why).
+// AVERAGE lines go to every client: ours is the one with our request's id
+// (this process's id and a counter, unique among the clients of one mwdd).
 std::optional<nlohmann::json> average(DisplayClient& c, double seconds, std::ostream& err) {
+  static std::uint64_t next = 0;
+  const std::uint64_t id = (static_cast<std::uint64_t>(::getpid()) << 24) + ++next;
   std::string cmd;
   text::JsonWriter w(cmd);
-  w.begin().field("cmd", "average").field("seconds", seconds, 3).end().finish();
+  w.begin().field("cmd", "average").field("seconds", seconds, 3).field("id", id).end().finish();
   c.send_line(cmd);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds + 15.0);
   bool started = false;
@@ -103,8 +109,9 @@ std::optional<nlohmann::json> average(DisplayClient& c, double seconds, std::ost
       err << "mwdctl stand-capture: mwdd: " << msg->value("message", "") << '\n';
       return std::nullopt;
     }
-    if (cls == "AVERAGING") started = true;
-    if (cls == "AVERAGE" && started) return msg;
+    const auto mine = [&] { return msg->value("id", std::uint64_t{0}) == id; };
+    if (cls == "AVERAGING" && mine()) started = true;
+    if (cls == "AVERAGE" && started && mine()) return msg;
   }
   err << "mwdctl stand-capture: no average from mwdd within " << seconds + 15.0 << " s (is the tool link up?)\n";
   return std::nullopt;

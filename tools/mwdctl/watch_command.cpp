@@ -110,11 +110,11 @@ std::string calibration_text(const json& s) {
     t += " (tool " + str(*c, "serial") + ", " + fmt("%.0f", num(*c, "min_c")) + ".." + fmt("%.0f", num(*c, "max_c")) +
          " degC, valid until " + str(*c, "valid_until") + ")";
   else
-    t += " (mwdd.toml's offset, scale and axes)";
+    t += " (mwdd.toml's offset, scale and axes: the same at every temperature)";
   const std::string source = str(*c, "temperature_source");
   if (source == "tool")
     t += ", tool at " + fmt("%.2f", num(*c, "temperature_c")) + " degC";
-  else if (source == "reference")
+  else if (source == "reference" && str(*c, "source") == "file")
     t += ", no temperature from the tool: " + fmt("%.1f", num(*c, "reference_c")) + " degC assumed";
   if (flag(*c, "out_of_range")) t += " - OUTSIDE THE CALIBRATED RANGE";
   if (flag(*c, "expired")) t += " - EXPIRED";

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -133,6 +134,17 @@ TEST_F(CalibrateTool, AStandRunGivesAFileThatHoldsTheTruth) {
   EXPECT_NEAR(cal.residual_field_nt, 20.0, 8.0) << "the field residual is that of the noise";
 }
 
+// A stand near the end of what a file holds: the range is clamped to it, so
+// mwdd reads the file it writes.
+TEST_F(CalibrateTool, TheRangeStaysWithinWhatAFileHolds) {
+  const std::string stand = write("hot.csv", stand_csv({25.0, 249.0}, 12, 0.0, 0.0));
+  const std::string cal_path = dir_ + "/hot.cal";
+  ASSERT_EQ(run({stand, "--reference-field", "48500,62", "--serial", "MWD-9", "-o", cal_path}), 0) << err_.str();
+  const ToolCalibration cal = daemon::read_calibration_file(cal_path);
+  EXPECT_EQ(cal.temp_min_c, 23.0);
+  EXPECT_EQ(cal.temp_max_c, 250.0);
+}
+
 TEST_F(CalibrateTool, ApplySurveysRawReadingsAsTheTruthAndFlagsATemperatureOutOfRange) {
   const std::string stand = write("stand.csv", stand_csv({25.0, 87.5, 150.0}, 24, 0.0, 0.0));
   const std::string cal_path = dir_ + "/tool.cal";
@@ -252,6 +264,11 @@ TEST_F(CalibrateTool, BadInputIsRefusedNamingTheRow) {
   EXPECT_NE(err_.str().find("h.csv:3: temp_c = 275 degC is outside what a calibration file can hold"),
             std::string::npos)
       << err_.str();
+  // A serial that cannot be part of an id.
+  std::vector<std::string> spaced = with(write("s.csv", good));
+  spaced[std::find(spaced.begin(), spaced.end(), "--serial") - spaced.begin() + 1] = "MWD 4471";
+  EXPECT_EQ(run(spaced), 2);
+  EXPECT_NE(err_.str().find("--serial may hold only printable ASCII without spaces"), std::string::npos) << err_.str();
   // An order the temperatures cannot give.
   std::vector<std::string> order = with(write("d.csv", good));
   order.insert(order.end(), {"--order", "2"});
