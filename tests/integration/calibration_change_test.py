@@ -10,7 +10,8 @@ import os
 import subprocess
 import time
 
-from mwdd_harness import Checks, Client, Daemon, DEFAULT_SCALES, status_of, workdir
+from mwdd_harness import (Checks, Client, Daemon, DEFAULT_SCALES, calibration_id_of, sim_scale_vendor_toml, status_of,
+                          workdir)
 
 LINK = """
 [link]
@@ -30,31 +31,7 @@ min_interval_s = 0
 max_interval_s = 1
 """
 
-# mwd-sim's own scale (16384 counts per g, 0.4 counts per nT) as a vendor's
-# forward form: the same numbers as the inline keys, but a file with an id.
-VENDOR = """
-[tool]
-serial = "SIM-1"
-axes = "tool"
-reference_c = 25.0
-min_c = 0.0
-max_c = 150.0
-valid_until = "2099-12-31"
-made = "2026-12-01T00:00:00Z"
-source = "mwd-sim's scale"
-[accelerometer]
-order = 0
-c0 = [0.0, 0.0, 0.0]
-a0_x = [16384.0, 0.0, 0.0]
-a0_y = [0.0, 16384.0, 0.0]
-a0_z = [0.0, 0.0, 16384.0]
-[magnetometer]
-order = 0
-c0 = [0.0, 0.0, 0.0]
-a0_x = [0.4, 0.0, 0.0]
-a0_y = [0.0, 0.4, 0.0]
-a0_z = [0.0, 0.0, 0.4]
-"""
+VENDOR = sim_scale_vendor_toml("SIM-1", 0.0, 150.0, "2099-12-31", "2026-12-01T00:00:00Z", "mwd-sim's scale")
 
 
 def saved_calibration(state):
@@ -90,7 +67,7 @@ def main():
     cal = os.path.join(wd, "sim.cal")
     r = subprocess.run([args.mwdctl, "calibrate-tool", "import", vendor, "-o", cal], capture_output=True, text=True)
     t.check("the vendor calibration imports", r.returncode == 0, r.stderr)
-    cal_id = next(l.split('"')[1] for l in open(cal) if l.startswith("id = "))
+    cal_id = calibration_id_of(cal)
 
     d = Daemon(args.mwdd, wd, LINK + DEFAULT_SCALES, name="inline").start()
     inline_id = status_of(d.socket)["calibration"]["id"]

@@ -242,3 +242,37 @@ parity = "E"
 poll_rate_hz = {poll_rate_hz}
 register_count = 9
 """
+
+
+def sim_scale_vendor_toml(serial, min_c, max_c, valid_until, made, source):
+    """mwd-sim's own scale (16384 counts per g, 0.4 counts per nT) as a vendor's
+    forward form, raw = A v + c, for `mwdctl calibrate-tool import`: the inline
+    keys' numbers, but in a calibration file with an id."""
+    return f"""# a vendor's calibration in the forward form: raw = A v + c
+[tool]
+serial = "{serial}"
+axes = "tool"
+reference_c = 25.0
+min_c = {min_c}
+max_c = {max_c}
+valid_until = "{valid_until}"
+made = "{made}"
+source = "{source}"
+[accelerometer]
+order = 0
+c0 = [0.0, 0.0, 0.0]
+a0_x = [16384.0, 0.0, 0.0]
+a0_y = [0.0, 16384.0, 0.0]
+a0_z = [0.0, 0.0, 16384.0]
+[magnetometer]
+order = 0
+c0 = [0.0, 0.0, 0.0]
+a0_x = [0.4, 0.0, 0.0]
+a0_y = [0.0, 0.4, 0.0]
+a0_z = [0.0, 0.0, 0.4]
+"""
+
+
+def calibration_id_of(path):
+    """The id line of a calibration file."""
+    return next(line.split('"')[1] for line in open(path) if line.startswith("id = "))

@@ -26,8 +26,8 @@ import select
 import subprocess
 import time
 
-from mwdd_harness import (Checks, Client, Daemon, angle_diff, rtu_temperature_link, set_stand_pose, start_rtu_sim,
-                          status_of, workdir)
+from mwdd_harness import (Checks, Client, Daemon, angle_diff, calibration_id_of, rtu_temperature_link, set_stand_pose,
+                          start_rtu_sim, status_of, workdir)
 
 TEMPERATURES = [30.0, 90.0, 145.0]
 PER_TEMPERATURE = 14
@@ -162,7 +162,7 @@ def main():
                             "SIM-TYPICAL-11", "-o", cal], capture_output=True, text=True)
         t.check("calibrate-tool fits the stand run", r.returncode == 0 and os.path.exists(cal),
                 r.stdout[-1500:] + r.stderr[-800:])
-        cal_id = next((l.split('"')[1] for l in open(cal) if l.startswith("id = ")), "") if os.path.exists(cal) else ""
+        cal_id = calibration_id_of(cal) if os.path.exists(cal) else ""
 
         # ---- mwdd with the calibration
         # Its own state directory, so that its recording is the calibrated run's alone.
@@ -259,7 +259,7 @@ def main():
     other = os.path.join(wd, "order0.cal")
     made = subprocess.run([args.mwdctl, "calibrate-tool", stand_csv, "--reference-field", "50000,60", "--serial",
                            "SIM-TYPICAL-11", "--order", "0", "-o", other], capture_output=True, text=True)
-    other_id = next(l.split('"')[1] for l in open(other) if l.startswith("id = ")) if made.returncode == 0 else "?"
+    other_id = calibration_id_of(other) if made.returncode == 0 else "?"
     setf, _ = replay_surveys("--set", f'calibration.file="{other}"')
     t.check("replayed with --set calibration.file: the new file's calibration, and its id among the differences",
             setf.returncode == 0 and f"calibration (id): recorded {cal_id}, now {other_id}" in setf.stderr,

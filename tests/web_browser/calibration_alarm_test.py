@@ -21,31 +21,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from web_harness import (Checks, Daemon, Sim, WebServer, page_snapshot, say, set_viewport,  # noqa: E402
                          skip_unless_browser, start_chromium, stop_all, wait_for, workdir)
-from mwdd_harness import rtu_temperature_link, set_stand_pose  # noqa: E402  (web_harness put it on the path)
+from mwdd_harness import calibration_id_of, rtu_temperature_link, set_stand_pose, sim_scale_vendor_toml  # noqa: E402  (web_harness put it on the path)
 
-VENDOR = """# a vendor's calibration in the forward form: raw = A v + c
-[tool]
-serial = "VND-2203"
-axes = "tool"
-reference_c = 25.0
-min_c = 20.0
-max_c = 150.0
-valid_until = "2026-12-01"
-made = "2026-06-01T08:00:00Z"
-source = "vendor sheet VND-2203"
-[accelerometer]
-order = 0
-c0 = [0.0, 0.0, 0.0]
-a0_x = [16384.0, 0.0, 0.0]
-a0_y = [0.0, 16384.0, 0.0]
-a0_z = [0.0, 0.0, 16384.0]
-[magnetometer]
-order = 0
-c0 = [0.0, 0.0, 0.0]
-a0_x = [0.4, 0.0, 0.0]
-a0_y = [0.0, 0.4, 0.0]
-a0_z = [0.0, 0.0, 0.4]
-"""
+VENDOR = sim_scale_vendor_toml("VND-2203", 20.0, 150.0, "2026-12-01", "2026-06-01T08:00:00Z", "vendor sheet VND-2203")
 
 MWDD_CONFIG = """
 [calibration]
@@ -77,7 +55,7 @@ def main():
     r = subprocess.run([args.mwdctl, "calibrate-tool", "import", vendor, "-o", cal], capture_output=True, text=True)
     if not t.check("the vendor's calibration imports", r.returncode == 0, r.stderr):
         t.finish()
-    cal_id = next(l.split('"')[1] for l in open(cal) if l.startswith("id = "))
+    cal_id = calibration_id_of(cal)
     pose = os.path.join(wd, "stand.pose")
     set_stand_pose(pose, 60.0, 120.0, 45.0, 80.0)
 
